@@ -1,0 +1,594 @@
+//! Closed-form rotation times: the seed paper's bound L(x, y, θ) and the exact straight-line
+//! minimum over both senses of rotation.
+//!
+//! # The model (DESIGN.md §2)
+//!
+//! The target moves with velocity v, |v| = Vt, heading h. The rod angle φ is absolute and the
+//! observer sits at O = T + Lss·u(φ). The relative angle θ = φ + π/2 − h is the angle between
+//! the target's velocity and the rod's positive tangent u⊥(φ). The observer velocity is
+//! v + Lss·ω·u⊥(φ) with ω = φ̇, and |v + Lss ω u⊥| ≤ Vo bounds ω to an interval whose ends are
+//!
+//! ```text
+//! Lss·ω₊ = √(Vo² − Vt² sin²θ) − Vt cos θ      (positive sense, ω > 0)
+//! Lss·|ω₋| = √(Vo² − Vt² sin²θ) + Vt cos θ    (negative sense, ω < 0)
+//! ```
+//!
+//! For a target running straight at full speed, θ changes only through φ, so the time to turn
+//! from θ₀ to θ₁ is ∫ dθ/|ω|. Multiplying by the conjugate gives, with the incomplete elliptic
+//! integral of the second kind E(φ|m) and **parameter m = (Vt/Vo)²**,
+//!
+//! ```text
+//! t₊(θ₀→θ₁) = Lss/(Vo²−Vt²) · [Vo (E(θ₁|m) − E(θ₀|m)) + Vt (sin θ₁ − sin θ₀)],  θ₁ ≥ θ₀
+//! t₋(θ₀→θ₁) = Lss/(Vo²−Vt²) · [Vo (E(θ₀|m) − E(θ₁|m)) − Vt (sin θ₀ − sin θ₁)],  θ₁ ≤ θ₀
+//! ```
+//!
+//! and the escape distance is L = Vt·t. E is evaluated for every real amplitude through
+//! E(φ + nπ|m) = E(φ|m) + 2n·E(m), with the reduced amplitude handed to the `ellip` crate.
+//!
+//! * [`Kinematics::paper`] is the seed's strategy: the positive sense, to the first angle
+//!   ≡ θ₁ (mod 2π) at or after θ₀ (θ₁ ≡ θ₀ needs no rotation).
+//! * [`Kinematics::exact`] is the minimum over both senses (and over the two ends of a safe
+//!   arc). Saturating the observer's speed is optimal for a fixed sense, so for a target that
+//!   runs straight this is the exact minimum time. A target that curves its path can do
+//!   better than this model: the numbers are safe only against straight-running targets.
+//!
+//! ```
+//! use vigil::bounds::{Kinematics, Goal, Sense};
+//! let k = Kinematics::new(0.5, 1.0, 1.0)?;
+//! // Turning a quarter turn from θ₀ = 0 in the positive sense:
+//! let paper = k.paper(0.0, std::f64::consts::FRAC_PI_2);
+//! let exact = k.exact(0.0, Goal::Angle(std::f64::consts::FRAC_PI_2));
+//! assert_eq!(exact.sense, Sense::Positive); // Δ ≤ 180°: the positive sense is never slower
+//! assert!((paper.time - exact.time).abs() < 1e-15);
+//! assert!((paper.distance - 0.5 * paper.time).abs() < 1e-15);
+//! # Ok::<(), vigil::Error>(())
+//! ```
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::angle::{ccw_delta, on_arc, wrap_pi, ANGLE_EPS};
+use crate::error::{require_finite, Error, Result};
+
+/// The sense in which the observer turns the rod around the target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sense {
+    /// Counter-clockwise: φ increases (ω > 0).
+    Positive,
+    /// Clockwise: φ decreases (ω < 0).
+    Negative,
+}
+
+impl Sense {
+    /// +1 for [`Sense::Positive`], −1 for [`Sense::Negative`].
+    pub fn sign(self) -> f64 {
+        match self {
+            Sense::Positive => 1.0,
+            Sense::Negative => -1.0,
+        }
+    }
+
+    /// The other sense.
+    pub fn opposite(self) -> Self {
+        match self {
+            Sense::Positive => Sense::Negative,
+            Sense::Negative => Sense::Positive,
+        }
+    }
+
+    /// Lower-case name, as in the JSON and CSV output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sense::Positive => "positive",
+            Sense::Negative => "negative",
+        }
+    }
+}
+
+impl fmt::Display for Sense {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A closed arc of angles, counter-clockwise from `start` through `len` radians
+/// (0 ≤ len ≤ 2π). Used for safe arcs of final rod angles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SafeArc {
+    start: f64,
+    len: f64,
+}
+
+impl SafeArc {
+    /// The arc counter-clockwise from `start` to `end`; `end − start` must lie in [0, 2π]
+    /// (angles are not wrapped, so `SafeArc::new(350°, 370°)` is the 20° arc through 0°).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for non-finite ends or a span outside [0, 2π].
+    pub fn new(start: f64, end: f64) -> Result<Self> {
+        require_finite("arc start", start)?;
+        require_finite("arc end", end)?;
+        let len = end - start;
+        if !(-ANGLE_EPS..=TAU + ANGLE_EPS).contains(&len) {
+            return Err(Error::invalid(
+                "arc",
+                "must span between 0 and 360 degrees counter-clockwise from its start",
+                format!("{start} .. {end} rad"),
+            ));
+        }
+        Ok(SafeArc {
+            start,
+            len: len.clamp(0.0, TAU),
+        })
+    }
+
+    /// Start angle (radians, as given).
+    pub fn start(&self) -> f64 {
+        self.start
+    }
+
+    /// End angle, `start + len`.
+    pub fn end(&self) -> f64 {
+        self.start + self.len
+    }
+
+    /// Angular length in [0, 2π].
+    pub fn len(&self) -> f64 {
+        self.len
+    }
+
+    /// True for a zero-length arc (a single angle).
+    pub fn is_empty(&self) -> bool {
+        self.len <= ANGLE_EPS
+    }
+
+    /// True when `a` (mod 2π) lies on the closed arc.
+    pub fn contains(&self, a: f64) -> bool {
+        on_arc(a, self.start, self.len)
+    }
+
+    /// The rotation magnitude Δ ≥ 0 needed from `a` to first reach the arc turning in
+    /// `sense`: the arc's start for the positive sense, its end for the negative one; 0 when
+    /// `a` is already on the arc.
+    pub fn delta_from(&self, a: f64, sense: Sense) -> f64 {
+        if self.contains(a) {
+            return 0.0;
+        }
+        match sense {
+            Sense::Positive => ccw_delta(a, self.start),
+            Sense::Negative => ccw_delta(self.end(), a),
+        }
+    }
+}
+
+/// What the rotation must achieve: one final angle (mod 2π) or any angle of a safe arc.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Goal {
+    /// Reach this angle (mod 2π).
+    Angle(f64),
+    /// Reach any angle of this arc.
+    Arc(SafeArc),
+}
+
+impl Goal {
+    /// The rotation magnitude Δ ≥ 0 from `a` to the goal in `sense` (mod 2π, the first time
+    /// the goal is reached).
+    pub fn delta_from(&self, a: f64, sense: Sense) -> f64 {
+        match *self {
+            Goal::Angle(g) => match sense {
+                Sense::Positive => ccw_delta(a, g),
+                Sense::Negative => ccw_delta(g, a),
+            },
+            Goal::Arc(arc) => arc.delta_from(a, sense),
+        }
+    }
+}
+
+/// One rotation of the rod at the maximal rate in one sense, with its time and the escape
+/// distance L = Vt·t it implies.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Rotation {
+    /// The sense of rotation.
+    pub sense: Sense,
+    /// Start angle θ₀ (radians, as given).
+    pub theta0: f64,
+    /// Rotation magnitude Δ ≥ 0 (radians); the final angle is θ₀ + sign·Δ.
+    pub delta: f64,
+    /// Minimum time t for a straight-running target (seconds or your time unit).
+    pub time: f64,
+    /// Escape distance L = Vt·t.
+    pub distance: f64,
+}
+
+impl Rotation {
+    /// The final (unwrapped) angle θ₀ ± Δ.
+    pub fn theta1(&self) -> f64 {
+        self.theta0 + self.sense.sign() * self.delta
+    }
+}
+
+/// Speeds and rod length, validated: Vo > Vt > 0, Lss > 0, all finite. Holds the elliptic
+/// parameter m = (Vt/Vo)² and the complete integral E(m) so that evaluations are cheap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kinematics {
+    vt: f64,
+    vo: f64,
+    lss: f64,
+    m: f64,
+    e_complete: f64,
+    /// Lss / (Vo² − Vt²).
+    scale: f64,
+}
+
+impl Kinematics {
+    /// Validates and stores target speed `vt`, observer speed `vo` and rod length `lss`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] (naming `vt`, `vo` or `lss`) when a value is not finite,
+    /// when Vt ≤ 0, when Vo ≤ Vt (the observer could not turn the rod against an
+    /// antagonistic target) or when Lss ≤ 0.
+    pub fn new(vt: f64, vo: f64, lss: f64) -> Result<Self> {
+        require_finite("vt", vt)?;
+        require_finite("vo", vo)?;
+        require_finite("lss", lss)?;
+        if vt <= 0.0 {
+            return Err(Error::invalid("vt", "must be positive", vt));
+        }
+        if vo <= vt {
+            return Err(Error::invalid(
+                "vo",
+                "must be greater than vt (the observer must outrun the target to turn the rod)",
+                format!("vo = {vo}, vt = {vt}"),
+            ));
+        }
+        if lss <= 0.0 {
+            return Err(Error::invalid("lss", "must be positive", lss));
+        }
+        let k = vt / vo;
+        let m = k * k;
+        if m >= 1.0 {
+            return Err(Error::invalid(
+                "vo",
+                "must be greater than vt by more than rounding",
+                format!("vo = {vo}, vt = {vt}"),
+            ));
+        }
+        let e_complete = ellip::ellipe(m).map_err(|e| Error::invalid("vo", e, vo))?;
+        let scale = lss / ((vo - vt) * (vo + vt));
+        if !scale.is_finite() {
+            return Err(Error::invalid(
+                "lss",
+                "is too large for these speeds (Lss/(Vo²−Vt²) overflows)",
+                lss,
+            ));
+        }
+        Ok(Kinematics {
+            vt,
+            vo,
+            lss,
+            m,
+            e_complete,
+            scale,
+        })
+    }
+
+    /// Target speed Vt.
+    pub fn vt(&self) -> f64 {
+        self.vt
+    }
+
+    /// Observer speed Vo.
+    pub fn vo(&self) -> f64 {
+        self.vo
+    }
+
+    /// Rod (surveillance) length Lss.
+    pub fn lss(&self) -> f64 {
+        self.lss
+    }
+
+    /// Speed ratio Vt/Vo in (0, 1).
+    pub fn ratio(&self) -> f64 {
+        self.vt / self.vo
+    }
+
+    /// The elliptic parameter m = (Vt/Vo)².
+    pub fn parameter(&self) -> f64 {
+        self.m
+    }
+
+    /// The maximal angular rate |ω| (rad per time unit) in `sense` at relative angle θ:
+    /// `(√(Vo² − Vt² sin²θ) ∓ Vt cos θ) / Lss`.
+    #[inline]
+    pub fn max_rate(&self, theta: f64, sense: Sense) -> f64 {
+        let (s, c) = theta.sin_cos();
+        let root = (self.vo * self.vo - self.vt * self.vt * s * s).sqrt();
+        match sense {
+            Sense::Positive => (root - self.vt * c) / self.lss,
+            Sense::Negative => (root + self.vt * c) / self.lss,
+        }
+    }
+
+    /// E(φ|m), the incomplete elliptic integral of the second kind with this parameter, for
+    /// every real amplitude: φ = nπ + r with |r| ≤ π/2 and E(φ|m) = 2n·E(m) + E(r|m).
+    #[inline]
+    pub fn elliptic_e(&self, phi: f64) -> f64 {
+        let n = (phi / PI).round();
+        let r = phi - n * PI;
+        // |r| ≤ π/2 and 0 < m < 1 so m sin² r < 1: `ellipeinc` cannot fail here.
+        let e_r = match ellip::ellipeinc(r.clamp(-FRAC_PI_2, FRAC_PI_2), self.m) {
+            Ok(v) => v,
+            Err(_) => unreachable!("0 < m < 1 is guaranteed by Kinematics::new"),
+        };
+        2.0 * n * self.e_complete + e_r
+    }
+
+    /// The time to turn by Δ ≥ 0 from θ₀ in `sense` at the maximal rate, against a target
+    /// running straight at full speed: t₊(θ₀ → θ₀+Δ) or t₋(θ₀ → θ₀−Δ).
+    ///
+    /// Negative or non-finite Δ gives NaN; use [`Kinematics::rotation_time`] for a checked
+    /// version.
+    #[inline]
+    pub fn time(&self, theta0: f64, delta: f64, sense: Sense) -> f64 {
+        if delta == 0.0 {
+            return 0.0;
+        }
+        if delta.is_nan() || delta < 0.0 {
+            return f64::NAN;
+        }
+        // Shift θ₀ into (−π, π]: E shifts by a multiple of 4E(m), sin is unchanged, and the
+        // smaller amplitudes keep the difference E(θ₁) − E(θ₀) accurate.
+        let a = wrap_pi(theta0);
+        let b = a + sense.sign() * delta;
+        let de = self.elliptic_e(b) - self.elliptic_e(a);
+        // sin b − sin a without cancellation for small Δ.
+        let ds = 2.0 * (0.5 * (a + b)).cos() * (0.5 * (b - a)).sin();
+        let bracket = match sense {
+            Sense::Positive => self.vo * de + self.vt * ds,
+            Sense::Negative => self.vt * ds - self.vo * de,
+        };
+        (self.scale * bracket).max(0.0)
+    }
+
+    /// Checked form of [`Kinematics::time`].
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when θ₀ or Δ is not finite or Δ < 0.
+    pub fn rotation_time(&self, theta0: f64, delta: f64, sense: Sense) -> Result<f64> {
+        require_finite("theta0", theta0)?;
+        require_finite("delta", delta)?;
+        if delta < 0.0 {
+            return Err(Error::invalid("delta", "must be non-negative", delta));
+        }
+        Ok(self.time(theta0, delta, sense))
+    }
+
+    /// The rotation by Δ from θ₀ in `sense`, with time and escape distance.
+    #[inline]
+    pub fn rotation(&self, theta0: f64, delta: f64, sense: Sense) -> Rotation {
+        let time = self.time(theta0, delta, sense);
+        Rotation {
+            sense,
+            theta0,
+            delta,
+            time,
+            distance: self.vt * time,
+        }
+    }
+
+    /// The seed paper's bound: the positive sense, from θ₀ to the first angle ≡ θ₁ (mod 2π)
+    /// at or after θ₀; θ₁ ≡ θ₀ needs no rotation.
+    #[inline]
+    pub fn paper(&self, theta0: f64, theta1: f64) -> Rotation {
+        self.rotation(theta0, ccw_delta(theta0, theta1), Sense::Positive)
+    }
+
+    /// The first arrival at `goal` from θ₀ turning in `sense`.
+    #[inline]
+    pub fn in_sense(&self, theta0: f64, goal: Goal, sense: Sense) -> Rotation {
+        self.rotation(theta0, goal.delta_from(theta0, sense), sense)
+    }
+
+    /// The exact straight-line minimum: the faster of the two senses (for a safe arc, each
+    /// sense reaches its nearer end first). Ties go to the positive sense, the paper's.
+    #[inline]
+    pub fn exact(&self, theta0: f64, goal: Goal) -> Rotation {
+        let pos = self.in_sense(theta0, goal, Sense::Positive);
+        let neg = self.in_sense(theta0, goal, Sense::Negative);
+        if neg.time < pos.time {
+            neg
+        } else {
+            pos
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Gauss–Legendre nodes and weights on [−1, 1], by Newton's method on P_n.
+    fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+        (0..n)
+            .map(|i| {
+                let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+                let mut dp = 0.0;
+                for _ in 0..100 {
+                    let (mut p0, mut p1) = (1.0, x);
+                    for k in 2..=n {
+                        let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                        p0 = p1;
+                        p1 = p2;
+                    }
+                    dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                    let dx = p1 / dp;
+                    x -= dx;
+                    if dx.abs() < 1e-16 {
+                        break;
+                    }
+                }
+                (x, 2.0 / ((1.0 - x * x) * dp * dp))
+            })
+            .collect()
+    }
+
+    /// ∫ dθ/|ω| over the rotation, by composite 20-point Gauss–Legendre: independent of the
+    /// elliptic-integral route.
+    fn quadrature_time(k: &Kinematics, theta0: f64, delta: f64, sense: Sense) -> f64 {
+        let gl = gauss_legendre(20);
+        let panels = 64;
+        let h = delta / panels as f64;
+        let mut total = 0.0;
+        for p in 0..panels {
+            let mid = h * (p as f64 + 0.5);
+            for &(x, w) in &gl {
+                let s = mid + 0.5 * h * x;
+                let theta = theta0 + sense.sign() * s;
+                total += 0.5 * h * w / k.max_rate(theta, sense);
+            }
+        }
+        total
+    }
+
+    #[test]
+    fn closed_form_matches_quadrature() {
+        let mut worst: f64 = 0.0;
+        let mut ratio = 0.05;
+        while ratio < 0.995 {
+            let k = Kinematics::new(ratio * 1.3, 1.3, 0.7).unwrap();
+            for i0 in (-360..=360).step_by(45) {
+                for i1 in (-360..=360).step_by(40) {
+                    let t0 = (i0 as f64 + 0.3).to_radians();
+                    let t1 = (i1 as f64).to_radians();
+                    for sense in [Sense::Positive, Sense::Negative] {
+                        let r = k.in_sense(t0, Goal::Angle(t1), sense);
+                        if r.delta == 0.0 {
+                            continue;
+                        }
+                        let q = quadrature_time(&k, t0, r.delta, sense);
+                        let rel = (r.time - q).abs() / q;
+                        worst = worst.max(rel);
+                        assert!(
+                            rel <= 1e-10,
+                            "ratio {ratio} θ0 {i0}° θ1 {i1}° {sense}: closed {} quad {q} rel {rel:e}",
+                            r.time
+                        );
+                    }
+                }
+            }
+            ratio += if ratio < 0.9 { 0.05 } else { 0.03 };
+        }
+        assert!(worst > 0.0);
+    }
+
+    #[test]
+    fn elliptic_e_every_amplitude() {
+        let k = Kinematics::new(0.8, 1.0, 1.0).unwrap();
+        // Quasi-periodicity and oddness against the direct library call.
+        for &phi in &[0.3, 1.2, 2.0, 3.5, 7.0, 12.0, -4.0, -9.5] {
+            let direct = ellip::ellipeinc(phi, k.parameter()).unwrap();
+            assert!(
+                (k.elliptic_e(phi) - direct).abs() < 1e-13 * (1.0 + direct.abs()),
+                "{phi}"
+            );
+        }
+        assert!((k.elliptic_e(PI) - 2.0 * ellip::ellipe(k.parameter()).unwrap()).abs() < 1e-14);
+    }
+
+    #[test]
+    fn slow_target_limit() {
+        // Vt → 0: t = Lss Δ / Vo.
+        let k = Kinematics::new(1e-7, 2.0, 3.0).unwrap();
+        for d in [0.1, 1.0, 3.0, 6.0] {
+            for s in [Sense::Positive, Sense::Negative] {
+                let t = k.time(0.4, d, s);
+                let lim = 3.0 * d / 2.0;
+                assert!((t - lim).abs() / lim < 1e-6, "{d} {s}: {t} vs {lim}");
+            }
+        }
+    }
+
+    #[test]
+    fn small_rotation_limit() {
+        // Small Δθ from θ = 0: t ≈ Lss Δθ / (Vo − Vt) in the positive sense.
+        let k = Kinematics::new(0.6, 1.0, 2.0).unwrap();
+        for d in [1e-3, 1e-5, 1e-7] {
+            let t = k.time(0.0, d, Sense::Positive);
+            let lim = 2.0 * d / 0.4;
+            assert!((t - lim).abs() / lim < 2.0 * d, "{d}: {t} vs {lim}");
+            // Negative sense at θ = 0 uses Vo + Vt.
+            let t = k.time(0.0, d, Sense::Negative);
+            let lim = 2.0 * d / 1.6;
+            assert!((t - lim).abs() / lim < 2.0 * d, "{d}: {t} vs {lim}");
+        }
+    }
+
+    #[test]
+    fn senses_and_paper() {
+        let k = Kinematics::new(0.75, 1.0, 1.0).unwrap();
+        // Δ ≤ 180°: positive never slower, equal at 180° from the symmetric start.
+        for d in 1..=180 {
+            let d = (d as f64).to_radians();
+            for t0 in [-1.0, 0.0, 0.5, 2.0] {
+                let p = k.time(t0, d, Sense::Positive);
+                let n = k.time(t0, TAU - d, Sense::Negative);
+                assert!(p <= n * (1.0 + 1e-12), "Δ {d} θ0 {t0}");
+            }
+        }
+        // Paper rotates positively to the first θ₁ at or after θ₀.
+        let r = k.paper(1.0, 0.5);
+        assert_eq!(r.sense, Sense::Positive);
+        assert!((r.delta - (TAU - 0.5)).abs() < 1e-12);
+        assert_eq!(k.paper(0.3, 0.3 + TAU).time, 0.0);
+        // Exact picks the negative sense for a large positive rotation.
+        let e = k.exact(0.0, Goal::Angle(-0.5));
+        assert_eq!(e.sense, Sense::Negative);
+        assert!(e.time < k.paper(0.0, -0.5).time);
+    }
+
+    #[test]
+    fn safe_arcs() {
+        let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+        let arc = SafeArc::new(1.0, 2.0).unwrap();
+        assert_eq!(k.exact(1.5, Goal::Arc(arc)).time, 0.0);
+        // From 0: positive reaches 1.0 (start), negative reaches 2.0 going clockwise.
+        let e = k.exact(0.0, Goal::Arc(arc));
+        assert_eq!(e.sense, Sense::Positive);
+        assert!((e.delta - 1.0).abs() < 1e-15);
+        // From 3.0: negative reaches 2.0 after 1.0 rad, positive needs 2π − 2.
+        let e = k.exact(3.0, Goal::Arc(arc));
+        assert_eq!(e.sense, Sense::Negative);
+        assert!((e.delta - 1.0).abs() < 1e-15);
+        // The arc result is the minimum over both ends, both senses.
+        for t0 in [-2.0, 0.0, 2.5, 4.0, 5.5] {
+            let best = [1.0, 2.0]
+                .iter()
+                .flat_map(|&g| {
+                    [Sense::Positive, Sense::Negative]
+                        .map(|s| k.in_sense(t0, Goal::Angle(g), s).time)
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!((k.exact(t0, Goal::Arc(arc)).time - best).abs() < 1e-15);
+        }
+        assert!(SafeArc::new(0.0, 7.0).is_err());
+        assert!(SafeArc::new(1.0, 0.5).is_err());
+    }
+
+    #[test]
+    fn bad_kinematics() {
+        assert!(Kinematics::new(1.0, 1.0, 1.0).is_err());
+        assert!(Kinematics::new(2.0, 1.0, 1.0).is_err());
+        assert!(Kinematics::new(0.5, 1.0, 0.0).is_err());
+        assert!(Kinematics::new(0.5, 1.0, -1.0).is_err());
+        assert!(Kinematics::new(f64::NAN, 1.0, 1.0).is_err());
+        assert!(Kinematics::new(0.5, f64::INFINITY, 1.0).is_err());
+        assert!(Kinematics::new(0.0, 1.0, 1.0).is_err());
+        match Kinematics::new(1.0, 0.5, 1.0) {
+            Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, "vo"),
+            other => panic!("{other:?}"),
+        }
+    }
+}

@@ -1,0 +1,43 @@
+//! # vigil — surveillance strategies for a robot observer
+//!
+//! A robot observer must keep a moving target in view at a fixed distance Lss among
+//! polygonal obstacles. The segment from target to observer is the *rod*; when the target
+//! nears an *escape point* the observer must turn the rod in time. vigil computes how close
+//! the target may come before the observer must start turning (the escape distance), with
+//! the seed paper's closed form, the exact straight-line minimum, and a bracket from
+//! second-order cone programmes that extends to time windows and known target paths.
+//!
+//! Conventions (DESIGN.md §1): angles are radians in the library; the rod angle φ is
+//! absolute, O = T + Lss·u(φ); the relative angle θ = φ + π/2 − h is the angle between the
+//! target's velocity (heading h) and the rod's positive tangent u⊥(φ).
+//!
+//! * [`bounds`] — closed forms: the paper's bound and the exact straight-line time.
+//! * [`socp`] — the minimum-time rotation as SOCPs solved with Clarabel, certified bracket.
+//! * [`table`] — sweeps of the escape distance over angles and speeds (`vigil table`).
+//! * [`path`] — target paths known in advance (straight runs, polylines).
+//! * [`report`], [`plot`] — terminal tables, CSV, JSON and SVG figures.
+//! * [`cli`] — the `vigil` command line.
+//!
+//! ```
+//! use vigil::bounds::{Goal, Kinematics};
+//! let k = Kinematics::new(0.75, 1.0, 1.0)?;
+//! let theta1 = 270f64.to_radians();
+//! let paper = k.paper(0.0, theta1);
+//! let exact = k.exact(0.0, Goal::Angle(theta1));
+//! // Turning 270° the paper's way is slower than turning 90° the other way.
+//! assert!(exact.distance < 0.5 * paper.distance);
+//! # Ok::<(), vigil::Error>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod angle;
+pub mod bounds;
+pub mod cli;
+pub mod error;
+pub mod path;
+pub mod plot;
+pub mod report;
+pub mod socp;
+pub mod table;
+
+pub use error::{Error, Result};

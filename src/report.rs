@@ -1,0 +1,371 @@
+//! Output: a readable table for terminals, CSV and JSON for machines. Every writer is
+//! deterministic: the same rows give the same bytes (floats print in Rust's shortest
+//! round-trip form in CSV and JSON).
+
+use std::io::{self, Write};
+
+use serde::Serialize;
+
+use crate::bounds::{Rotation, Sense};
+use crate::socp::ScheduleNode;
+use crate::table::{Evaluation, Row};
+
+/// Output format chosen with `--format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Format {
+    /// Aligned columns for a terminal.
+    #[default]
+    Table,
+    /// Comma-separated values with a header line.
+    Csv,
+    /// JSON.
+    Json,
+}
+
+/// The CSV header of an escape-distance table, exactly.
+pub const TABLE_CSV_HEADER: &str = "vt,vo,lss,theta0_deg,theta1_deg,paper_distance,exact_distance,exact_sense,socp_lower_distance,socp_upper_distance,tightening";
+
+/// Formats a number for people: six significant digits, plain notation between 1e-4 and
+/// 1e6, scientific outside.
+pub fn human(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let a = x.abs();
+    if (1e-4..1e6).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.5e}")
+    }
+}
+
+/// Writes rows of strings as right-aligned columns under `headers`.
+pub fn write_text_table(
+    out: &mut dyn Write,
+    headers: &[&str],
+    rows: &[Vec<String>],
+) -> io::Result<()> {
+    let mut widths: Vec<usize> = headers.iter().map(|h| h.chars().count()).collect();
+    for r in rows {
+        for (w, c) in widths.iter_mut().zip(r) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let line = |cells: Vec<&str>| -> String {
+        cells
+            .iter()
+            .zip(&widths)
+            .map(|(c, &w)| format!("{c:>w$}"))
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
+    writeln!(out, "{}", line(headers.to_vec()))?;
+    let dashes: Vec<String> = widths.iter().map(|&w| "-".repeat(w)).collect();
+    writeln!(out, "{}", line(dashes.iter().map(String::as_str).collect()))?;
+    for r in rows {
+        writeln!(out, "{}", line(r.iter().map(String::as_str).collect()))?;
+    }
+    Ok(())
+}
+
+/// Writes an escape-distance table.
+///
+/// # Errors
+/// Any I/O error of `out`.
+pub fn write_rows(out: &mut dyn Write, rows: &[Row], format: Format) -> io::Result<()> {
+    match format {
+        Format::Csv => {
+            writeln!(out, "{TABLE_CSV_HEADER}")?;
+            for r in rows {
+                writeln!(
+                    out,
+                    "{},{},{},{},{},{},{},{},{},{},{}",
+                    r.vt,
+                    r.vo,
+                    r.lss,
+                    r.theta0_deg,
+                    r.theta1_deg,
+                    r.paper_distance,
+                    r.exact_distance,
+                    r.exact_sense,
+                    r.socp_lower_distance,
+                    r.socp_upper_distance,
+                    r.tightening
+                )?;
+            }
+            Ok(())
+        }
+        Format::Json => {
+            serde_json::to_writer_pretty(&mut *out, rows).map_err(io::Error::other)?;
+            writeln!(out)
+        }
+        Format::Table => {
+            let headers = [
+                "Vt",
+                "Vo",
+                "Lss",
+                "θ₀ (°)",
+                "θ₁ (°)",
+                "L paper",
+                "L exact",
+                "sense",
+                "L socp low",
+                "L socp up",
+                "exact/paper",
+            ];
+            let cells: Vec<Vec<String>> = rows
+                .iter()
+                .map(|r| {
+                    vec![
+                        format!("{}", r.vt),
+                        format!("{}", r.vo),
+                        format!("{}", r.lss),
+                        format!("{}", r.theta0_deg),
+                        format!("{}", r.theta1_deg),
+                        human(r.paper_distance),
+                        human(r.exact_distance),
+                        r.exact_sense.to_string(),
+                        human(r.socp_lower_distance),
+                        human(r.socp_upper_distance),
+                        format!("{:.4}", r.tightening),
+                    ]
+                })
+                .collect();
+            write_text_table(out, &headers, &cells)
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct Inputs {
+    vt: f64,
+    vo: f64,
+    lss: f64,
+    theta0_deg: f64,
+    theta1_deg: f64,
+}
+
+#[derive(Serialize)]
+struct RotationJson {
+    time: f64,
+    distance: f64,
+    sense: Sense,
+    rotation_deg: f64,
+}
+
+impl From<&Rotation> for RotationJson {
+    fn from(r: &Rotation) -> Self {
+        RotationJson {
+            time: r.time,
+            distance: r.distance,
+            sense: r.sense,
+            rotation_deg: r.delta.to_degrees(),
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct BoundJson {
+    time: f64,
+    distance: f64,
+}
+
+#[derive(Serialize)]
+struct NodeJson {
+    phi_deg: f64,
+    arrive: f64,
+    depart: f64,
+}
+
+impl From<&ScheduleNode> for NodeJson {
+    fn from(n: &ScheduleNode) -> Self {
+        NodeJson {
+            phi_deg: n.phi.to_degrees(),
+            arrive: n.arrive,
+            depart: n.depart,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct UpperJson {
+    time: f64,
+    distance: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nodes: Option<Vec<NodeJson>>,
+}
+
+#[derive(Serialize)]
+struct SocpJson {
+    sense: Sense,
+    headings: usize,
+    lower: BoundJson,
+    upper: UpperJson,
+    solve_seconds: f64,
+}
+
+#[derive(Serialize)]
+struct BoundReport {
+    input: Inputs,
+    paper: RotationJson,
+    exact: RotationJson,
+    socp: SocpJson,
+    tightening: f64,
+}
+
+/// Writes the report of `vigil bound`. With `schedule`, the JSON carries the upper
+/// schedule's nodes (heading in degrees, arrival and departure times).
+///
+/// `socp.solve_seconds` is wall-clock time: the one field of vigil's output that differs
+/// between identical runs.
+///
+/// # Errors
+/// Any I/O error of `out`.
+pub fn write_bound(
+    out: &mut dyn Write,
+    e: &Evaluation,
+    format: Format,
+    schedule: bool,
+) -> io::Result<()> {
+    let i = e.input;
+    let row = e.row();
+    match format {
+        Format::Json => {
+            let report = BoundReport {
+                input: Inputs {
+                    vt: i.vt,
+                    vo: i.vo,
+                    lss: i.lss,
+                    theta0_deg: i.theta0_deg,
+                    theta1_deg: i.theta1_deg,
+                },
+                paper: (&e.paper).into(),
+                exact: (&e.exact).into(),
+                socp: SocpJson {
+                    sense: e.socp.sense,
+                    headings: e.socp.headings,
+                    lower: BoundJson {
+                        time: e.socp.lower.time,
+                        distance: e.socp.lower.distance,
+                    },
+                    upper: UpperJson {
+                        time: e.socp.upper.time,
+                        distance: e.socp.upper.distance,
+                        nodes: schedule
+                            .then(|| e.socp.upper.nodes.iter().map(NodeJson::from).collect()),
+                    },
+                    solve_seconds: e.socp.solve_seconds,
+                },
+                tightening: row.tightening,
+            };
+            serde_json::to_writer_pretty(&mut *out, &report).map_err(io::Error::other)?;
+            writeln!(out)
+        }
+        Format::Csv => {
+            writeln!(out, "vt,vo,lss,theta0_deg,theta1_deg,paper_time,paper_distance,exact_time,exact_distance,exact_sense,socp_sense,socp_headings,socp_lower_time,socp_lower_distance,socp_upper_time,socp_upper_distance,tightening")?;
+            writeln!(
+                out,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                i.vt,
+                i.vo,
+                i.lss,
+                i.theta0_deg,
+                i.theta1_deg,
+                e.paper.time,
+                e.paper.distance,
+                e.exact.time,
+                e.exact.distance,
+                e.exact.sense,
+                e.socp.sense,
+                e.socp.headings,
+                e.socp.lower.time,
+                e.socp.lower.distance,
+                e.socp.upper.time,
+                e.socp.upper.distance,
+                row.tightening
+            )
+        }
+        Format::Table => {
+            writeln!(
+                out,
+                "Vt = {}, Vo = {}, Lss = {}, θ₀ = {}°, θ₁ = {}° (target running straight, free space)",
+                i.vt, i.vo, i.lss, i.theta0_deg, i.theta1_deg
+            )?;
+            let r = |name: &str, sense: Sense, rot: f64, time: f64, dist: f64| {
+                vec![
+                    name.to_string(),
+                    sense.to_string(),
+                    format!("{:.3}", rot),
+                    human(time),
+                    human(dist),
+                ]
+            };
+            let rows = vec![
+                r(
+                    "paper",
+                    e.paper.sense,
+                    e.paper.delta.to_degrees(),
+                    e.paper.time,
+                    e.paper.distance,
+                ),
+                r(
+                    "exact",
+                    e.exact.sense,
+                    e.exact.delta.to_degrees(),
+                    e.exact.time,
+                    e.exact.distance,
+                ),
+                r(
+                    "socp lower",
+                    e.socp.sense,
+                    e.exact.delta.to_degrees(),
+                    e.socp.lower.time,
+                    e.socp.lower.distance,
+                ),
+                r(
+                    "socp upper",
+                    e.socp.sense,
+                    e.exact.delta.to_degrees(),
+                    e.socp.upper.time,
+                    e.socp.upper.distance,
+                ),
+            ];
+            write_text_table(
+                out,
+                &["", "sense", "rotation (°)", "time", "distance L"],
+                &rows,
+            )?;
+            writeln!(
+                out,
+                "exact/paper = {:.6}; SOCP with N = {} headings, gap (upper − lower)/exact = {}; solved in {:.1} ms",
+                row.tightening,
+                e.socp.headings,
+                if e.exact.time > 0.0 {
+                    human((e.socp.upper.time - e.socp.lower.time) / e.exact.time)
+                } else {
+                    "0".to_string()
+                },
+                e.socp.solve_seconds * 1e3
+            )?;
+            writeln!(
+                out,
+                "These distances assume a target running straight at the escape point; a target that curves its path can need more."
+            )
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn human_numbers() {
+        assert_eq!(human(1.23456789), "1.23457");
+        assert_eq!(human(123.456789), "123.457");
+        assert_eq!(human(0.00123456789), "0.00123457");
+        assert_eq!(human(0.0), "0");
+        assert_eq!(human(1.5e-7), "1.50000e-7");
+    }
+}

@@ -1,0 +1,1025 @@
+//! Minimum-time rotation of the rod as second-order cone programmes over N discretised
+//! headings, solved with Clarabel, bracketing the true minimum time from below and above.
+//!
+//! # The discretisation (DESIGN.md §3)
+//!
+//! The rod heading runs monotonically from φ_start to the goal in the chosen sense through
+//! φᵢ = φ_start ± i·Δφ, i = 0…N, Δφ = Δ/N. The target's path T(t) is known (a straight run
+//! or a constant-speed polyline). τᵢ is the time at which the rod reaches φᵢ.
+//!
+//! **Lower bound (necessary conditions).** Whatever the observer does, it cannot move
+//! farther than Vo·(τᵢ₊₁ − τᵢ) between two nodes, so
+//!
+//! ```text
+//! ‖T(τᵢ₊₁) − T(τᵢ) + Lss·(u(φᵢ₊₁) − u(φᵢ))‖ ≤ Vo·(τᵢ₊₁ − τᵢ),   i = 0…N−1.
+//! ```
+//!
+//! Minimising τ_N under these cones (and the time windows) gives a time no larger than the
+//! true minimum; the error is O(N⁻²). The number reported is certified from the dual:
+//! with z projected onto the dual cone and r = Aᵀz + q, τ_N* ≥ −bᵀz / (1 + Σ max(−rⱼ, 0)),
+//! which holds whatever the solver's tolerances.
+//!
+//! **Upper bound (sufficient conditions).** The schedule is a real strategy: between nodes
+//! the slowness s = 1/|ω| is linear in φ (so a step lasts Δφ·(sᵢ + sᵢ₊₁)/2), and at node i
+//! the observer may dwell (reactive motion, speed Vt < Vo) for wᵢ ≥ 0. The observer speed
+//! |v + Lss·ω·u⊥(φ)| ≤ Vo is, after multiplying by s > 0, ‖v·s + ±Lss·u⊥(φ)‖ ≤ Vo·s. On a
+//! step, v·s(φ) ± Lss·u⊥(φ) is the convex combination of its values at the two nodes plus
+//! Lss times the chord-to-arc deviation of u⊥, which is at most Δφ²/8; the norm is convex, so
+//!
+//! ```text
+//! ‖v·sⱼ ± Lss·u⊥(φⱼ)‖ ≤ Vo·sⱼ − Lss·Δφ²/8    at both nodes of a step, for every target
+//!                                            velocity v that occurs during the step
+//! ```
+//!
+//! suffices for the whole step. Its error is also O(N⁻²). After the solve the schedule is
+//! re-checked in floating point and any node whose cone the solver left violated within its
+//! tolerance has its slowness raised to the exact root, so the reported upper bound is a
+//! feasible strategy.
+//!
+//! Time windows restrict when the rod may be at each node heading (the rod must be free at
+//! the target's position then); the goal may be one angle or a safe arc (the arc's nearer end
+//! in the chosen sense); either sense, or the faster of the two, may be asked for.
+//!
+//! For a straight target path both programmes are convex and the bracket is certified. For a
+//! polyline the target's position is piecewise affine in time: each node is assigned the
+//! path segment it falls on, the programmes are solved for that assignment, and the
+//! assignment is updated until it stops changing. The upper bound is still a verified
+//! strategy; the lower bound is then certified only for the final assignment
+//! ([`LowerBound::global`] is `false`).
+//!
+//! ```
+//! use vigil::bounds::{Goal, Kinematics, Sense};
+//! use vigil::socp::{self, SenseChoice, SocpOutcome, SocpSettings};
+//!
+//! let k = Kinematics::new(0.5, 1.0, 1.0)?;
+//! let theta1 = 120f64.to_radians();
+//! let exact = k.exact(0.0, Goal::Angle(theta1));
+//! let settings = SocpSettings { headings: 128, ..SocpSettings::default() };
+//! let SocpOutcome::Bracket(b) =
+//!     socp::free_space(&k, 0.0, Goal::Angle(theta1), SenseChoice::Fastest, &settings)?
+//! else { unreachable!("free space always has a bracket") };
+//! assert_eq!(b.sense, Sense::Positive);
+//! assert!(b.lower.time <= exact.time && exact.time <= b.upper.time);
+//! assert!((b.upper.time - b.lower.time) / exact.time < 1e-3);
+//! # Ok::<(), vigil::Error>(())
+//! ```
+
+mod program;
+
+use std::f64::consts::FRAC_PI_2;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::bounds::{Goal, Kinematics, Sense};
+use crate::error::{Error, Result};
+use crate::path::{unit, unit_perp, TargetPath, Vec2};
+use program::{Program, Solved};
+
+/// The largest number of headings accepted; larger programmes would need gigabytes.
+pub const MAX_HEADINGS: usize = 1 << 20;
+
+/// Sparse LDLᵀ factorisation used inside Clarabel's interior-point iterations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LinearSolver {
+    /// QDLDL, Clarabel's built-in solver (the default).
+    #[default]
+    Qdldl,
+    /// faer's sparse LDLᵀ; needs vigil built with the `faer-backend` feature.
+    Faer,
+}
+
+/// Settings of the SOCP bracket, with documented defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SocpSettings {
+    /// Number of heading steps N (default 256). The bracket's width shrinks as N⁻².
+    pub headings: usize,
+    /// Linear solver inside Clarabel (default QDLDL).
+    pub linear_solver: LinearSolver,
+    /// Clarabel's absolute duality-gap tolerance (default 1e-8, Clarabel's own). The
+    /// reported bounds do not rely on it: the lower bound is certified from the dual and the
+    /// upper schedule is repaired and verified.
+    pub tol_gap_abs: f64,
+    /// Clarabel's relative duality-gap tolerance (default 1e-8).
+    pub tol_gap_rel: f64,
+    /// Clarabel's feasibility tolerance (default 1e-8).
+    pub tol_feas: f64,
+    /// Let Clarabel equilibrate (rescale) the data first (default false: vigil builds its
+    /// programmes with O(1) coefficients, and equilibration costs about a third of the solve
+    /// time at N = 256 without changing the iteration count).
+    pub equilibrate: bool,
+    /// Interior-point iteration limit (default 100).
+    pub max_iter: u32,
+    /// Safety margin kept from every time-window end by the upper schedule, relative to the
+    /// time scale Lss/(Vo − Vt) (default 1e-7), so that the tolerance-level repair of the
+    /// schedule cannot push it out of a window.
+    pub window_margin: f64,
+    /// How many times a polyline's segment assignment is refined (default 20).
+    pub max_refits: usize,
+}
+
+impl Default for SocpSettings {
+    fn default() -> Self {
+        SocpSettings {
+            headings: 256,
+            linear_solver: LinearSolver::Qdldl,
+            tol_gap_abs: 1e-8,
+            tol_gap_rel: 1e-8,
+            tol_feas: 1e-8,
+            equilibrate: false,
+            max_iter: 100,
+            window_margin: 1e-7,
+            max_refits: 20,
+        }
+    }
+}
+
+impl SocpSettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `headings` when N is 0 or above [`MAX_HEADINGS`],
+    /// or the tolerance that is not a positive finite number.
+    pub fn validate(&self) -> Result<()> {
+        if self.headings == 0 || self.headings > MAX_HEADINGS {
+            return Err(Error::invalid(
+                "headings",
+                format!("must be between 1 and {MAX_HEADINGS}"),
+                self.headings,
+            ));
+        }
+        for (name, v) in [
+            ("tol-gap-abs", self.tol_gap_abs),
+            ("tol-gap-rel", self.tol_gap_rel),
+            ("tol-feas", self.tol_feas),
+            ("window-margin", self.window_margin),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::invalid(name, "must be a positive finite number", v));
+            }
+        }
+        if self.max_iter == 0 {
+            return Err(Error::invalid("max-iter", "must be at least 1", 0));
+        }
+        Ok(())
+    }
+}
+
+/// When the rod may be at a given heading: between `earliest` and `latest` (absolute times
+/// since the start of the rotation, t = 0). `latest` may be +∞, `earliest` −∞.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TimeWindow {
+    /// Earliest admissible time.
+    pub earliest: f64,
+    /// Latest admissible time.
+    pub latest: f64,
+}
+
+impl TimeWindow {
+    /// No restriction.
+    pub const ALWAYS: TimeWindow = TimeWindow {
+        earliest: f64::NEG_INFINITY,
+        latest: f64::INFINITY,
+    };
+
+    /// True when no time is admissible.
+    pub fn is_empty(&self) -> bool {
+        self.latest < self.earliest
+    }
+}
+
+/// Which sense(s) of rotation to consider.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SenseChoice {
+    /// Only counter-clockwise.
+    Positive,
+    /// Only clockwise.
+    Negative,
+    /// Both, reporting the faster.
+    Fastest,
+}
+
+impl From<Sense> for SenseChoice {
+    fn from(s: Sense) -> Self {
+        match s {
+            Sense::Positive => SenseChoice::Positive,
+            Sense::Negative => SenseChoice::Negative,
+        }
+    }
+}
+
+/// Time windows as a function of the absolute rod heading φ.
+pub type WindowFn<'a> = &'a (dyn Fn(f64) -> TimeWindow + Sync);
+
+/// A minimum-time rotation to solve.
+#[derive(Clone)]
+pub struct RotationProblem<'a> {
+    /// Observer speed Vo and rod length Lss (Vt bounds nothing here: the target's motion is
+    /// `path`, whose speed must be below Vo).
+    pub kinematics: Kinematics,
+    /// The target's motion, known to the observer.
+    pub path: TargetPath,
+    /// Absolute rod angle at t = 0.
+    pub phi_start: f64,
+    /// Goal in absolute rod angles.
+    pub goal: Goal,
+    /// Sense(s) to consider.
+    pub sense: SenseChoice,
+    /// Optional time windows per heading (the rod must be free there then).
+    pub windows: Option<WindowFn<'a>>,
+}
+
+/// A node of a schedule: the rod reaches heading `phi` at `arrive` and leaves it at `depart`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ScheduleNode {
+    /// Absolute rod heading (radians).
+    pub phi: f64,
+    /// Arrival time.
+    pub arrive: f64,
+    /// Departure time (after dwelling; equal to `arrive` when the rod does not stop).
+    pub depart: f64,
+}
+
+/// The certified lower bound on the minimum time, with the relaxation's node times (these
+/// are not a feasible strategy, only the optimiser of the necessary conditions).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LowerBound {
+    /// Sense in which the bound was computed.
+    pub sense: Sense,
+    /// Certified lower bound on the minimum time.
+    pub time: f64,
+    /// Distance the target travels in that time.
+    pub distance: f64,
+    /// True when the programme is convex (straight path) so the bound is global; false for
+    /// a polyline, where it holds for the final segment assignment.
+    pub global: bool,
+    /// Node headings and the relaxation's arrival times.
+    pub nodes: Vec<ScheduleNode>,
+}
+
+/// A verified strategy: heading and time at every node, slowness linear in φ between nodes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Schedule {
+    /// Sense of rotation.
+    pub sense: Sense,
+    /// Time at which the goal is reached: an upper bound on the minimum time.
+    pub time: f64,
+    /// Distance the target travels in that time.
+    pub distance: f64,
+    /// Node headings with arrival and departure times.
+    pub nodes: Vec<ScheduleNode>,
+    /// Slowness 1/|ω| at each node (time per radian).
+    pub slowness: Vec<f64>,
+}
+
+impl Schedule {
+    /// The rod heading φ(t) and the rate φ̇(t) the schedule prescribes at time `t`
+    /// (before the start: the first node; after the end: the goal, at rest).
+    pub fn state_at(&self, t: f64) -> (f64, f64) {
+        let nodes = &self.nodes;
+        let last = nodes.len() - 1;
+        if t <= nodes[0].depart || last == 0 {
+            return (nodes[0].phi, 0.0);
+        }
+        if t >= nodes[last].arrive {
+            return (nodes[last].phi, 0.0);
+        }
+        // Step i runs from nodes[i].depart to nodes[i+1].arrive.
+        let i = nodes
+            .partition_point(|n| n.arrive <= t)
+            .saturating_sub(1)
+            .min(last - 1);
+        let n = nodes[i];
+        if t <= n.depart {
+            return (n.phi, 0.0);
+        }
+        let dphi = (nodes[i + 1].phi - n.phi).abs();
+        let sign = (nodes[i + 1].phi - n.phi).signum();
+        let (s0, s1) = (self.slowness[i], self.slowness[i + 1]);
+        // Elapsed time after λ of the step: Δφ·(s0 λ + (s1 − s0) λ²/2).
+        let e = (t - n.depart) / dphi;
+        let a = 0.5 * (s1 - s0);
+        let lam = if a.abs() < 1e-14 * s0.abs().max(1e-300) {
+            e / s0
+        } else {
+            // Root of a λ² + s0 λ − e = 0 in [0, 1], written to avoid cancellation.
+            2.0 * e / (s0 + (s0 * s0 + 4.0 * a * e).max(0.0).sqrt())
+        }
+        .clamp(0.0, 1.0);
+        let s = s0 + (s1 - s0) * lam;
+        (n.phi + sign * lam * dphi, sign / s)
+    }
+}
+
+/// The bracket on the minimum time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bracket {
+    /// Sense of the upper schedule (the faster one when both were considered).
+    pub sense: Sense,
+    /// Number of heading steps N.
+    pub headings: usize,
+    /// Certified lower bound (over every sense considered).
+    pub lower: LowerBound,
+    /// Verified upper schedule.
+    pub upper: Schedule,
+    /// Wall-clock time of all solves, in seconds.
+    pub solve_seconds: f64,
+}
+
+/// What the SOCPs say about a rotation problem.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "outcome", rename_all = "kebab-case")]
+pub enum SocpOutcome {
+    /// Both programmes solved: lower ≤ true minimum time ≤ upper.
+    Bracket(Bracket),
+    /// The necessary conditions hold but no schedule satisfying the sufficient ones exists at
+    /// this N; the true answer is at least `lower` (if the rotation is possible at all).
+    Undetermined {
+        /// Certified lower bound over the senses whose relaxation is feasible.
+        lower: LowerBound,
+        /// Wall-clock time of all solves, in seconds.
+        solve_seconds: f64,
+    },
+    /// Even the necessary conditions cannot be met in any sense considered: no monotone
+    /// rotation satisfies the time windows, so the target escapes.
+    Escapes {
+        /// Wall-clock time of all solves, in seconds.
+        solve_seconds: f64,
+    },
+}
+
+/// Result for one sense.
+enum SenseResult {
+    Bracket(LowerBound, Schedule),
+    LowerOnly(LowerBound),
+    Infeasible,
+}
+
+/// Solves `problem` with default settings. See [`solve_with`].
+///
+/// # Errors
+/// As [`solve_with`].
+pub fn solve(problem: &RotationProblem) -> Result<SocpOutcome> {
+    solve_with(problem, &SocpSettings::default())
+}
+
+/// Brackets the minimum rotation time of `problem` by the two SOCPs of this module.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for bad settings, a path at least as fast as the observer,
+/// or a NaN in a time window; [`Error::Solver`] when Clarabel stops without a solution or
+/// an infeasibility certificate; [`Error::Verification`] when the repaired schedule cannot
+/// be verified (not expected; reported rather than turned into a number).
+pub fn solve_with(problem: &RotationProblem, settings: &SocpSettings) -> Result<SocpOutcome> {
+    settings.validate()?;
+    let vo = problem.kinematics.vo();
+    if problem.path.speed() >= vo {
+        return Err(Error::invalid(
+            "path speed",
+            "must be below the observer speed vo",
+            format!("{} >= {vo}", problem.path.speed()),
+        ));
+    }
+    crate::error::require_finite("phi start", problem.phi_start)?;
+    let started = Instant::now();
+    let senses: &[Sense] = match problem.sense {
+        SenseChoice::Positive => &[Sense::Positive],
+        SenseChoice::Negative => &[Sense::Negative],
+        SenseChoice::Fastest => &[Sense::Positive, Sense::Negative],
+    };
+    let mut results = Vec::with_capacity(senses.len());
+    for &sense in senses {
+        results.push(solve_sense(problem, sense, settings)?);
+    }
+    let solve_seconds = started.elapsed().as_secs_f64();
+
+    let mut best_lower: Option<LowerBound> = None;
+    let mut best_upper: Option<Schedule> = None;
+    for r in results {
+        let (lower, upper) = match r {
+            SenseResult::Bracket(l, u) => (Some(l), Some(u)),
+            SenseResult::LowerOnly(l) => (Some(l), None),
+            SenseResult::Infeasible => (None, None),
+        };
+        if let Some(l) = lower {
+            if best_lower.as_ref().is_none_or(|b| l.time < b.time) {
+                best_lower = Some(l);
+            }
+        }
+        if let Some(u) = upper {
+            if best_upper.as_ref().is_none_or(|b| u.time < b.time) {
+                best_upper = Some(u);
+            }
+        }
+    }
+    Ok(match (best_lower, best_upper) {
+        (Some(lower), Some(upper)) => SocpOutcome::Bracket(Bracket {
+            sense: upper.sense,
+            headings: settings.headings,
+            lower,
+            upper,
+            solve_seconds,
+        }),
+        (Some(lower), None) => SocpOutcome::Undetermined {
+            lower,
+            solve_seconds,
+        },
+        _ => SocpOutcome::Escapes { solve_seconds },
+    })
+}
+
+/// The free-space requirement of `vigil bound`: a target running straight at full speed
+/// Vt, rod at relative angle θ₀, goal in relative angles (θ = φ + π/2 − h). The target runs
+/// along +y (h = π/2), so φ = θ.
+///
+/// # Errors
+/// As [`solve_with`].
+pub fn free_space(
+    kinematics: &Kinematics,
+    theta0: f64,
+    goal: Goal,
+    sense: SenseChoice,
+    settings: &SocpSettings,
+) -> Result<SocpOutcome> {
+    let path = TargetPath::straight(Vec2::zeros(), FRAC_PI_2, kinematics.vt())?;
+    let problem = RotationProblem {
+        kinematics: *kinematics,
+        path,
+        phi_start: theta0,
+        goal,
+        sense,
+        windows: None,
+    };
+    solve_with(&problem, settings)
+}
+
+/// The discretisation of one sense.
+struct Grid {
+    sense: Sense,
+    /// Number of steps (0 when no rotation is needed).
+    n: usize,
+    dphi: f64,
+    phis: Vec<f64>,
+    windows: Vec<TimeWindow>,
+    /// Straight path and no windows: the programmes separate by step (lower: one variable
+    /// Δτᵢ per step; upper: one slowness per node), which keeps Clarabel's KKT systems
+    /// block-diagonal.
+    free: bool,
+}
+
+fn grid(problem: &RotationProblem, sense: Sense, settings: &SocpSettings) -> Result<Grid> {
+    let delta = problem.goal.delta_from(problem.phi_start, sense);
+    let n = if delta == 0.0 { 0 } else { settings.headings };
+    let dphi = if n == 0 { 0.0 } else { delta / n as f64 };
+    let phis: Vec<f64> = (0..=n)
+        .map(|i| problem.phi_start + sense.sign() * dphi * i as f64)
+        .collect();
+    let windows = match problem.windows {
+        None => vec![TimeWindow::ALWAYS; n + 1],
+        Some(f) => {
+            let w: Vec<TimeWindow> = phis.iter().map(|&p| f(p)).collect();
+            if let Some(bad) = w.iter().find(|w| w.earliest.is_nan() || w.latest.is_nan()) {
+                return Err(Error::invalid(
+                    "time window",
+                    "must not be NaN",
+                    format!("{bad:?}"),
+                ));
+            }
+            w
+        }
+    };
+    let free = problem.path.is_straight() && windows.iter().all(|w| *w == TimeWindow::ALWAYS);
+    Ok(Grid {
+        sense,
+        n,
+        dphi,
+        phis,
+        windows,
+        free,
+    })
+}
+
+fn solve_sense(
+    problem: &RotationProblem,
+    sense: Sense,
+    settings: &SocpSettings,
+) -> Result<SenseResult> {
+    let g = grid(problem, sense, settings)?;
+    // The rod starts at φ_start at t = 0: that must be admissible.
+    let w0 = g.windows[0];
+    if w0.is_empty() || w0.earliest > 0.0 || w0.latest < 0.0 {
+        return Ok(SenseResult::Infeasible);
+    }
+    if g.windows.iter().any(TimeWindow::is_empty) {
+        return Ok(SenseResult::Infeasible);
+    }
+    if g.n == 0 {
+        let node = ScheduleNode {
+            phi: problem.phi_start,
+            arrive: 0.0,
+            depart: 0.0,
+        };
+        return Ok(SenseResult::Bracket(
+            LowerBound {
+                sense,
+                time: 0.0,
+                distance: 0.0,
+                global: true,
+                nodes: vec![node],
+            },
+            Schedule {
+                sense,
+                time: 0.0,
+                distance: 0.0,
+                nodes: vec![node],
+                slowness: vec![0.0],
+            },
+        ));
+    }
+    let upper = upper_schedule(problem, &g, settings)?;
+    let lower = lower_bound(problem, &g, settings, upper.as_ref())?;
+    Ok(match (lower, upper) {
+        (None, _) => SenseResult::Infeasible,
+        (Some(l), Some(u)) => SenseResult::Bracket(l, u),
+        (Some(l), None) => SenseResult::LowerOnly(l),
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Lower bound: chord cones on node times τ₁…τ_N (τ₀ = 0).
+
+fn lower_bound(
+    problem: &RotationProblem,
+    g: &Grid,
+    settings: &SocpSettings,
+    upper: Option<&Schedule>,
+) -> Result<Option<LowerBound>> {
+    let path = &problem.path;
+    let segs = path.segments();
+    let straight = path.is_straight();
+    // Initial segment assignment: from the upper schedule's arrival times when there is one.
+    let mut assign: Vec<usize> = match upper {
+        _ if straight => vec![0; g.n + 1],
+        Some(u) => u
+            .nodes
+            .iter()
+            .map(|n| path.segment_index(n.arrive))
+            .collect(),
+        None => {
+            // No schedule to start from: spread the guaranteed time Lss·Δ/(Vo − speed).
+            let k = &problem.kinematics;
+            let total = k.lss() * g.dphi * g.n as f64 / (k.vo() - path.speed());
+            (0..=g.n)
+                .map(|i| path.segment_index(total * i as f64 / g.n as f64))
+                .collect()
+        }
+    };
+    assign[0] = 0;
+    let rounds = if straight {
+        1
+    } else {
+        settings.max_refits.max(1)
+    };
+    let mut last: Option<(f64, Vec<f64>)> = None;
+    for _ in 0..rounds {
+        let (prog, solved, times) = lower_program(problem, g, &assign, settings)?;
+        let Solved::Optimal { z, .. } = solved else {
+            // For a straight path the relaxation is the whole problem: infeasible means no
+            // rotation meets the windows. For a polyline only this assignment failed.
+            break;
+        };
+        let bound = prog.certified_lower_bound(&z);
+        last = Some((bound, times.clone()));
+        if straight {
+            break;
+        }
+        let next: Vec<usize> = times
+            .iter()
+            .enumerate()
+            .map(|(i, &t)| reassign(segs, assign[i], t, settings))
+            .collect();
+        if next == assign {
+            break;
+        }
+        assign = next;
+    }
+    let (bound, times) = match last {
+        Some(found) => found,
+        None if straight => return Ok(None),
+        // No feasible assignment found: only the trivial bound is certain.
+        None => (0.0, vec![0.0; g.n + 1]),
+    };
+    let nodes = g
+        .phis
+        .iter()
+        .zip(&times)
+        .map(|(&phi, &t)| ScheduleNode {
+            phi,
+            arrive: t,
+            depart: t,
+        })
+        .collect();
+    Ok(Some(LowerBound {
+        sense: g.sense,
+        time: bound,
+        distance: path.distance_at(bound),
+        global: straight,
+        nodes,
+    }))
+}
+
+/// The segment a node time belongs to, moving across a segment end that the solution sits on.
+fn reassign(
+    segs: &[crate::path::PathSegment],
+    current: usize,
+    t: f64,
+    settings: &SocpSettings,
+) -> usize {
+    let tol = settings.tol_feas * (1.0 + t.abs()) * 10.0;
+    let s = &segs[current];
+    if t >= s.t_end - tol && current + 1 < segs.len() {
+        current + 1
+    } else if t <= s.t_start + tol && current > 0 {
+        current - 1
+    } else {
+        current
+    }
+}
+
+fn lower_program(
+    problem: &RotationProblem,
+    g: &Grid,
+    assign: &[usize],
+    settings: &SocpSettings,
+) -> Result<(Program, Solved, Vec<f64>)> {
+    let k = &problem.kinematics;
+    let (vo, lss) = (k.vo(), k.lss());
+    let segs = problem.path.segments();
+    let n = g.n;
+    // Variables: free grid, x_i = Δτ_i = τ_{i+1} − τ_i (i = 0…N−1); otherwise x_{i−1} = τ_i
+    // (i = 1…N, τ₀ = 0). `tau(i)` gives τᵢ as terms, `step(i)` gives τᵢ₊₁ − τᵢ.
+    let mut p = Program::new(n);
+    let tau = |i: usize| -> Vec<(usize, f64)> {
+        match i.checked_sub(1) {
+            Some(j) if !g.free => vec![(j, 1.0)],
+            Some(_) => (0..i).map(|j| (j, 1.0)).collect(),
+            None => Vec::new(),
+        }
+    };
+    let step = |i: usize| -> Vec<(usize, f64)> {
+        if g.free {
+            vec![(i, 1.0)]
+        } else {
+            let mut t = vec![(i, 1.0)];
+            if i >= 1 {
+                t.push((i - 1, -1.0));
+            }
+            t
+        }
+    };
+    if g.free {
+        (0..n).for_each(|j| p.set_objective(j, 1.0));
+    } else {
+        p.set_objective(n - 1, 1.0);
+        // Windows and segment intervals on τᵢ, i ≥ 1.
+        for i in 1..=n {
+            let seg = &segs[assign[i]];
+            let lo = g.windows[i].earliest.max(seg.t_start).max(0.0);
+            let hi = g.windows[i].latest.min(seg.t_end);
+            if lo > 0.0 {
+                p.at_least(&tau(i), lo);
+            }
+            if hi.is_finite() {
+                let neg: Vec<(usize, f64)> = tau(i).into_iter().map(|(j, a)| (j, -a)).collect();
+                p.at_least(&neg, -hi);
+            }
+        }
+    }
+    for i in 0..n {
+        let (sa, sb) = (&segs[assign[i]], &segs[assign[i + 1]]);
+        // T(τ) = c + v τ on a segment, c = start − v t_start.
+        let (ca, cb) = (
+            sa.start - sa.velocity * sa.t_start,
+            sb.start - sb.velocity * sb.t_start,
+        );
+        let c = cb - ca + (unit(g.phis[i + 1]) - unit(g.phis[i])) * lss;
+        if sa.velocity == sb.velocity {
+            // Both nodes see the same target velocity a, so T(τᵢ₊₁) − T(τᵢ) = a·x with
+            // x = τᵢ₊₁ − τᵢ, and ‖a x + c‖ ≤ Vo x is, for x ≥ 0, the hyperbolic constraint
+            // ((Vo² − |a|²) x − 2 a·c) · x ≥ |c|²: a rotated cone, written as
+            // ‖(2|c|, u − w)‖ ≤ u + w with u = ((Vo² − |a|²) x − 2 a·c)/σ, w = σ x. It is the
+            // same set, and well conditioned when |a| is close to Vo, where the plain cone
+            // is nearly tangent to its own boundary.
+            let a = sa.velocity;
+            let curv = vo * vo - a.norm_squared();
+            let sigma = curv.sqrt();
+            let x = step(i);
+            let scaled = |f: f64| x.iter().map(|&(j, a)| (j, a * f)).collect::<Vec<_>>();
+            let (uf, wf) = (curv / sigma, sigma);
+            let u0 = -2.0 * a.dot(&c) / sigma;
+            p.cone([
+                (&scaled(uf + wf), u0),
+                (&[], 2.0 * c.norm()),
+                (&scaled(uf - wf), u0),
+            ]);
+        } else {
+            let (ta, tb) = (tau(i), tau(i + 1));
+            let lin = |fb: f64, fa: f64| -> Vec<(usize, f64)> {
+                tb.iter()
+                    .map(|&(j, a)| (j, a * fb))
+                    .chain(ta.iter().map(|&(j, a)| (j, -a * fa)))
+                    .collect()
+            };
+            p.cone([
+                (&lin(vo, vo), 0.0),
+                (&lin(sb.velocity.x, sa.velocity.x), c.x),
+                (&lin(sb.velocity.y, sa.velocity.y), c.y),
+            ]);
+        }
+    }
+    let solved = p.solve(settings, "lower-bound SOCP")?;
+    let times = match &solved {
+        Solved::Optimal { x, .. } => {
+            let mut t = Vec::with_capacity(n + 1);
+            t.push(0.0);
+            if g.free {
+                let mut acc = 0.0;
+                for &dx in x {
+                    acc += dx.max(0.0);
+                    t.push(acc);
+                }
+            } else {
+                t.extend(x.iter().copied());
+            }
+            t
+        }
+        Solved::Infeasible => Vec::new(),
+    };
+    Ok((p, solved, times))
+}
+
+// ---------------------------------------------------------------------------------------
+// Upper bound: node slowness s₀…s_N, node times τ₁…τ_N, dwell w₀…w_{N−1} (with windows).
+
+/// For every node, the distinct target velocities that occur during its adjacent steps.
+type VelocitySets = Vec<Vec<Vec2>>;
+
+fn upper_schedule(
+    problem: &RotationProblem,
+    g: &Grid,
+    settings: &SocpSettings,
+) -> Result<Option<Schedule>> {
+    let path = &problem.path;
+    let segs = path.segments();
+    let all: Vec<Vec2> = distinct(segs.iter().map(|s| s.velocity));
+    let mut sets: VelocitySets = vec![all; g.n + 1];
+    let rounds = if path.is_straight() {
+        1
+    } else {
+        settings.max_refits.max(1) + 1
+    };
+    let mut best: Option<Schedule> = None;
+    for round in 0..rounds {
+        let Some(sched) = upper_solve(problem, g, &sets, settings)? else {
+            break;
+        };
+        let actual = velocity_sets(path, &sched.nodes);
+        let covered = actual
+            .iter()
+            .zip(&sets)
+            .all(|(a, s)| a.iter().all(|v| s.contains(v)));
+        if covered && best.as_ref().is_none_or(|b| sched.time < b.time) {
+            best = Some(sched);
+        }
+        if path.is_straight() {
+            break;
+        }
+        // Refine towards the velocities actually met; in the second half only grow the
+        // sets, which must end with a covered schedule.
+        let next: VelocitySets = if round < settings.max_refits / 2 {
+            actual
+        } else {
+            sets.iter()
+                .zip(&actual)
+                .map(|(s, a)| distinct(s.iter().chain(a).copied()))
+                .collect()
+        };
+        if covered && next == sets {
+            break;
+        }
+        sets = next;
+    }
+    if best.is_none() && !path.is_straight() {
+        // Fall back to every velocity at every node: always a valid (if slow) cover.
+        let all: Vec<Vec2> = distinct(segs.iter().map(|s| s.velocity));
+        best = upper_solve(problem, g, &vec![all; g.n + 1], settings)?;
+    }
+    Ok(best)
+}
+
+fn distinct(vs: impl Iterator<Item = Vec2>) -> Vec<Vec2> {
+    let mut out: Vec<Vec2> = Vec::new();
+    for v in vs {
+        if !out.contains(&v) {
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// The velocities met during the steps adjacent to each node of a schedule.
+fn velocity_sets(path: &TargetPath, nodes: &[ScheduleNode]) -> VelocitySets {
+    let segs = path.segments();
+    let during = |t0: f64, t1: f64| -> Vec<Vec2> {
+        distinct(
+            segs.iter()
+                .filter(|s| s.t_start <= t1 && s.t_end >= t0)
+                .map(|s| s.velocity),
+        )
+    };
+    let n = nodes.len() - 1;
+    let steps: Vec<Vec<Vec2>> = (0..n)
+        .map(|i| during(nodes[i].depart, nodes[i + 1].arrive))
+        .collect();
+    (0..=n)
+        .map(|j| {
+            let before = j
+                .checked_sub(1)
+                .map(|i| steps[i].iter())
+                .into_iter()
+                .flatten();
+            let after = steps.get(j).into_iter().flatten();
+            distinct(before.chain(after).copied())
+        })
+        .collect()
+}
+
+fn upper_solve(
+    problem: &RotationProblem,
+    g: &Grid,
+    sets: &VelocitySets,
+    settings: &SocpSettings,
+) -> Result<Option<Schedule>> {
+    let k = &problem.kinematics;
+    let (vo, lss) = (k.vo(), k.lss());
+    let n = g.n;
+    let sign = g.sense.sign();
+    let eps = lss * g.dphi * g.dphi / 8.0;
+    let has_windows = g.windows.iter().any(|w| *w != TimeWindow::ALWAYS);
+    let scale = lss / (vo - problem.path.speed());
+    let margin = settings.window_margin * scale;
+    // Variables: s_0..s_N → 0..=n; unless the grid is free, also τ_1..τ_N → n+1..=2n and,
+    // with windows, dwell w_0..w_{N-1} → 2n+1..=3n.
+    let s_var = |j: usize| j;
+    let t_var = |i: usize| -> Option<usize> { (i >= 1).then(|| n + i) };
+    let w_var = |i: usize| 2 * n + 1 + i;
+    let nvars = if g.free {
+        n + 1
+    } else if has_windows {
+        3 * n + 1
+    } else {
+        2 * n + 1
+    };
+    let mut p = Program::new(nvars);
+    if g.free {
+        // Total time Σ Δφ (s_i + s_{i+1})/2: trapezoid weights on the slowness.
+        for j in 0..=n {
+            let w = if j == 0 || j == n { 0.5 } else { 1.0 };
+            p.set_objective(s_var(j), w * g.dphi);
+        }
+    } else {
+        p.set_objective(n + n, 1.0);
+    }
+    for i in (0..n).filter(|_| !g.free) {
+        // τ_{i+1} − τ_i − w_i − Δφ (s_i + s_{i+1})/2 = 0
+        let mut terms = vec![(s_var(i), -0.5 * g.dphi), (s_var(i + 1), -0.5 * g.dphi)];
+        terms.extend(t_var(i + 1).map(|j| (j, 1.0)));
+        terms.extend(t_var(i).map(|j| (j, -1.0)));
+        if has_windows {
+            terms.push((w_var(i), -1.0));
+        }
+        p.equal(&terms, 0.0);
+    }
+    if has_windows {
+        for i in 0..=n {
+            let w = g.windows[i];
+            if i < n {
+                p.at_least(&[(w_var(i), 1.0)], 0.0);
+            }
+            if let Some(j) = t_var(i) {
+                if w.earliest.is_finite() && w.earliest > 0.0 {
+                    p.at_least(&[(j, 1.0)], w.earliest + margin);
+                }
+            }
+            if w.latest.is_finite() {
+                // Departure τ_i + w_i ≤ latest − margin (arrival at the last node).
+                let mut terms: Vec<(usize, f64)> =
+                    t_var(i).map(|j| (j, -1.0)).into_iter().collect();
+                if i < n {
+                    terms.push((w_var(i), -1.0));
+                }
+                p.at_least(&terms, -(w.latest - margin));
+            }
+        }
+    }
+    for j in 0..=n {
+        let c = unit_perp(g.phis[j]) * (sign * lss);
+        for v in &sets[j] {
+            p.cone([
+                (&[(s_var(j), vo)], -eps),
+                (&[(s_var(j), v.x)], c.x),
+                (&[(s_var(j), v.y)], c.y),
+            ]);
+        }
+    }
+    let Solved::Optimal { x, .. } = p.solve(settings, "upper-bound SOCP")? else {
+        return Ok(None);
+    };
+    // Repair: raise every slowness to satisfy its cones exactly in floating point.
+    let mut slowness: Vec<f64> = (0..=n).map(|j| x[s_var(j)].max(0.0)).collect();
+    for j in 0..=n {
+        let c = unit_perp(g.phis[j]) * (sign * lss);
+        for v in &sets[j] {
+            slowness[j] = repair_slowness(slowness[j], *v, c, vo, eps);
+        }
+    }
+    let dwell: Vec<f64> = (0..n)
+        .map(|i| {
+            if has_windows {
+                x[w_var(i)].max(0.0)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut nodes = Vec::with_capacity(n + 1);
+    let mut t = 0.0;
+    for i in 0..=n {
+        let arrive = t;
+        let depart = arrive + dwell.get(i).copied().unwrap_or(0.0);
+        nodes.push(ScheduleNode {
+            phi: g.phis[i],
+            arrive,
+            depart,
+        });
+        if i < n {
+            t = depart + 0.5 * g.dphi * (slowness[i] + slowness[i + 1]);
+        }
+    }
+    // Verify: every cone holds exactly, every node inside its window.
+    for j in 0..=n {
+        let c = unit_perp(g.phis[j]) * (sign * lss);
+        for v in &sets[j] {
+            if !cone_holds(slowness[j], *v, c, vo, eps) {
+                return Err(Error::Verification(format!(
+                    "upper schedule: node {j} still breaks its speed cone after repair"
+                )));
+            }
+        }
+        let w = g.windows[j];
+        let node = nodes[j];
+        if node.arrive < w.earliest || node.depart > w.latest {
+            return Err(Error::Verification(format!(
+                "upper schedule: node {j} at [{}, {}] leaves its window [{}, {}] after repair",
+                node.arrive, node.depart, w.earliest, w.latest
+            )));
+        }
+    }
+    let time = nodes[n].arrive;
+    Ok(Some(Schedule {
+        sense: g.sense,
+        time,
+        distance: problem.path.distance_at(time),
+        nodes,
+        slowness,
+    }))
+}
+
+/// ‖v s + c‖ ≤ Vo s − ε, evaluated in floating point.
+#[inline]
+fn cone_holds(s: f64, v: Vec2, c: Vec2, vo: f64, eps: f64) -> bool {
+    (v * s + c).norm() <= vo * s - eps
+}
+
+/// The smallest slowness ≥ `s` satisfying the node cone: f(s) = Vo s − ε − ‖v s + c‖ is
+/// increasing (|v| < Vo), so the larger root of (Vo s − ε)² = ‖v s + c‖² is the threshold.
+fn repair_slowness(s: f64, v: Vec2, c: Vec2, vo: f64, eps: f64) -> f64 {
+    if cone_holds(s, v, c, vo, eps) {
+        return s;
+    }
+    let a = vo * vo - v.norm_squared();
+    let hb = vo * eps + v.dot(&c);
+    let cc = eps * eps - c.norm_squared();
+    let disc = (hb * hb - a * cc).max(0.0);
+    let mut r = ((hb + disc.sqrt()) / a).max(s);
+    let mut bump = 4.0 * f64::EPSILON;
+    while !cone_holds(r, v, c, vo, eps) {
+        r *= 1.0 + bump;
+        bump *= 2.0;
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests;
