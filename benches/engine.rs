@@ -1,1 +1,170 @@
-fn main() {}
+//! Benchmarks of the escape-distance engine (`cargo bench --bench engine`; add
+//! `--features faer-backend` to time Clarabel's faer back end beside QDLDL in the same run).
+//!
+//! * closed-form evaluations per second on one core (paper bound and exact minimum);
+//! * SOCP bracket (lower + upper programme) solve time for N = 64 … 16384, with the fitted
+//!   growth exponent of time against N;
+//! * a 10,000-row table at N = 256 on all cores.
+//!
+//! Set `VIGIL_BENCH_QUICK=1` for a short smoke run.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use vigil::bounds::{Goal, Kinematics};
+use vigil::socp::{self, LinearSolver, SenseChoice, SocpSettings};
+use vigil::table::{self, RowInput};
+
+fn quick() -> bool {
+    std::env::var_os("VIGIL_BENCH_QUICK").is_some()
+}
+
+/// Runs `f` repeatedly for at least `budget`, returning seconds per call (best of 3 runs).
+fn time_per_call(budget: Duration, mut f: impl FnMut()) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let start = Instant::now();
+        let mut calls = 0u64;
+        while start.elapsed() < budget || calls == 0 {
+            f();
+            calls += 1;
+        }
+        best = best.min(start.elapsed().as_secs_f64() / calls as f64);
+    }
+    best
+}
+
+fn closed_forms() {
+    let k = Kinematics::new(0.75, 1.0, 1.0).expect("valid kinematics");
+    let angles: Vec<(f64, f64)> = (0..1024)
+        .map(|i| {
+            let a = (i as f64 * 0.37).sin() * 6.0;
+            let b = (i as f64 * 0.91).cos() * 6.0;
+            (a, b)
+        })
+        .collect();
+    let budget = Duration::from_millis(if quick() { 50 } else { 500 });
+    let paper = time_per_call(budget, || {
+        for &(a, b) in &angles {
+            black_box(k.paper(black_box(a), black_box(b)));
+        }
+    }) / angles.len() as f64;
+    let exact = time_per_call(budget, || {
+        for &(a, b) in &angles {
+            black_box(k.exact(black_box(a), Goal::Angle(black_box(b))));
+        }
+    }) / angles.len() as f64;
+    println!("closed form, one core:");
+    println!(
+        "  paper bound  {:>8.2} M evaluations/s ({:.0} ns each)",
+        1e-6 / paper,
+        paper * 1e9
+    );
+    println!(
+        "  exact (both senses) {:>8.2} M evaluations/s ({:.0} ns each)",
+        1e-6 / exact,
+        exact * 1e9
+    );
+}
+
+fn fit_exponent(ns: &[usize], ts: &[f64]) -> f64 {
+    let xs: Vec<f64> = ns.iter().map(|&n| (n as f64).ln()).collect();
+    let ys: Vec<f64> = ts.iter().map(|t| t.ln()).collect();
+    let mx = xs.iter().sum::<f64>() / xs.len() as f64;
+    let my = ys.iter().sum::<f64>() / ys.len() as f64;
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
+
+fn socp_scaling() {
+    let ns: &[usize] = if quick() {
+        &[64, 256, 1024]
+    } else {
+        &[64, 256, 1024, 4096, 16384]
+    };
+    let k = Kinematics::new(0.75, 1.0, 1.0).expect("valid kinematics");
+    let (t0, t1) = (0.0, 200f64.to_radians());
+    let mut solvers = vec![LinearSolver::Qdldl];
+    if cfg!(feature = "faer-backend") {
+        solvers.push(LinearSolver::Faer);
+    }
+    println!("SOCP bracket (lower + upper programme), Vt/Vo = 0.75, 200° positive rotation:");
+    let mut header = format!("  {:>6}", "N");
+    for s in &solvers {
+        header += &format!("  {:>14}", format!("{s:?} (ms)"));
+    }
+    if solvers.len() > 1 {
+        header += "  faer/qdldl";
+    }
+    println!("{header}");
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); solvers.len()];
+    for &n in ns {
+        let mut line = format!("  {n:>6}");
+        for (si, &solver) in solvers.iter().enumerate() {
+            let settings = SocpSettings {
+                headings: n,
+                linear_solver: solver,
+                ..SocpSettings::default()
+            };
+            let budget = Duration::from_millis(if quick() { 30 } else { 400 });
+            let t = time_per_call(budget, || {
+                black_box(
+                    socp::free_space(&k, t0, Goal::Angle(t1), SenseChoice::Positive, &settings)
+                        .expect("free-space bracket"),
+                );
+            });
+            times[si].push(t);
+            line += &format!("  {:>14.3}", t * 1e3);
+        }
+        if solvers.len() > 1 {
+            line += &format!(
+                "  {:>10.2}",
+                times[1].last().unwrap_or(&0.0) / times[0].last().unwrap_or(&1.0)
+            );
+        }
+        println!("{line}");
+    }
+    for (s, t) in solvers.iter().zip(&times) {
+        println!("  fitted growth {s:?}: time ∝ N^{:.3}", fit_exponent(ns, t));
+    }
+}
+
+fn big_table() {
+    let rows_wanted = if quick() { 400 } else { 10_000 };
+    let per_ratio = rows_wanted / 4;
+    let inputs: Vec<RowInput> = [0.25, 0.5, 0.75, 0.9]
+        .iter()
+        .flat_map(|&r| {
+            (0..per_ratio).map(move |i| RowInput {
+                vt: r,
+                vo: 1.0,
+                lss: 1.0,
+                theta0_deg: 0.0,
+                theta1_deg: 0.5 + 359.0 * i as f64 / per_ratio as f64,
+            })
+        })
+        .collect();
+    let settings = SocpSettings {
+        headings: 256,
+        ..SocpSettings::default()
+    };
+    let start = Instant::now();
+    let rows = table::compute(&inputs, &settings, None).expect("table");
+    let secs = start.elapsed().as_secs_f64();
+    black_box(rows);
+    println!(
+        "table: {} rows at N = 256 on {} threads in {:.2} s ({:.2} ms per row per thread)",
+        inputs.len(),
+        rayon::current_num_threads(),
+        secs,
+        secs * 1e3 * rayon::current_num_threads() as f64 / inputs.len() as f64
+    );
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; ignore arguments.
+    closed_forms();
+    socp_scaling();
+    big_table();
+}

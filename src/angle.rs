@@ -14,6 +14,9 @@ pub const ANGLE_EPS: f64 = 1e-12;
 /// Wraps `a` into [0, 2π).
 #[inline]
 pub fn wrap_2pi(a: f64) -> f64 {
+    if (0.0..TAU - ANGLE_EPS).contains(&a) {
+        return a;
+    }
     let r = a.rem_euclid(TAU);
     if r >= TAU - ANGLE_EPS {
         0.0
@@ -25,6 +28,9 @@ pub fn wrap_2pi(a: f64) -> f64 {
 /// Wraps `a` into (−π, π].
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
+    if a > -std::f64::consts::PI && a <= std::f64::consts::PI {
+        return a;
+    }
     let r = wrap_2pi(a);
     if r > std::f64::consts::PI {
         r - TAU

@@ -316,6 +316,12 @@ impl Kinematics {
     /// every real amplitude: φ = nπ + r with |r| ≤ π/2 and E(φ|m) = 2n·E(m) + E(r|m).
     #[inline]
     pub fn elliptic_e(&self, phi: f64) -> f64 {
+        if phi.abs() <= FRAC_PI_2 {
+            return match ellip::ellipeinc(phi, self.m) {
+                Ok(v) => v,
+                Err(_) => unreachable!("0 < m < 1 is guaranteed by Kinematics::new"),
+            };
+        }
         let n = (phi / PI).round();
         let r = phi - n * PI;
         // |r| ≤ π/2 and 0 < m < 1 so m sin² r < 1: `ellipeinc` cannot fail here.
@@ -333,17 +339,23 @@ impl Kinematics {
     /// version.
     #[inline]
     pub fn time(&self, theta0: f64, delta: f64, sense: Sense) -> f64 {
+        let a = wrap_pi(theta0);
+        self.time_from(a, self.elliptic_e(a), delta, sense)
+    }
+
+    /// [`Kinematics::time`] from θ₀ already shifted into (−π, π] (the shift by a multiple of
+    /// 2π changes E by a multiple of 4E(m) and sin not at all, and the smaller amplitudes keep
+    /// the difference E(θ₁) − E(θ₀) accurate), with E(θ₀|m) given.
+    #[inline]
+    fn time_from(&self, a: f64, e_a: f64, delta: f64, sense: Sense) -> f64 {
         if delta == 0.0 {
             return 0.0;
         }
         if delta.is_nan() || delta < 0.0 {
             return f64::NAN;
         }
-        // Shift θ₀ into (−π, π]: E shifts by a multiple of 4E(m), sin is unchanged, and the
-        // smaller amplitudes keep the difference E(θ₁) − E(θ₀) accurate.
-        let a = wrap_pi(theta0);
         let b = a + sense.sign() * delta;
-        let de = self.elliptic_e(b) - self.elliptic_e(a);
+        let de = self.elliptic_e(b) - e_a;
         // sin b − sin a without cancellation for small Δ.
         let ds = 2.0 * (0.5 * (a + b)).cos() * (0.5 * (b - a)).sin();
         let bracket = match sense {
@@ -396,8 +408,20 @@ impl Kinematics {
     /// sense reaches its nearer end first). Ties go to the positive sense, the paper's.
     #[inline]
     pub fn exact(&self, theta0: f64, goal: Goal) -> Rotation {
-        let pos = self.in_sense(theta0, goal, Sense::Positive);
-        let neg = self.in_sense(theta0, goal, Sense::Negative);
+        let a = wrap_pi(theta0);
+        let e_a = self.elliptic_e(a);
+        let rotation = |sense| {
+            let delta = goal.delta_from(theta0, sense);
+            let time = self.time_from(a, e_a, delta, sense);
+            Rotation {
+                sense,
+                theta0,
+                delta,
+                time,
+                distance: self.vt * time,
+            }
+        };
+        let (pos, neg) = (rotation(Sense::Positive), rotation(Sense::Negative));
         if neg.time < pos.time {
             neg
         } else {

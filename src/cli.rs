@@ -63,7 +63,7 @@ impl From<SolverChoice> for LinearSolver {
 #[derive(Debug, Clone, Args)]
 pub struct SocpArgs {
     /// Number of heading steps N of the SOCPs.
-    #[arg(long, default_value_t = 256, value_parser = parse_headings)]
+    #[arg(long, default_value_t = 256, value_parser = parse_headings, allow_hyphen_values = true)]
     pub headings: usize,
     /// Linear solver inside Clarabel.
     #[arg(long, value_enum, default_value_t = SolverChoice::Qdldl)]
@@ -84,13 +84,13 @@ impl SocpArgs {
 #[derive(Debug, Args)]
 pub struct BoundArgs {
     /// Target speed Vt (> 0).
-    #[arg(long, value_parser = parse_finite)]
+    #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
     pub vt: f64,
     /// Observer speed Vo (> Vt).
-    #[arg(long, value_parser = parse_finite)]
+    #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
     pub vo: f64,
     /// Rod (surveillance) length Lss (> 0).
-    #[arg(long, value_parser = parse_finite)]
+    #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
     pub lss: f64,
     /// Initial relative angle θ₀ between the target's velocity and the rod's positive tangent,
     /// in degrees.
@@ -122,16 +122,16 @@ pub struct TableArgs {
     pub theta1_deg: Sweep,
     /// Speed ratios Vt/Vo in (0, 1), each used with every `--vo` (default 0.25,0.5,0.75,0.9
     /// unless `--vt` is given).
-    #[arg(long, value_parser = parse_sweep, conflicts_with = "vt")]
+    #[arg(long, value_parser = parse_sweep, conflicts_with = "vt", allow_hyphen_values = true)]
     pub ratio: Option<Sweep>,
     /// Target speeds Vt (instead of `--ratio`).
-    #[arg(long, value_parser = parse_sweep)]
+    #[arg(long, value_parser = parse_sweep, allow_hyphen_values = true)]
     pub vt: Option<Sweep>,
     /// Observer speeds Vo.
-    #[arg(long, default_value = "1", value_parser = parse_sweep)]
+    #[arg(long, default_value = "1", value_parser = parse_sweep, allow_hyphen_values = true)]
     pub vo: Sweep,
     /// Rod lengths Lss.
-    #[arg(long, default_value = "1", value_parser = parse_sweep)]
+    #[arg(long, default_value = "1", value_parser = parse_sweep, allow_hyphen_values = true)]
     pub lss: Sweep,
     /// SOCP options.
     #[command(flatten)]

@@ -109,6 +109,10 @@ pub struct SocpSettings {
     /// programmes with O(1) coefficients, and equilibration costs about a third of the solve
     /// time at N = 256 without changing the iteration count).
     pub equilibrate: bool,
+    /// Let Clarabel refine each KKT solve iteratively (default false: it costs about 30% of
+    /// the solve at N = 256, and the bounds are certified independently of the KKT
+    /// accuracy). A solve that stalls is repeated with both this and `equilibrate` on.
+    pub iterative_refinement: bool,
     /// Interior-point iteration limit (default 100).
     pub max_iter: u32,
     /// Safety margin kept from every time-window end by the upper schedule, relative to the
@@ -128,6 +132,7 @@ impl Default for SocpSettings {
             tol_gap_rel: 1e-8,
             tol_feas: 1e-8,
             equilibrate: false,
+            iterative_refinement: false,
             max_iter: 100,
             window_margin: 1e-7,
             max_refits: 20,

@@ -109,7 +109,9 @@ impl Program {
         cones
     }
 
-    /// Solves the programme with Clarabel.
+    /// Solves the programme with Clarabel: first with the fast settings of `settings`, and,
+    /// if Clarabel stalls (numerical error, insufficient progress, iteration limit), once more
+    /// with equilibration and iterative refinement switched on.
     ///
     /// # Errors
     /// [`Error::Solver`] for any status other than (almost) solved or (almost) primal
@@ -132,25 +134,45 @@ impl Program {
                 }
             }
         };
-        let clarabel_settings = DefaultSettings {
-            verbose: false,
-            max_iter: settings.max_iter,
-            tol_gap_abs: settings.tol_gap_abs,
-            tol_gap_rel: settings.tol_gap_rel,
-            tol_feas: settings.tol_feas,
-            direct_solve_method: method.to_string(),
-            max_threads: 1,
-            equilibrate_enable: settings.equilibrate,
-            // vigil never passes infinite bounds, so there is nothing to presolve away.
-            presolve_enable: false,
-            ..DefaultSettings::default()
+        let run = |robust: bool| -> Result<DefaultSolver<f64>> {
+            let clarabel_settings = DefaultSettings {
+                verbose: false,
+                max_iter: settings.max_iter,
+                tol_gap_abs: settings.tol_gap_abs,
+                tol_gap_rel: settings.tol_gap_rel,
+                tol_feas: settings.tol_feas,
+                direct_solve_method: method.to_string(),
+                max_threads: 1,
+                equilibrate_enable: settings.equilibrate || robust,
+                iterative_refinement_enable: settings.iterative_refinement || robust,
+                // vigil never passes infinite bounds, so there is nothing to presolve away.
+                presolve_enable: false,
+                ..DefaultSettings::default()
+            };
+            let mut solver = DefaultSolver::new(&p, &self.q, &a, &b, &cones, clarabel_settings)
+                .map_err(|e| Error::Solver {
+                    status: format!("setup error: {e}"),
+                    context: context.to_string(),
+                })?;
+            solver.solve();
+            Ok(solver)
         };
-        let mut solver = DefaultSolver::new(&p, &self.q, &a, &b, &cones, clarabel_settings)
-            .map_err(|e| Error::Solver {
-                status: format!("setup error: {e}"),
-                context: context.to_string(),
-            })?;
-        solver.solve();
+        let mut solver = run(false)?;
+        let failed = |s: SolverStatus| {
+            matches!(
+                s,
+                SolverStatus::NumericalError
+                    | SolverStatus::InsufficientProgress
+                    | SolverStatus::MaxIterations
+            )
+        };
+        if failed(solver.solution.status)
+            && !(settings.equilibrate && settings.iterative_refinement)
+        {
+            // The fast settings stalled: try once more with equilibration and iterative
+            // refinement of the KKT solves switched on.
+            solver = run(true)?;
+        }
         let sol = &solver.solution;
         match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(Solved::Optimal {

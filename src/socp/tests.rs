@@ -496,3 +496,17 @@ fn bad_settings_and_inputs() {
     };
     assert!(solve(&problem).is_err());
 }
+
+#[test]
+fn solver_failure_is_an_error_not_a_number() {
+    // One interior-point iteration cannot converge: the status must surface as an error.
+    let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let s = SocpSettings {
+        max_iter: 1,
+        ..SocpSettings::default()
+    };
+    match free_space(&k, 0.0, Goal::Angle(2.0), SenseChoice::Positive, &s) {
+        Err(Error::Solver { status, .. }) => assert_eq!(status, "MaxIterations"),
+        other => panic!("expected a solver error, got {other:?}"),
+    }
+}
