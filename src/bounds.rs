@@ -381,7 +381,14 @@ impl Kinematics {
     /// The rotation by Δ from θ₀ in `sense`, with time and escape distance.
     #[inline]
     pub fn rotation(&self, theta0: f64, delta: f64, sense: Sense) -> Rotation {
-        let time = self.time(theta0, delta, sense);
+        let a = wrap_pi(theta0);
+        self.rotation_from(a, self.elliptic_e(a), theta0, delta, sense)
+    }
+
+    /// [`Kinematics::rotation`] with θ₀ reduced to `a` ∈ (−π, π] and E(a|m) given.
+    #[inline]
+    fn rotation_from(&self, a: f64, e_a: f64, theta0: f64, delta: f64, sense: Sense) -> Rotation {
+        let time = self.time_from(a, e_a, delta, sense);
         Rotation {
             sense,
             theta0,
@@ -410,17 +417,8 @@ impl Kinematics {
     pub fn exact(&self, theta0: f64, goal: Goal) -> Rotation {
         let a = wrap_pi(theta0);
         let e_a = self.elliptic_e(a);
-        let rotation = |sense| {
-            let delta = goal.delta_from(theta0, sense);
-            let time = self.time_from(a, e_a, delta, sense);
-            Rotation {
-                sense,
-                theta0,
-                delta,
-                time,
-                distance: self.vt * time,
-            }
-        };
+        let rotation =
+            |sense| self.rotation_from(a, e_a, theta0, goal.delta_from(theta0, sense), sense);
         let (pos, neg) = (rotation(Sense::Positive), rotation(Sense::Negative));
         if neg.time < pos.time {
             neg
