@@ -67,16 +67,6 @@ fn closed_forms() {
     );
 }
 
-fn fit_exponent(ns: &[usize], ts: &[f64]) -> f64 {
-    let xs: Vec<f64> = ns.iter().map(|&n| (n as f64).ln()).collect();
-    let ys: Vec<f64> = ts.iter().map(|t| t.ln()).collect();
-    let mx = xs.iter().sum::<f64>() / xs.len() as f64;
-    let my = ys.iter().sum::<f64>() / ys.len() as f64;
-    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-    sxy / sxx
-}
-
 fn socp_scaling() {
     let ns: &[usize] = if quick() {
         &[64, 256, 1024]
@@ -126,7 +116,10 @@ fn socp_scaling() {
         println!("{line}");
     }
     for (s, t) in solvers.iter().zip(&times) {
-        println!("  fitted growth {s:?}: time ∝ N^{:.3}", fit_exponent(ns, t));
+        println!(
+            "  fitted growth {s:?}: time ∝ N^{:.3}",
+            -table::fit_order(ns, t)
+        );
     }
 }
 

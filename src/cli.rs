@@ -14,7 +14,7 @@ use crate::error::Error;
 use crate::plot;
 use crate::report::{self, Format};
 use crate::socp::{LinearSolver, SocpSettings, MAX_HEADINGS};
-use crate::table::{self, RowInput, MAX_ROWS};
+use crate::table::{self, Quantity, RowInput, MAX_ROWS};
 
 /// Command-line interface of vigil.
 #[derive(Debug, Parser)]
@@ -39,6 +39,116 @@ pub enum Command {
     /// A table of escape distances over sweeps of angles and speeds (default: θ₀ = 0°, θ₁ from
     /// 15° to 360°, Vt/Vo ∈ {0.25, 0.5, 0.75, 0.9}, Vo = Lss = 1).
     Table(TableArgs),
+    /// Figures (SVG) in the house style; `vigil plot all` redraws every committed figure.
+    Plot(PlotArgs),
+}
+
+/// Arguments of `vigil plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Which figure.
+    #[command(subcommand)]
+    pub chart: PlotCommand,
+}
+
+/// The figures.
+#[derive(Debug, Subcommand)]
+pub enum PlotCommand {
+    /// L against θ₁ (or θ₀) for several Vt/Vo: paper bound dashed, exact minimum solid, SOCP
+    /// bracket shaded.
+    Bounds(PlotBoundsArgs),
+    /// A heat map over (θ₀, θ₁) of the exact escape distance, the paper's, or their ratio.
+    Table(PlotTableArgs),
+    /// The SOCP bracket's relative errors against N on log–log axes, with fitted orders.
+    Convergence(PlotConvergenceArgs),
+    /// Redraws every committed figure into a directory.
+    All(PlotAllArgs),
+}
+
+/// Arguments of `vigil plot bounds`.
+#[derive(Debug, Args)]
+pub struct PlotBoundsArgs {
+    /// Speed ratios Vt/Vo, one colour each.
+    #[arg(long, default_value = "0.1,0.25,0.5,0.75,0.9", value_parser = parse_sweep, allow_hyphen_values = true)]
+    pub ratio: Sweep,
+    /// Observer speed Vo.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub vo: f64,
+    /// Rod length Lss.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub lss: f64,
+    /// Initial relative angles θ₀ in degrees (a list makes it the x axis when θ₁ is fixed).
+    #[arg(long = "theta0-deg", default_value = "0", value_parser = parse_sweep, allow_hyphen_values = true)]
+    pub theta0_deg: Sweep,
+    /// Final relative angles θ₁ in degrees.
+    #[arg(long = "theta1-deg", default_value = "0:360:5", value_parser = parse_sweep, allow_hyphen_values = true)]
+    pub theta1_deg: Sweep,
+    /// SOCP options.
+    #[command(flatten)]
+    pub socp: SocpArgs,
+    /// Output SVG file.
+    #[arg(long, default_value = "plots/bounds.svg")]
+    pub out: PathBuf,
+}
+
+/// Arguments of `vigil plot table`.
+#[derive(Debug, Args)]
+pub struct PlotTableArgs {
+    /// Speed ratio Vt/Vo.
+    #[arg(long, default_value_t = 0.75, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub ratio: f64,
+    /// Observer speed Vo.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub vo: f64,
+    /// Rod length Lss.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub lss: f64,
+    /// What the colours show.
+    #[arg(long, value_enum, default_value_t = Quantity::Tightening)]
+    pub quantity: Quantity,
+    /// θ₀ grid in degrees (evenly spaced).
+    #[arg(long = "theta0-deg", default_value = "-180:180:6", value_parser = parse_sweep, allow_hyphen_values = true)]
+    pub theta0_deg: Sweep,
+    /// θ₁ grid in degrees (evenly spaced).
+    #[arg(long = "theta1-deg", default_value = "-180:180:6", value_parser = parse_sweep, allow_hyphen_values = true)]
+    pub theta1_deg: Sweep,
+    /// Output SVG file (default plots/heatmap-<quantity>.svg).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Arguments of `vigil plot convergence`.
+#[derive(Debug, Args)]
+pub struct PlotConvergenceArgs {
+    /// Target speed Vt.
+    #[arg(long, default_value_t = 0.75, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub vt: f64,
+    /// Observer speed Vo.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub vo: f64,
+    /// Rod length Lss.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub lss: f64,
+    /// Initial relative angle θ₀ in degrees.
+    #[arg(long = "theta0-deg", default_value_t = -100.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub theta0_deg: f64,
+    /// Final relative angle θ₁ in degrees.
+    #[arg(long = "theta1-deg", default_value_t = 100.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub theta1_deg: f64,
+    /// The values of N.
+    #[arg(long = "headings-list", default_value = "16,32,64,128,256,512,1024", value_parser = parse_sweep)]
+    pub headings_list: Sweep,
+    /// Output SVG file.
+    #[arg(long, default_value = "plots/convergence.svg")]
+    pub out: PathBuf,
+}
+
+/// Arguments of `vigil plot all`.
+#[derive(Debug, Args)]
+pub struct PlotAllArgs {
+    /// Directory the figures are written to.
+    #[arg(long, default_value = "plots")]
+    pub out: PathBuf,
 }
 
 /// Linear solver inside Clarabel.
@@ -228,10 +338,10 @@ const FLAGS: &[&str] = &[
     "vo",
     "lss",
     "headings",
+    "headings-list",
     "theta0-deg",
     "theta1-deg",
     "ratio",
-    "rows",
 ];
 
 /// One-line message for an error.
@@ -319,6 +429,12 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Bound(a) => bound(a),
         Command::Table(a) => table(a),
+        Command::Plot(a) => match a.chart {
+            PlotCommand::Bounds(a) => plot_bounds(&a),
+            PlotCommand::Table(a) => plot_table(&a),
+            PlotCommand::Convergence(a) => plot_convergence(&a),
+            PlotCommand::All(a) => plot_all(&a),
+        },
     }
 }
 
@@ -396,7 +512,25 @@ fn table_inputs(a: &TableArgs) -> Result<Vec<RowInput>, Failure> {
 }
 
 fn table(a: TableArgs) -> Result<(), Failure> {
-    let inputs = table_inputs(&a)?;
+    let rows = table_rows(&a)?;
+    if let Some(path) = &a.svg {
+        write_table_svg(path, &rows, a.socp.headings)?;
+    }
+    let mut out = stdout_writer();
+    report::write_rows(&mut out, &rows, a.format)?;
+    out.flush()?;
+    Ok(())
+}
+
+fn write_table_svg(path: &Path, rows: &[table::Row], headings: usize) -> Result<(), Failure> {
+    let svg = plot::table_chart(rows, &table_title(rows, headings))?;
+    write_file(path, svg.as_bytes())?;
+    Ok(())
+}
+
+/// Validates the sweep and computes its rows (with a progress bar for long sweeps).
+fn table_rows(a: &TableArgs) -> Result<Vec<table::Row>, Failure> {
+    let inputs = table_inputs(a)?;
     // Validate every parameter set before the long part starts.
     let mut seen: Vec<(u64, u64, u64)> = Vec::new();
     for i in &inputs {
@@ -420,15 +554,170 @@ fn table(a: TableArgs) -> Result<(), Failure> {
     if let Some(p) = &progress {
         p.finish_and_clear();
     }
-    let rows = rows?;
-    if let Some(path) = &a.svg {
-        let title = table_title(&rows, settings.headings);
-        let svg = plot::table_chart(&rows, &title)?;
-        write_file(path, svg.as_bytes())?;
+    Ok(rows?)
+}
+
+fn plot_bounds(a: &PlotBoundsArgs) -> Result<(), Failure> {
+    let args = TableArgs {
+        theta0_deg: a.theta0_deg.clone(),
+        theta1_deg: a.theta1_deg.clone(),
+        ratio: Some(a.ratio.clone()),
+        vt: None,
+        vo: Sweep(vec![a.vo]),
+        lss: Sweep(vec![a.lss]),
+        socp: a.socp.clone(),
+        svg: None,
+        format: Format::Table,
+    };
+    let rows = table_rows(&args)?;
+    write_table_svg(&a.out, &rows, a.socp.headings)?;
+    eprintln!("vigil: wrote {}", a.out.display());
+    Ok(())
+}
+
+fn plot_table(a: &PlotTableArgs) -> Result<(), Failure> {
+    if !(a.ratio > 0.0 && a.ratio < 1.0) {
+        return Err(Error::invalid(
+            "ratio",
+            "must lie strictly between 0 and 1 (Vt/Vo)",
+            a.ratio,
+        )
+        .into());
     }
-    let mut out = stdout_writer();
-    report::write_rows(&mut out, &rows, a.format)?;
-    out.flush()?;
+    let k = crate::bounds::Kinematics::new(a.ratio * a.vo, a.vo, a.lss)?;
+    let values = table::heat_map(&k, &a.theta0_deg.0, &a.theta1_deg.0, a.quantity)?;
+    let name = match a.quantity {
+        Quantity::Distance => "distance",
+        Quantity::Paper => "paper",
+        Quantity::Tightening => "tightening",
+    };
+    let title = format!(
+        "{} — Vt/Vo = {}, Vo = {}, Lss = {}, target running straight",
+        match a.quantity {
+            Quantity::Distance => "Exact escape distance",
+            Quantity::Paper => "Paper escape distance",
+            Quantity::Tightening => "Tightening exact/paper",
+        },
+        plot::fmt_short(a.ratio),
+        plot::fmt_short(a.vo),
+        plot::fmt_short(a.lss)
+    );
+    let svg = plot::heat_map_chart(
+        &a.theta0_deg.0,
+        &a.theta1_deg.0,
+        &values,
+        "initial relative angle θ₀ (degrees)",
+        "final relative angle θ₁ (degrees)",
+        a.quantity.label(),
+        &title,
+    )?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("plots/heatmap-{name}.svg")));
+    write_file(&out, svg.as_bytes())?;
+    eprintln!("vigil: wrote {}", out.display());
+    Ok(())
+}
+
+fn plot_convergence(a: &PlotConvergenceArgs) -> Result<(), Failure> {
+    let mut ns = Vec::with_capacity(a.headings_list.0.len());
+    for &n in &a.headings_list.0 {
+        if !(n >= 1.0 && n <= MAX_HEADINGS as f64 && n.fract() == 0.0) {
+            return Err(Error::invalid(
+                "headings-list",
+                format!("must hold whole numbers between 1 and {MAX_HEADINGS}"),
+                n,
+            )
+            .into());
+        }
+        ns.push(n as usize);
+    }
+    let input = RowInput {
+        vt: a.vt,
+        vo: a.vo,
+        lss: a.lss,
+        theta0_deg: a.theta0_deg,
+        theta1_deg: a.theta1_deg,
+    };
+    let c = table::convergence(&input, &ns, &SocpSettings::default())?;
+    let title = format!(
+        "SOCP bracket against N — Vt = {}, Vo = {}, Lss = {}, θ₀ = {}°, θ₁ = {}° ({})",
+        plot::fmt_short(a.vt),
+        plot::fmt_short(a.vo),
+        plot::fmt_short(a.lss),
+        plot::fmt_short(a.theta0_deg),
+        plot::fmt_short(a.theta1_deg),
+        c.sense
+    );
+    let svg = plot::convergence_chart(&c, &title)?;
+    write_file(&a.out, svg.as_bytes())?;
+    eprintln!(
+        "vigil: wrote {} (orders: lower {:.3}, upper {:.3})",
+        a.out.display(),
+        c.lower_order,
+        c.upper_order
+    );
+    Ok(())
+}
+
+/// Parses `args` (without the program name) as a vigil command line, for `plot all` to reuse
+/// every default exactly as the individual commands define it.
+fn parse_command(args: &[&str]) -> Result<Command, Failure> {
+    let argv = std::iter::once("vigil").chain(args.iter().copied());
+    Cli::try_parse_from(argv)
+        .map(|c| c.command)
+        .map_err(|e| Failure::Usage(format!("internal command line {args:?}: {e}")))
+}
+
+fn plot_all(a: &PlotAllArgs) -> Result<(), Failure> {
+    let path = |name: &str| a.out.join(name).display().to_string();
+    let main_job = path("escape-distance.svg");
+    let commands: Vec<Vec<String>> = vec![
+        vec!["table".into(), "--svg".into(), main_job],
+        vec![
+            "plot".into(),
+            "bounds".into(),
+            "--out".into(),
+            path("bounds.svg"),
+        ],
+        vec![
+            "plot".into(),
+            "table".into(),
+            "--quantity".into(),
+            "tightening".into(),
+            "--out".into(),
+            path("heatmap-tightening.svg"),
+        ],
+        vec![
+            "plot".into(),
+            "table".into(),
+            "--quantity".into(),
+            "distance".into(),
+            "--out".into(),
+            path("heatmap-distance.svg"),
+        ],
+        vec![
+            "plot".into(),
+            "convergence".into(),
+            "--out".into(),
+            path("convergence.svg"),
+        ],
+    ];
+    for args in commands {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        match parse_command(&args)? {
+            // The main job's figure, without printing its table.
+            Command::Table(t) => {
+                let rows = table_rows(&t)?;
+                if let Some(svg) = &t.svg {
+                    write_table_svg(svg, &rows, t.socp.headings)?;
+                    eprintln!("vigil: wrote {}", svg.display());
+                }
+            }
+            cmd => run(Cli { command: cmd })?,
+        }
+    }
     Ok(())
 }
 

@@ -5,8 +5,12 @@
 //!
 //! Every chart renders to a string, so the same input gives the same bytes.
 
+mod engine;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
+
+pub use engine::{convergence_chart, heat_map_chart, viridis, COLOUR_BAR_STEPS, COLOUR_BAR_WIDTH};
 
 use crate::error::{Error, Result};
 use crate::table::Row;
@@ -45,7 +49,7 @@ pub const LINE_WIDTH: u32 = 2;
 /// Opacity of the SOCP bracket band.
 pub const BAND_OPACITY: f64 = 0.3;
 
-fn draw_err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> Error {
+pub(crate) fn draw_err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> Error {
     Error::Verification(format!("drawing the figure failed: {e}"))
 }
 

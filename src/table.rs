@@ -171,6 +171,169 @@ pub fn compute(
         .collect()
 }
 
+/// How the SOCP bracket closes on the exact time as N grows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Convergence {
+    /// The requirement.
+    pub input: RowInput,
+    /// Sense of the exact minimum (the SOCPs are solved in it).
+    pub sense: Sense,
+    /// The exact straight-line time.
+    pub exact_time: f64,
+    /// One point per N.
+    pub points: Vec<ConvergencePoint>,
+    /// Fitted order p of the lower bound's error, error ∝ N^(−p).
+    pub lower_order: f64,
+    /// Fitted order of the upper bound's error.
+    pub upper_order: f64,
+}
+
+/// The bracket's relative errors at one N.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ConvergencePoint {
+    /// Number of headings N.
+    pub headings: usize,
+    /// (exact − lower) / exact.
+    pub lower_gap: f64,
+    /// (upper − exact) / exact.
+    pub upper_gap: f64,
+}
+
+/// The order p of a power law err ≈ C·N^(−p), by least squares on log err against log N.
+pub fn fit_order(ns: &[usize], errs: &[f64]) -> f64 {
+    let pts: Vec<(f64, f64)> = ns
+        .iter()
+        .zip(errs)
+        .filter(|(_, &e)| e > 0.0 && e.is_finite())
+        .map(|(&n, &e)| ((n as f64).ln(), e.ln()))
+        .collect();
+    if pts.len() < 2 {
+        return f64::NAN;
+    }
+    let k = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / k;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / k;
+    let sxy: f64 = pts.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = pts.iter().map(|(x, _)| (x - mx) * (x - mx)).sum();
+    -sxy / sxx
+}
+
+/// Solves the bracket of `input` for every N in `headings` (in parallel) and fits the
+/// orders of convergence of both bounds.
+///
+/// # Errors
+/// As [`evaluate`]; [`Error::InvalidParameter`] naming `headings` for an empty list, or
+/// `theta1-deg` when no rotation is needed (nothing converges).
+pub fn convergence(
+    input: &RowInput,
+    headings: &[usize],
+    settings: &SocpSettings,
+) -> Result<Convergence> {
+    if headings.is_empty() {
+        return Err(Error::invalid(
+            "headings",
+            "must list at least one N",
+            "none",
+        ));
+    }
+    let evals: Vec<Evaluation> = headings
+        .par_iter()
+        .map(|&n| {
+            let s = SocpSettings {
+                headings: n,
+                ..settings.clone()
+            };
+            evaluate(input, &s)
+        })
+        .collect::<Result<_>>()?;
+    let exact = evals[0].exact;
+    if exact.time == 0.0 {
+        return Err(Error::invalid(
+            "theta1-deg",
+            "must differ from theta0-deg (mod 360) for a convergence study",
+            input.theta1_deg,
+        ));
+    }
+    let points: Vec<ConvergencePoint> = evals
+        .iter()
+        .zip(headings)
+        .map(|(e, &n)| ConvergencePoint {
+            headings: n,
+            lower_gap: (exact.time - e.socp.lower.time) / exact.time,
+            upper_gap: (e.socp.upper.time - exact.time) / exact.time,
+        })
+        .collect();
+    let lower: Vec<f64> = points.iter().map(|p| p.lower_gap).collect();
+    let upper: Vec<f64> = points.iter().map(|p| p.upper_gap).collect();
+    Ok(Convergence {
+        input: *input,
+        sense: exact.sense,
+        exact_time: exact.time,
+        lower_order: fit_order(headings, &lower),
+        upper_order: fit_order(headings, &upper),
+        points,
+    })
+}
+
+/// Which closed-form quantity a heat map shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Quantity {
+    /// The exact straight-line escape distance.
+    Distance,
+    /// The paper's escape distance.
+    Paper,
+    /// exact / paper.
+    Tightening,
+}
+
+impl Quantity {
+    /// Axis or colour-bar label, with units.
+    pub fn label(self) -> &'static str {
+        match self {
+            Quantity::Distance => "exact escape distance L (length units)",
+            Quantity::Paper => "paper escape distance L (length units)",
+            Quantity::Tightening => "tightening: exact / paper",
+        }
+    }
+}
+
+/// The closed-form `quantity` over the grid θ₀ × θ₁ (degrees): `values[i][j]` at
+/// (θ₀ = `theta0_deg[i]`, θ₁ = `theta1_deg[j]`).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for bad kinematics or non-finite angles.
+pub fn heat_map(
+    kinematics: &Kinematics,
+    theta0_deg: &[f64],
+    theta1_deg: &[f64],
+    quantity: Quantity,
+) -> Result<Vec<Vec<f64>>> {
+    for &a in theta0_deg {
+        crate::error::require_finite("theta0-deg", a)?;
+    }
+    for &b in theta1_deg {
+        crate::error::require_finite("theta1-deg", b)?;
+    }
+    Ok(theta0_deg
+        .iter()
+        .map(|&a| {
+            theta1_deg
+                .iter()
+                .map(|&b| {
+                    let (t0, t1) = (a.to_radians(), b.to_radians());
+                    let paper = kinematics.paper(t0, t1).distance;
+                    let exact = kinematics.exact(t0, Goal::Angle(t1)).distance;
+                    match quantity {
+                        Quantity::Distance => exact,
+                        Quantity::Paper => paper,
+                        Quantity::Tightening => tightening(exact, paper),
+                    }
+                })
+                .collect()
+        })
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,5 +361,41 @@ mod tests {
         // θ₁ = θ₀: nothing to do, tightening 1.
         assert_eq!(rows[0].paper_distance, 0.0);
         assert_eq!(rows[0].tightening, 1.0);
+    }
+
+    #[test]
+    fn power_law_fit() {
+        let ns = [10, 20, 40, 80];
+        let errs: Vec<f64> = ns.iter().map(|&n| 3.0 * (n as f64).powf(-1.5)).collect();
+        assert!((fit_order(&ns, &errs) - 1.5).abs() < 1e-12);
+        assert!(fit_order(&[10], &[1.0]).is_nan());
+    }
+
+    #[test]
+    fn heat_map_matches_evaluate() {
+        let k = Kinematics::new(0.5, 1.0, 2.0).unwrap();
+        let (a, b) = ([-90.0, 0.0, 45.0], [10.0, 200.0]);
+        let m = heat_map(&k, &a, &b, Quantity::Tightening).unwrap();
+        let s = SocpSettings {
+            headings: 16,
+            ..SocpSettings::default()
+        };
+        for (i, &t0) in a.iter().enumerate() {
+            for (j, &t1) in b.iter().enumerate() {
+                let row = evaluate(
+                    &RowInput {
+                        vt: 0.5,
+                        vo: 1.0,
+                        lss: 2.0,
+                        theta0_deg: t0,
+                        theta1_deg: t1,
+                    },
+                    &s,
+                )
+                .unwrap()
+                .row();
+                assert_eq!(m[i][j], row.tightening);
+            }
+        }
     }
 }

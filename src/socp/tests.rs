@@ -50,16 +50,6 @@ fn brackets_closed_form_over_grid() {
     );
 }
 
-fn fit_order(ns: &[usize], errs: &[f64]) -> f64 {
-    let xs: Vec<f64> = ns.iter().map(|&n| (n as f64).ln()).collect();
-    let ys: Vec<f64> = errs.iter().map(|e| e.ln()).collect();
-    let mx = xs.iter().sum::<f64>() / xs.len() as f64;
-    let my = ys.iter().sum::<f64>() / ys.len() as f64;
-    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-    -sxy / sxx
-}
-
 #[test]
 fn convergence_orders() {
     let k = Kinematics::new(0.75, 1.0, 1.0).unwrap();
@@ -77,7 +67,10 @@ fn convergence_orders() {
         lo_err.push((exact - b.lower.time) / exact);
         up_err.push((b.upper.time - exact) / exact);
     }
-    let (pl, pu) = (fit_order(&ns, &lo_err), fit_order(&ns, &up_err));
+    let (pl, pu) = (
+        crate::table::fit_order(&ns, &lo_err),
+        crate::table::fit_order(&ns, &up_err),
+    );
     eprintln!("lower errors {lo_err:?} order {pl:.3}; upper errors {up_err:?} order {pu:.3}");
     assert!((1.8..=2.2).contains(&pl), "lower-bound order {pl}");
     assert!((1.8..=2.2).contains(&pu), "upper-bound order {pu}");
