@@ -10,8 +10,12 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::decomposition::{self, report as dreport, ConditionSettings, DecompositionSettings};
 use crate::error::Error;
+use crate::geometry::RodConfig;
+use crate::path::Vec2;
 use crate::plot;
+use crate::problem::Problem;
 use crate::report::{self, Format};
 use crate::socp::{LinearSolver, SocpSettings, MAX_HEADINGS};
 use crate::table::{self, RowInput, MAX_ROWS};
@@ -39,6 +43,53 @@ pub enum Command {
     /// A table of escape distances over sweeps of angles and speeds (default: θ₀ = 0°, θ₁ from
     /// 15° to 360°, Vt/Vo ∈ {0.25, 0.5, 0.75, 0.9}, Vo = Lss = 1).
     Table(TableArgs),
+    /// The free rod angles at one target position of a problem file, with what the rod
+    /// touches at each arc's ends.
+    Arcs(ArcsArgs),
+    /// The cell decomposition of a problem file: regions, cells, recursive elimination of
+    /// escapable cells, the decision of Proposition 1 and the escape points; with a rod
+    /// configuration (flags or the file's [initial]), the second and third conditions.
+    Decompose(DecomposeArgs),
+}
+
+/// Arguments of `vigil arcs`.
+#[derive(Debug, Args)]
+pub struct ArcsArgs {
+    /// Problem file (TOML).
+    pub file: PathBuf,
+    /// Target position X,Y.
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true)]
+    pub at: Vec2,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+/// Arguments of `vigil decompose`.
+#[derive(Debug, Args)]
+pub struct DecomposeArgs {
+    /// Problem file (TOML).
+    pub file: PathBuf,
+    /// Grid samples per rod length along each axis.
+    #[arg(long, default_value_t = DecompositionSettings::default().samples_per_lss, value_parser = parse_finite)]
+    pub samples_per_lss: f64,
+    /// Target position X,Y of a rod configuration to assess (with --rod-angle-deg; default:
+    /// the file's [initial] when it has a rod angle).
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true, requires = "rod_angle_deg")]
+    pub at: Option<Vec2>,
+    /// Absolute rod angle φ of that configuration, in degrees.
+    #[arg(long = "rod-angle-deg", value_parser = parse_finite, allow_hyphen_values = true, requires = "at")]
+    pub rod_angle_deg: Option<f64>,
+    /// With --format json and a rod configuration, also export each escape point's
+    /// escape-distance locus (exact and SOCP bracket, every 5°).
+    #[arg(long)]
+    pub loci: bool,
+    /// SOCP options for the escape distances.
+    #[command(flatten)]
+    pub socp: SocpArgs,
+    /// Output format (table or json).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
 }
 
 /// Linear solver inside Clarabel.
@@ -148,6 +199,17 @@ pub struct TableArgs {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep(pub Vec<f64>);
 
+/// Parses a point `X,Y` of finite numbers.
+///
+/// # Errors
+/// A message for clap when the text is not two comma-separated finite numbers.
+pub fn parse_point(s: &str) -> Result<Vec2, String> {
+    match s.split(',').collect::<Vec<_>>().as_slice() {
+        [x, y] => Ok(Vec2::new(parse_finite(x)?, parse_finite(y)?)),
+        _ => Err(format!("`{s}` is not a point X,Y")),
+    }
+}
+
 /// Parses a finite number (rejects NaN and ±∞).
 ///
 /// # Errors
@@ -232,6 +294,8 @@ const FLAGS: &[&str] = &[
     "theta1-deg",
     "ratio",
     "rows",
+    "samples-per-lss",
+    "rod-angle-deg",
 ];
 
 /// One-line message for an error.
@@ -319,6 +383,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Bound(a) => bound(a),
         Command::Table(a) => table(a),
+        Command::Arcs(a) => arcs(a),
+        Command::Decompose(a) => decompose(a),
     }
 }
 
@@ -428,6 +494,93 @@ fn table(a: TableArgs) -> Result<(), Failure> {
     }
     let mut out = stdout_writer();
     report::write_rows(&mut out, &rows, a.format)?;
+    out.flush()?;
+    Ok(())
+}
+
+fn arcs(a: ArcsArgs) -> Result<(), Failure> {
+    let problem = Problem::load(&a.file)?;
+    let free = problem.free_arcs(a.at);
+    let mut out = stdout_writer();
+    dreport::write_arcs(&mut out, &problem, a.at, &free, a.format)?;
+    out.flush()?;
+    Ok(())
+}
+
+fn decompose(a: DecomposeArgs) -> Result<(), Failure> {
+    if a.format == Format::Csv {
+        return Err(Failure::Usage(
+            "decompose has no CSV form: use --format table or --format json".into(),
+        ));
+    }
+    if a.loci && a.format != Format::Json {
+        return Err(Failure::Usage("--loci needs --format json".into()));
+    }
+    let problem = Problem::load(&a.file)?;
+    let settings = DecompositionSettings {
+        samples_per_lss: a.samples_per_lss,
+        ..DecompositionSettings::default()
+    };
+    let env = &problem.environment;
+    let d = decomposition::decompose_with(env, &settings)?;
+    let points = decomposition::escape_points(env, &d, &problem.escape_points);
+    let initial_cell = problem
+        .initial
+        .and_then(|i| i.rod_angle.map(|phi| d.cell_of(env, i.target, phi)));
+    let state = match (a.at, a.rod_angle_deg, problem.initial) {
+        (Some(p), Some(deg), _) => {
+            let phi = deg.to_radians();
+            if !env.is_free(p, phi) {
+                return Err(Failure::Vigil(Error::invalid(
+                    "rod-angle-deg",
+                    format!(
+                        "gives a rod that is not free at --at {},{} (it crosses an obstacle or the target is not in free space)",
+                        p.x, p.y
+                    ),
+                    deg,
+                )));
+            }
+            Some(RodConfig::new(p, phi))
+        }
+        (_, _, Some(init)) => init.rod_angle.map(|phi| RodConfig::new(init.target, phi)),
+        _ => None,
+    };
+    if a.loci && state.is_none() {
+        return Err(Failure::Usage(
+            "--loci needs a rod configuration: give --at X,Y --rod-angle-deg A or an [initial] with rod_angle_deg".into(),
+        ));
+    }
+    let conditions = ConditionSettings {
+        socp: a.socp.settings(),
+        ..ConditionSettings::default()
+    };
+    let kin = &problem.kinematics;
+    let assessment = state
+        .map(|s| decomposition::assess_with(kin, &points, s, &conditions))
+        .transpose()?;
+    let loci = match (&assessment, a.loci) {
+        (Some(st), true) => {
+            use rayon::prelude::*;
+            let phi = st.state.phi;
+            Some(
+                (0..points.len())
+                    .into_par_iter()
+                    .map(|i| decomposition::escape_locus(kin, &points, i, phi, &conditions))
+                    .collect::<Result<Vec<_>, Error>>()?,
+            )
+        }
+        _ => None,
+    };
+    let summary = dreport::Summary {
+        problem: &problem,
+        decomposition: &d,
+        escape_points: &points,
+        initial_cell,
+        state: assessment.as_ref(),
+        loci: loci.as_deref(),
+    };
+    let mut out = stdout_writer();
+    dreport::write_decomposition(&mut out, &summary, a.format)?;
     out.flush()?;
     Ok(())
 }

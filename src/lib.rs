@@ -33,10 +33,12 @@
 pub mod angle;
 pub mod bounds;
 pub mod cli;
+pub mod decomposition;
 pub mod error;
 pub mod geometry;
 pub mod path;
 pub mod plot;
+pub mod problem;
 pub mod report;
 pub mod socp;
 pub mod table;

@@ -1,0 +1,601 @@
+//! Escape points (Definition 2) with their safe arcs, and the second and third necessary
+//! conditions: the escape distance L to each escape point for a rod configuration, its locus
+//! (the seed's second set of critical curves), and "no determinable motion"
+//! (Proposition 3).
+//!
+//! # Escape points
+//!
+//! * **Reflex vertices** of the free space (convex obstacle corners, reflex boundary
+//!   corners). The safe arcs are the rod angles free at every target position near the
+//!   vertex: the corner's wedge reflected through the vertex, cut by what else is in reach
+//!   ([`Environment::vertex_safe_arcs`]).
+//! * **Escapable-cell boundaries**: a boundary stretch through which an eliminated cell
+//!   escapes (it has no surviving continuation there; a stretch into a region with no free
+//!   arc is the seed's "critical curve bounding an obstacle region"). The point is the
+//!   stretch's representative point, its extent every located point of the stretch; the
+//!   safe arcs are the rod angles free on both sides there in surviving cells that continue
+//!   each other.
+//! * **Declared** in the problem file, with the safe arc given there or, if none, the
+//!   intersection of the free arcs at the point and at 32 points around it at 10⁻⁶·Lss.
+//!
+//! # The second condition
+//!
+//! A target at distance d from escape point q running straight at it (heading h, towards
+//! q) with the rod at φ has relative angle θ₀ = φ + π/2 − h; the observer must turn the rod
+//! into a safe arc before the target arrives. The escape distance L is Vt times the
+//! minimum time of that rotation ([`Kinematics::exact`] over the safe arcs, bracketed by
+//! the SOCPs of [`crate::socp`]); the target is *within* it when d ≤ L. For a fixed rod angle
+//! L depends only on the approach direction, so the locus of target positions at distance L
+//! is the closed curve q − L(h)·u(h), h ∈ [0, 2π) ([`escape_locus`]).
+//!
+//! # The third condition
+//!
+//! When two or more escape points are within their escape distances, the observer must
+//! serve them with one rotation: a single sense and a single goal in the intersection of
+//! their safe arcs that, for each point (the target heading at it), takes no longer than
+//! that point allows — the target's time to reach it, or the fastest rotation the point
+//! alone needs if the observer is already late. If the safe arcs do not intersect, or no
+//! such rotation exists, there is *no determinable motion* (Proposition 3).
+
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+use serde::Serialize;
+
+use super::Decomposition;
+use crate::bounds::{Goal, Kinematics, Rotation, SafeArc, Sense};
+use crate::error::Result;
+use crate::geometry::{intersect_arcs, Contact, Environment, FreeArc, PointLocation, RodConfig};
+use crate::path::{unit, Vec2};
+use crate::problem::DeclaredEscapePoint;
+use crate::socp::{self, SenseChoice, SocpOutcome, SocpSettings};
+
+/// What makes a point an escape point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum EscapeKind {
+    /// A vertex where the free space's interior angle exceeds π.
+    ReflexVertex {
+        /// The vertex.
+        vertex: Contact,
+    },
+    /// A boundary stretch through which eliminated cells escape.
+    EscapableCells {
+        /// Index into [`Decomposition::boundaries`].
+        boundary: usize,
+        /// The eliminated cells that escape through it.
+        cells: Vec<usize>,
+    },
+    /// Declared in the problem file.
+    Declared {
+        /// Its name there.
+        name: String,
+    },
+}
+
+impl EscapeKind {
+    /// `reflex-vertex`, `escapable-cells` or `declared`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            EscapeKind::ReflexVertex { .. } => "reflex-vertex",
+            EscapeKind::EscapableCells { .. } => "escapable-cells",
+            EscapeKind::Declared { .. } => "declared",
+        }
+    }
+}
+
+/// An escape point with the rod angles that survive an escape attempt there.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EscapePoint {
+    /// What it is.
+    pub kind: EscapeKind,
+    /// Its position.
+    pub position: Vec2,
+    /// Every located point of a boundary stretch (just the position otherwise); distances
+    /// are measured to the nearest.
+    pub extent: Vec<Vec2>,
+    /// Absolute rod angles that survive (possibly none: the escape cannot be prevented).
+    pub safe_arcs: Vec<FreeArc>,
+}
+
+/// All escape points of a decomposed environment, in order: reflex vertices (polygon
+/// order), escapable-cell boundaries (boundary order), declared points (file order).
+pub fn escape_points(
+    env: &Environment,
+    d: &Decomposition,
+    declared: &[DeclaredEscapePoint],
+) -> Vec<EscapePoint> {
+    let mut out = Vec::new();
+    for v in env.reflex_vertices() {
+        out.push(EscapePoint {
+            kind: EscapeKind::ReflexVertex { vertex: v.contact },
+            position: v.position,
+            extent: vec![v.position],
+            safe_arcs: env.vertex_safe_arcs(&v),
+        });
+    }
+    let mut escaping: Vec<Vec<usize>> = vec![Vec::new(); d.boundaries.len()];
+    for c in d.cells.iter().filter(|c| !c.alive) {
+        for b in d.escape_routes(c.id) {
+            escaping[b].push(c.id);
+        }
+    }
+    for (bi, cells) in escaping.into_iter().enumerate() {
+        if cells.is_empty() {
+            continue;
+        }
+        let b = &d.boundaries[bi];
+        let arcs_of = |p: Vec2, region: usize| -> Vec<(usize, FreeArc)> {
+            let cell_ids = &d.regions[region].cells;
+            let a = env.free_arcs(p);
+            let (_, offset) = super::sample::label_of(a.arcs());
+            let n = a.arcs().len();
+            if n != cell_ids.len() {
+                return Vec::new();
+            }
+            a.arcs()
+                .iter()
+                .enumerate()
+                .map(|(i, arc)| (cell_ids[(i + n - offset) % n], *arc))
+                .collect()
+        };
+        let side0 = arcs_of(b.sides.0, b.regions.0);
+        let side1 = arcs_of(b.sides.1, b.regions.1);
+        let mut safe = Vec::new();
+        for &(x, y) in &b.continuation {
+            if !(d.cells[x].alive && d.cells[y].alive) {
+                continue;
+            }
+            let ax = side0.iter().find(|(k, _)| *k == x);
+            let ay = side1.iter().find(|(k, _)| *k == y);
+            if let (Some((_, ax)), Some((_, ay))) = (ax, ay) {
+                intersect_arcs(ax, ay.start(), ay.len(), &mut safe);
+            }
+        }
+        out.push(EscapePoint {
+            kind: EscapeKind::EscapableCells {
+                boundary: bi,
+                cells,
+            },
+            position: b.representative,
+            extent: b.points.clone(),
+            safe_arcs: normalise(safe),
+        });
+    }
+    for e in declared {
+        let safe_arcs = match e.safe_arc {
+            Some(a) => {
+                let start = crate::angle::wrap_2pi(a.start());
+                vec![arc(start, start + a.len())]
+            }
+            None => neighbourhood_arcs(env, e.at),
+        };
+        out.push(EscapePoint {
+            kind: EscapeKind::Declared {
+                name: e.name.clone(),
+            },
+            position: e.at,
+            extent: vec![e.at],
+            safe_arcs,
+        });
+    }
+    out
+}
+
+fn arc(start: f64, end: f64) -> FreeArc {
+    let mut v = Vec::new();
+    intersect_arcs(&FreeArc::FULL, start, end - start, &mut v);
+    v.pop().unwrap_or(FreeArc::FULL)
+}
+
+/// Sorts arcs by start and drops exact duplicates.
+fn normalise(mut arcs: Vec<FreeArc>) -> Vec<FreeArc> {
+    arcs.sort_by(|a, b| {
+        a.start()
+            .total_cmp(&b.start())
+            .then(a.end().total_cmp(&b.end()))
+    });
+    arcs.dedup_by(|a, b| a.start() == b.start() && a.end() == b.end());
+    arcs
+}
+
+/// The intersection of two sets of arcs.
+fn intersect_sets(a: &[FreeArc], b: &[FreeArc]) -> Vec<FreeArc> {
+    let mut out = Vec::new();
+    for x in a {
+        for y in b {
+            intersect_arcs(x, y.start(), y.len(), &mut out);
+        }
+    }
+    normalise(out)
+}
+
+/// Rod angles free at `p` and at 32 points around it at 10⁻⁶·Lss (those in free space).
+fn neighbourhood_arcs(env: &Environment, p: Vec2) -> Vec<FreeArc> {
+    let r = 1e-6 * env.lss();
+    let mut safe = env.free_arcs(p).arcs().to_vec();
+    for k in 0..32 {
+        let q = p + unit(TAU * k as f64 / 32.0) * r;
+        let a = env.free_arcs(q);
+        if a.location() != PointLocation::Forbidden {
+            safe = intersect_sets(&safe, a.arcs());
+        }
+    }
+    safe
+}
+
+/// Settings of the second and third conditions, with documented defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConditionSettings {
+    /// SOCP settings for the bracket (default: 64 headings, else the engine's defaults).
+    pub socp: SocpSettings,
+    /// Also compute the SOCP bracket (default true); the exact straight-line value is
+    /// always computed.
+    pub bracket: bool,
+    /// Approach directions of an escape-distance locus (default 72, every 5°).
+    pub locus_directions: usize,
+}
+
+impl Default for ConditionSettings {
+    fn default() -> Self {
+        ConditionSettings {
+            socp: SocpSettings {
+                headings: 64,
+                ..SocpSettings::default()
+            },
+            bracket: true,
+            locus_directions: 72,
+        }
+    }
+}
+
+/// The escape distance for one approach.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EscapeDistance {
+    /// The safe arc (absolute rod angles) reached fastest.
+    pub goal: FreeArc,
+    /// The exact straight-line rotation (sense, Δ, time, distance L).
+    pub exact: Rotation,
+    /// SOCP certified lower bound on L (when computed).
+    pub socp_lower: Option<f64>,
+    /// SOCP verified upper bound on L (when computed).
+    pub socp_upper: Option<f64>,
+}
+
+/// The second condition for one escape point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EscapeStatus {
+    /// Index into the escape-point list.
+    pub point: usize,
+    /// The nearest point of its extent.
+    pub nearest: Vec2,
+    /// Distance from the target to it.
+    pub distance: f64,
+    /// Heading of a target running straight at it (radians).
+    pub heading: f64,
+    /// The escape distance (`None` when it has no safe arc: reaching it cannot be survived).
+    pub escape: Option<EscapeDistance>,
+    /// The target is within the escape distance (d ≤ L): the observer must rotate now.
+    pub within: bool,
+}
+
+/// Why no single motion serves the threatened escape points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Incompatibility {
+    /// No rod angle is safe for all of them.
+    DisjointSafeArcs,
+    /// Some angles are safe for all, but reaching them in one rotation takes, for at least
+    /// one point, longer than its budget (the target's time to it, or the fastest rotation
+    /// it alone needs when the observer is already late).
+    NoCommonRotation,
+}
+
+/// What the observer must do now (seed §V, Proposition 3).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "motion", rename_all = "kebab-case")]
+pub enum Motion {
+    /// No escape point is within its escape distance: copy the target's velocity.
+    Reactive,
+    /// Turn the rod in `sense` to `goal` now (serving `escape_points`).
+    Rotate {
+        /// The escape points this rotation serves.
+        escape_points: Vec<usize>,
+        /// Sense of rotation.
+        sense: Sense,
+        /// Target arc of absolute rod angles.
+        goal: FreeArc,
+        /// The target is already closer than the rotation's escape distance for one of the
+        /// points (d < L): a target running straight at it wins.
+        late: bool,
+    },
+    /// Two or more escape points are within their escape distances and need incompatible
+    /// rotations (Proposition 3).
+    NoDeterminableMotion {
+        /// The threatened escape points.
+        escape_points: Vec<usize>,
+        /// Why they are incompatible.
+        reason: Incompatibility,
+    },
+}
+
+/// The second and third conditions at one rod configuration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StateAssessment {
+    /// The configuration.
+    pub state: RodConfig,
+    /// One status per escape point, in order.
+    pub statuses: Vec<EscapeStatus>,
+    /// What the observer must do.
+    pub motion: Motion,
+}
+
+/// Relative angle θ = φ + π/2 − h and a safe arc moved to relative angles.
+fn relative(phi: f64, heading: f64, goal: &FreeArc) -> (f64, SafeArc) {
+    let shift = FRAC_PI_2 - heading;
+    let g = SafeArc::new(goal.start() + shift, goal.end() + shift)
+        .unwrap_or_else(|_| unreachable!("free arcs are valid safe arcs"));
+    (phi + shift, g)
+}
+
+/// The exact escape distance approaching at `heading` with the rod at `phi`: the fastest of
+/// the safe arcs.
+fn fastest(
+    kin: &Kinematics,
+    phi: f64,
+    heading: f64,
+    safe: &[FreeArc],
+) -> Option<(FreeArc, Rotation)> {
+    safe.iter()
+        .map(|a| {
+            let (theta0, g) = relative(phi, heading, a);
+            (*a, kin.exact(theta0, Goal::Arc(g)))
+        })
+        .min_by(|x, y| x.1.time.total_cmp(&y.1.time))
+}
+
+fn bracket(
+    kin: &Kinematics,
+    phi: f64,
+    heading: f64,
+    goal: &FreeArc,
+    settings: &ConditionSettings,
+) -> Result<(Option<f64>, Option<f64>)> {
+    if !settings.bracket {
+        return Ok((None, None));
+    }
+    let (theta0, g) = relative(phi, heading, goal);
+    Ok(
+        match socp::free_space(
+            kin,
+            theta0,
+            Goal::Arc(g),
+            SenseChoice::Fastest,
+            &settings.socp,
+        )? {
+            SocpOutcome::Bracket(b) => (Some(b.lower.distance), Some(b.upper.distance)),
+            SocpOutcome::Undetermined { lower, .. } => (Some(lower.distance), None),
+            SocpOutcome::Escapes { .. } => (None, None),
+        },
+    )
+}
+
+fn escape_distance(
+    kin: &Kinematics,
+    phi: f64,
+    heading: f64,
+    safe: &[FreeArc],
+    settings: &ConditionSettings,
+) -> Result<Option<EscapeDistance>> {
+    let Some((goal, exact)) = fastest(kin, phi, heading, safe) else {
+        return Ok(None);
+    };
+    let (socp_lower, socp_upper) = bracket(kin, phi, heading, &goal, settings)?;
+    Ok(Some(EscapeDistance {
+        goal,
+        exact,
+        socp_lower,
+        socp_upper,
+    }))
+}
+
+/// The second and third conditions at `state` with default settings. See [`assess_with`].
+///
+/// # Errors
+/// As [`assess_with`].
+pub fn assess(
+    kin: &Kinematics,
+    points: &[EscapePoint],
+    state: RodConfig,
+) -> Result<StateAssessment> {
+    assess_with(kin, points, state, &ConditionSettings::default())
+}
+
+/// For each escape point, the distance from the target, the escape distance of a target
+/// running straight at it, and whether the target is within it; then the motion the
+/// observer must make (reactive, one rotation, or none determinable — Proposition 3).
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] for a non-finite state or bad SOCP settings;
+/// [`crate::Error::Solver`] if Clarabel fails.
+pub fn assess_with(
+    kin: &Kinematics,
+    points: &[EscapePoint],
+    state: RodConfig,
+    settings: &ConditionSettings,
+) -> Result<StateAssessment> {
+    crate::error::require_finite("target x", state.target.x)?;
+    crate::error::require_finite("target y", state.target.y)?;
+    crate::error::require_finite("rod angle", state.phi)?;
+    let p = state.target;
+    let mut statuses = Vec::with_capacity(points.len());
+    for (i, e) in points.iter().enumerate() {
+        let nearest = e
+            .extent
+            .iter()
+            .copied()
+            .min_by(|a, b| (a - p).norm().total_cmp(&(b - p).norm()))
+            .unwrap_or(e.position);
+        let to = nearest - p;
+        let distance = to.norm();
+        // At the point itself any heading will do; take the one along the rod's tangent.
+        let heading = if distance > 0.0 {
+            to.y.atan2(to.x)
+        } else {
+            state.phi + FRAC_PI_2
+        };
+        let escape = escape_distance(kin, state.phi, heading, &e.safe_arcs, settings)?;
+        let within = escape
+            .as_ref()
+            .is_some_and(|x| distance <= x.exact.distance);
+        statuses.push(EscapeStatus {
+            point: i,
+            nearest,
+            distance,
+            heading,
+            escape,
+            within,
+        });
+    }
+    let threatened: Vec<&EscapeStatus> = statuses.iter().filter(|s| s.within).collect();
+    let motion = match threatened.as_slice() {
+        [] => Motion::Reactive,
+        [one] => {
+            let Some(x) = &one.escape else {
+                unreachable!("a threatening point has an escape distance")
+            };
+            Motion::Rotate {
+                escape_points: vec![one.point],
+                sense: x.exact.sense,
+                goal: x.goal,
+                late: one.distance < x.exact.distance,
+            }
+        }
+        many => common_rotation(kin, points, state.phi, many),
+    };
+    Ok(StateAssessment {
+        state,
+        statuses,
+        motion,
+    })
+}
+
+/// One rotation (a sense and a goal in the intersection of the safe arcs) that serves every
+/// threatened point: for each, reaching the goal takes no longer than its budget — the
+/// time the target needs to reach it, or, if the observer is already late for it, the
+/// fastest rotation it alone would need. Among such rotations the one finishing first.
+fn common_rotation(
+    kin: &Kinematics,
+    points: &[EscapePoint],
+    phi: f64,
+    threatened: &[&EscapeStatus],
+) -> Motion {
+    let ids: Vec<usize> = threatened.iter().map(|s| s.point).collect();
+    let mut common = points[ids[0]].safe_arcs.clone();
+    for &i in &ids[1..] {
+        common = intersect_sets(&common, &points[i].safe_arcs);
+    }
+    if common.is_empty() {
+        return Motion::NoDeterminableMotion {
+            escape_points: ids,
+            reason: Incompatibility::DisjointSafeArcs,
+        };
+    }
+    let mut best: Option<(f64, Sense, FreeArc, bool)> = None;
+    for goal in &common {
+        for sense in [Sense::Positive, Sense::Negative] {
+            let (mut worst, mut ok, mut late) = (0.0f64, true, false);
+            for s in threatened {
+                let own = s.escape.as_ref().map_or(0.0, |x| x.exact.distance);
+                let budget = s.distance.max(own) * (1.0 + 1e-12);
+                let (theta0, g) = relative(phi, s.heading, goal);
+                let r = kin.in_sense(theta0, Goal::Arc(g), sense);
+                ok &= r.distance <= budget;
+                late |= r.distance > s.distance;
+                worst = worst.max(r.distance);
+            }
+            if ok && best.is_none_or(|b| worst < b.0) {
+                best = Some((worst, sense, *goal, late));
+            }
+        }
+    }
+    match best {
+        Some((_, sense, goal, late)) => Motion::Rotate {
+            escape_points: ids,
+            sense,
+            goal,
+            late,
+        },
+        None => Motion::NoDeterminableMotion {
+            escape_points: ids,
+            reason: Incompatibility::NoCommonRotation,
+        },
+    }
+}
+
+/// The locus of target positions at the escape distance from one escape point, for rod
+/// angle φ: q − L(h)·u(h) over approach headings h = 2πk/K.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Locus {
+    /// Index of the escape point.
+    pub point: usize,
+    /// Rod angle φ (radians).
+    pub phi: f64,
+    /// Approach headings (radians).
+    pub headings: Vec<f64>,
+    /// From the exact straight-line distance.
+    pub exact: Vec<Vec2>,
+    /// From the SOCP certified lower bound (inside the exact locus), when computed.
+    pub socp_lower: Vec<Vec2>,
+    /// From the SOCP verified upper bound (outside it), when computed.
+    pub socp_upper: Vec<Vec2>,
+}
+
+/// The escape-distance locus of escape point `points[index]` for rod angle `phi`; empty
+/// curves when it has no safe arc.
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] for a non-finite φ, bad settings or no directions;
+/// [`crate::Error::Solver`] if Clarabel fails.
+pub fn escape_locus(
+    kin: &Kinematics,
+    points: &[EscapePoint],
+    index: usize,
+    phi: f64,
+    settings: &ConditionSettings,
+) -> Result<Locus> {
+    crate::error::require_finite("rod angle", phi)?;
+    if settings.locus_directions == 0 {
+        return Err(crate::Error::invalid(
+            "locus directions",
+            "must be at least 1",
+            0,
+        ));
+    }
+    let e = points
+        .get(index)
+        .ok_or_else(|| crate::Error::invalid("escape point", "does not exist", index))?;
+    let k = settings.locus_directions;
+    let headings: Vec<f64> = (0..k).map(|i| TAU * i as f64 / k as f64).collect();
+    let (mut exact, mut lower, mut upper) = (Vec::new(), Vec::new(), Vec::new());
+    for &h in &headings {
+        let Some(x) = escape_distance(kin, phi, h, &e.safe_arcs, settings)? else {
+            break;
+        };
+        let back = -unit(h);
+        exact.push(e.position + back * x.exact.distance);
+        if let Some(l) = x.socp_lower {
+            lower.push(e.position + back * l);
+        }
+        if let Some(u) = x.socp_upper {
+            upper.push(e.position + back * u);
+        }
+    }
+    Ok(Locus {
+        point: index,
+        phi,
+        headings,
+        exact,
+        socp_lower: lower,
+        socp_upper: upper,
+    })
+}

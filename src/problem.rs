@@ -1,0 +1,700 @@
+//! Problem files: the workspace, the speeds and the rod length, plus optional known target
+//! paths, declared escape points and an initial configuration, read from TOML
+//! (`problems/*.toml`) and validated with the file, line and field in every message.
+//!
+//! ```toml
+//! name = "pillar"
+//! description = "A square pillar in a room"   # optional
+//! vt = 1.0                                     # target speed Vt
+//! vo = 2.0                                     # observer speed Vo (> Vt)
+//! lss = 1.0                                    # rod length Lss
+//! [boundary]                                   # optional: none means the unbounded plane
+//! vertices = [[0.0, 0.0], [8.0, 0.0], [8.0, 6.0], [0.0, 6.0]]
+//! [[obstacles]]                                # any number, either orientation
+//! vertices = [[3.0, 2.0], [5.0, 2.0], [5.0, 4.0], [3.0, 4.0]]
+//! [[target_paths]]                             # optional, named polylines
+//! name = "lap"
+//! vertices = [[1.0, 1.0], [7.0, 1.0]]
+//! speed = 1.0                                  # optional, default vt; 0 < speed ≤ vt
+//! [[escape_points]]                            # optional, declared escape points
+//! name = "door"
+//! at = [8.0, 3.0]
+//! safe_arc_deg = [90.0, 270.0]                 # optional: rod angles that survive there
+//! [initial]                                    # optional
+//! target = [1.0, 1.0]
+//! rod_angle_deg = 45.0                         # optional
+//! ```
+//!
+//! Unknown fields are refused. Polygons need at least three vertices, none repeated, none
+//! collinear with its neighbours, no self-intersection; obstacles lie strictly inside the
+//! boundary and strictly apart from each other (so the free space is connected); known
+//! paths, declared escape points and the initial target lie in the free space (touching
+//! edges is allowed); an initial rod angle must give a free rod.
+//!
+//! ```
+//! let text = r#"
+//! name = "pillar"
+//! vt = 1.0
+//! vo = 2.0
+//! lss = 1.0
+//! [boundary]
+//! vertices = [[0.0, 0.0], [8.0, 0.0], [8.0, 6.0], [0.0, 6.0]]
+//! [[obstacles]]
+//! vertices = [[3.0, 2.0], [5.0, 2.0], [5.0, 4.0], [3.0, 4.0]]
+//! "#;
+//! let p = vigil::problem::Problem::from_toml(text, "pillar.toml")?;
+//! assert_eq!(p.environment.obstacles().len(), 1);
+//! assert!(p.is_free(vigil::path::Vec2::new(1.0, 1.0), 0.0));
+//!
+//! let bad = text.replace("vo = 2.0", "vo = 0.5");
+//! let e = vigil::problem::Problem::from_toml(&bad, "pillar.toml").unwrap_err();
+//! assert!(e.to_string().starts_with("pillar.toml:4: field `vo`: must be greater than vt"));
+//! # Ok::<(), vigil::Error>(())
+//! ```
+
+use std::collections::BTreeSet;
+use std::ops::Range;
+use std::path::Path;
+
+use serde::Deserialize;
+use toml::de::{DeTable, DeValue};
+use toml::Spanned;
+
+use crate::bounds::{Kinematics, SafeArc};
+use crate::error::{Error, Location, Result};
+use crate::geometry::{
+    check_layout, check_polygon, Environment, FreeArcs, GeometrySettings, LayoutIssue,
+    PointLocation,
+};
+use crate::path::{TargetPath, Vec2};
+
+/// A validated problem.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The file it came from (as given), for messages.
+    pub file: String,
+    /// Short name.
+    pub name: String,
+    /// Free text.
+    pub description: Option<String>,
+    /// Speeds and rod length (Vo > Vt > 0, Lss > 0).
+    pub kinematics: Kinematics,
+    /// Boundary and obstacles with the rod length.
+    pub environment: Environment,
+    /// Known target paths, in file order.
+    pub target_paths: Vec<NamedPath>,
+    /// Declared escape points, in file order.
+    pub escape_points: Vec<DeclaredEscapePoint>,
+    /// The initial configuration, if given.
+    pub initial: Option<Initial>,
+}
+
+/// A named polyline target path at constant speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedPath {
+    /// Its name (unique in the file).
+    pub name: String,
+    /// The polyline's vertices.
+    pub vertices: Vec<Vec2>,
+    /// Constant speed along it (0 < speed ≤ Vt).
+    pub speed: f64,
+    /// The same, ready for the engine.
+    pub path: TargetPath,
+}
+
+/// An escape point declared in the file (in addition to those the decomposition finds).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeclaredEscapePoint {
+    /// Its name (unique in the file).
+    pub name: String,
+    /// Position.
+    pub at: Vec2,
+    /// Rod angles that survive an escape attempt there, if declared.
+    pub safe_arc: Option<SafeArc>,
+}
+
+/// The initial configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Initial {
+    /// Target position (in the free space).
+    pub target: Vec2,
+    /// Rod angle φ in radians (a free rod), if given.
+    pub rod_angle: Option<f64>,
+}
+
+impl Problem {
+    /// Reads and validates a problem file.
+    ///
+    /// # Errors
+    /// [`Error::Problem`] naming the file, and where possible the line and field, when the
+    /// file cannot be read, is not valid TOML, has unknown or missing fields or values of the
+    /// wrong type, or breaks a validation rule (see the module documentation).
+    pub fn load(path: impl AsRef<Path>) -> Result<Problem> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Problem {
+            location: Location {
+                file: file.clone(),
+                line: None,
+                field: None,
+            },
+            message: format!("cannot read the problem file: {e}"),
+        })?;
+        Self::from_toml(&text, &file)
+    }
+
+    /// Parses and validates problem text; `file` names it in messages.
+    ///
+    /// # Errors
+    /// As [`Problem::load`].
+    pub fn from_toml(text: &str, file: &str) -> Result<Problem> {
+        let raw: RawProblem = toml::from_str(text).map_err(|e| {
+            let span = e.span();
+            let offset = span.as_ref().map_or(0, |s| s.start);
+            let message = e.message().trim().to_string();
+            let missing = missing_field(&message);
+            // A missing field is reported at its table's span; the root's is empty.
+            let mut field = span
+                .filter(|s| !(missing.is_some() && s.is_empty()))
+                .and_then(|s| field_at(text, s));
+            if let Some(missing) = missing {
+                field = Some(match field {
+                    Some(f) if !f.is_empty() => format!("{f}.{missing}"),
+                    _ => missing.to_string(),
+                });
+            }
+            Error::Problem {
+                location: Location {
+                    file: file.to_string(),
+                    line: Some(line_of(text, offset)),
+                    field: field.filter(|f| !f.is_empty()),
+                },
+                message,
+            }
+        })?;
+        Checker { text, file }.problem(raw)
+    }
+
+    /// The free arcs at target position `p`.
+    pub fn free_arcs(&self, p: Vec2) -> FreeArcs {
+        self.environment.free_arcs(p)
+    }
+
+    /// True when the rod at target position `p` and angle `phi` (radians) is free.
+    pub fn is_free(&self, p: Vec2, phi: f64) -> bool {
+        self.environment.is_free(p, phi)
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The file format.
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawProblem {
+    name: Spanned<String>,
+    #[serde(default)]
+    description: Option<String>,
+    vt: Spanned<f64>,
+    vo: Spanned<f64>,
+    lss: Spanned<f64>,
+    #[serde(default)]
+    boundary: Option<RawPolygon>,
+    #[serde(default)]
+    obstacles: Vec<RawPolygon>,
+    #[serde(default)]
+    target_paths: Vec<RawPath>,
+    #[serde(default)]
+    escape_points: Vec<RawEscapePoint>,
+    #[serde(default)]
+    initial: Option<RawInitial>,
+}
+
+type RawPoint = Spanned<Vec<f64>>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPolygon {
+    vertices: Spanned<Vec<RawPoint>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPath {
+    name: Spanned<String>,
+    vertices: Spanned<Vec<RawPoint>>,
+    #[serde(default)]
+    speed: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEscapePoint {
+    name: Spanned<String>,
+    at: RawPoint,
+    #[serde(default)]
+    safe_arc_deg: Option<Spanned<Vec<f64>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInitial {
+    target: RawPoint,
+    #[serde(default)]
+    rod_angle_deg: Option<Spanned<f64>>,
+}
+
+// ---------------------------------------------------------------------------------------
+// Validation.
+
+struct Checker<'a> {
+    text: &'a str,
+    file: &'a str,
+}
+
+impl Checker<'_> {
+    fn err(
+        &self,
+        span: &Range<usize>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Error {
+        Error::Problem {
+            location: Location {
+                file: self.file.to_string(),
+                line: Some(line_of(self.text, span.start)),
+                field: Some(field.into()),
+            },
+            message: message.into(),
+        }
+    }
+
+    fn finite(&self, v: &Spanned<f64>, field: &str) -> Result<f64> {
+        let x = *v.get_ref();
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.err(
+                &v.span(),
+                field,
+                format!("must be a finite number (got {x})"),
+            ))
+        }
+    }
+
+    fn point(&self, p: &RawPoint, field: &str) -> Result<Vec2> {
+        match p.get_ref().as_slice() {
+            [x, y] if x.is_finite() && y.is_finite() => Ok(Vec2::new(*x, *y)),
+            [x, y] => Err(self.err(
+                &p.span(),
+                field,
+                format!("coordinates must be finite numbers (got [{x}, {y}])"),
+            )),
+            other => Err(self.err(
+                &p.span(),
+                field,
+                format!("a point is [x, y] (got {} numbers)", other.len()),
+            )),
+        }
+    }
+
+    fn points(&self, pts: &Spanned<Vec<RawPoint>>, field: &str) -> Result<Vec<Vec2>> {
+        pts.get_ref()
+            .iter()
+            .enumerate()
+            .map(|(j, p)| self.point(p, &format!("{field}[{j}]")))
+            .collect()
+    }
+
+    fn name(
+        &self,
+        n: &Spanned<String>,
+        field: &str,
+        seen: &mut BTreeSet<String>,
+    ) -> Result<String> {
+        let name = n.get_ref().trim().to_string();
+        if name.is_empty() {
+            return Err(self.err(&n.span(), field, "must not be empty"));
+        }
+        if !seen.insert(name.clone()) {
+            return Err(self.err(&n.span(), field, format!("the name `{name}` is used twice")));
+        }
+        Ok(name)
+    }
+
+    fn polygon(
+        &self,
+        raw: &RawPolygon,
+        field: &str,
+        settings: &GeometrySettings,
+    ) -> Result<Vec<Vec2>> {
+        let vfield = format!("{field}.vertices");
+        let v = self.points(&raw.vertices, &vfield)?;
+        if let Some(issue) = check_polygon(&v, settings) {
+            let (span, f) = match issue.vertex() {
+                Some(j) => (raw.vertices.get_ref()[j].span(), format!("{vfield}[{j}]")),
+                None => (raw.vertices.span(), vfield),
+            };
+            return Err(self.err(&span, f, issue.to_string()));
+        }
+        Ok(v)
+    }
+
+    fn problem(&self, raw: RawProblem) -> Result<Problem> {
+        let name = self.name(&raw.name, "name", &mut BTreeSet::new())?;
+        let vt = self.finite(&raw.vt, "vt")?;
+        let vo = self.finite(&raw.vo, "vo")?;
+        let lss = self.finite(&raw.lss, "lss")?;
+        let kinematics = Kinematics::new(vt, vo, lss).map_err(|e| match e {
+            Error::InvalidParameter { name, rule, value } => {
+                let span = match name.as_str() {
+                    "vt" => raw.vt.span(),
+                    "vo" => raw.vo.span(),
+                    _ => raw.lss.span(),
+                };
+                self.err(&span, name, format!("{rule} (got {value})"))
+            }
+            other => other,
+        })?;
+        let settings = GeometrySettings::default();
+        let boundary = raw
+            .boundary
+            .as_ref()
+            .map(|b| self.polygon(b, "boundary", &settings))
+            .transpose()?;
+        let obstacles = raw
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| self.polygon(o, &format!("obstacles[{i}]"), &settings))
+            .collect::<Result<Vec<_>>>()?;
+        if let Some(issue) = check_layout(boundary.as_deref(), &obstacles) {
+            let i = match issue {
+                LayoutIssue::OutsideBoundary { obstacle } => obstacle,
+                LayoutIssue::Overlap { second, .. } => second,
+            };
+            return Err(self.err(
+                &raw.obstacles[i].vertices.span(),
+                format!("obstacles[{i}].vertices"),
+                issue.to_string(),
+            ));
+        }
+        let environment = Environment::build(lss, boundary, obstacles, settings);
+
+        let mut names = BTreeSet::new();
+        let mut target_paths = Vec::new();
+        for (i, rp) in raw.target_paths.iter().enumerate() {
+            let field = format!("target_paths[{i}]");
+            let name = self.name(&rp.name, &format!("{field}.name"), &mut names)?;
+            let vfield = format!("{field}.vertices");
+            let vertices = self.points(&rp.vertices, &vfield)?;
+            if vertices.len() < 2 {
+                return Err(self.err(
+                    &rp.vertices.span(),
+                    vfield,
+                    format!("a path needs at least 2 vertices (got {})", vertices.len()),
+                ));
+            }
+            let speed = match &rp.speed {
+                Some(s) => {
+                    let sfield = format!("{field}.speed");
+                    let v = self.finite(s, &sfield)?;
+                    if !(v > 0.0 && v <= vt) {
+                        return Err(self.err(
+                            &s.span(),
+                            sfield,
+                            format!("must be positive and at most vt = {vt} (got {v})"),
+                        ));
+                    }
+                    v
+                }
+                None => vt,
+            };
+            for (j, w) in vertices.windows(2).enumerate() {
+                if !environment.segment_is_free(w[0], w[1]) {
+                    return Err(self.err(
+                        &rp.vertices.get_ref()[j].span(),
+                        format!("{vfield}[{j}]"),
+                        format!(
+                            "the path leaves the free space between vertex {j} and vertex {}",
+                            j + 1
+                        ),
+                    ));
+                }
+            }
+            let path = TargetPath::polyline(&vertices, speed)?;
+            target_paths.push(NamedPath {
+                name,
+                vertices,
+                speed,
+                path,
+            });
+        }
+
+        let mut names = BTreeSet::new();
+        let mut escape_points = Vec::new();
+        for (i, re) in raw.escape_points.iter().enumerate() {
+            let field = format!("escape_points[{i}]");
+            let name = self.name(&re.name, &format!("{field}.name"), &mut names)?;
+            let afield = format!("{field}.at");
+            let at = self.point(&re.at, &afield)?;
+            if environment.locate(at) == PointLocation::Forbidden {
+                return Err(self.err(
+                    &re.at.span(),
+                    afield,
+                    "lies inside an obstacle or outside the boundary",
+                ));
+            }
+            let safe_arc = match &re.safe_arc_deg {
+                None => None,
+                Some(s) => {
+                    let sfield = format!("{field}.safe_arc_deg");
+                    let rule =
+                        "is [start, end] in degrees, counter-clockwise, with 0 < end − start ≤ 360";
+                    match s.get_ref().as_slice() {
+                        [a, b] if a.is_finite() && b.is_finite() && b > a && b - a <= 360.0 => {
+                            Some(SafeArc::new(a.to_radians(), b.to_radians())?)
+                        }
+                        other => {
+                            return Err(self.err(
+                                &s.span(),
+                                sfield,
+                                format!("{rule} (got {other:?})"),
+                            ));
+                        }
+                    }
+                }
+            };
+            escape_points.push(DeclaredEscapePoint { name, at, safe_arc });
+        }
+
+        let initial = match &raw.initial {
+            None => None,
+            Some(ri) => {
+                let target = self.point(&ri.target, "initial.target")?;
+                if environment.locate(target) == PointLocation::Forbidden {
+                    return Err(self.err(
+                        &ri.target.span(),
+                        "initial.target",
+                        "the initial target lies inside an obstacle or outside the boundary",
+                    ));
+                }
+                let rod_angle = match &ri.rod_angle_deg {
+                    None => None,
+                    Some(a) => {
+                        let deg = self.finite(a, "initial.rod_angle_deg")?;
+                        let phi = deg.to_radians();
+                        let arcs = environment.free_arcs(target);
+                        if !arcs.contains(phi) {
+                            let free: Vec<String> = arcs
+                                .arcs()
+                                .iter()
+                                .map(|a| {
+                                    format!(
+                                        "{:.2}°–{:.2}°",
+                                        a.start().to_degrees(),
+                                        a.end().to_degrees()
+                                    )
+                                })
+                                .collect();
+                            return Err(self.err(
+                                &a.span(),
+                                "initial.rod_angle_deg",
+                                format!(
+                                    "the rod at {deg}° crosses an obstacle (free rod angles there: {})",
+                                    if free.is_empty() { "none".to_string() } else { free.join(", ") }
+                                ),
+                            ));
+                        }
+                        Some(phi)
+                    }
+                };
+                Some(Initial { target, rod_angle })
+            }
+        };
+
+        Ok(Problem {
+            file: self.file.to_string(),
+            name,
+            description: raw.description,
+            kinematics,
+            environment,
+            target_paths,
+            escape_points,
+            initial,
+        })
+    }
+}
+
+/// 1-based line of a byte offset.
+fn line_of(text: &str, offset: usize) -> usize {
+    let end = offset.min(text.len());
+    text.as_bytes()[..end]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// `missing field `x`` → `x`.
+fn missing_field(message: &str) -> Option<&str> {
+    let rest = message.strip_prefix("missing field `")?;
+    rest.split('`').next()
+}
+
+/// The dotted path of the deepest key or value whose span holds `span.start`, e.g.
+/// `obstacles[1].vertices[2]`; "" for the document itself.
+fn field_at(text: &str, span: Range<usize>) -> Option<String> {
+    let doc = DeTable::parse(text).ok()?;
+    let mut best: Option<(usize, String)> = None;
+    walk_table(doc.get_ref(), "", span.start, 0, &mut best);
+    best.map(|(_, p)| p)
+}
+
+fn record(best: &mut Option<(usize, String)>, depth: usize, path: &str) {
+    if best.as_ref().is_none_or(|(d, _)| depth >= *d) {
+        *best = Some((depth, path.to_string()));
+    }
+}
+
+fn walk_table(
+    t: &DeTable,
+    prefix: &str,
+    at: usize,
+    depth: usize,
+    best: &mut Option<(usize, String)>,
+) {
+    for (k, v) in t.iter() {
+        let path = if prefix.is_empty() {
+            k.get_ref().to_string()
+        } else {
+            format!("{prefix}.{}", k.get_ref())
+        };
+        if k.span().contains(&at) {
+            record(best, depth + 1, &path);
+        }
+        walk_value(v, &path, at, depth + 1, best);
+    }
+}
+
+fn walk_value(
+    v: &Spanned<DeValue>,
+    path: &str,
+    at: usize,
+    depth: usize,
+    best: &mut Option<(usize, String)>,
+) {
+    if v.span().contains(&at) {
+        record(best, depth, path);
+    }
+    match v.get_ref() {
+        DeValue::Table(t) => walk_table(t, path, at, depth, best),
+        DeValue::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                walk_value(x, &format!("{path}[{i}]"), at, depth + 1, best);
+            }
+        }
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PILLAR: &str = "name = \"pillar\"\nvt = 1.0\nvo = 2.0\nlss = 1.0\n[boundary]\nvertices = [[0.0, 0.0], [8.0, 0.0], [8.0, 6.0], [0.0, 6.0]]\n[[obstacles]]\nvertices = [[3.0, 2.0], [5.0, 2.0], [5.0, 4.0], [3.0, 4.0]]\n";
+
+    fn message(text: &str) -> String {
+        Problem::from_toml(text, "t.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn loads_the_issue_example() {
+        let p = Problem::from_toml(PILLAR, "pillar.toml").unwrap();
+        assert_eq!(p.name, "pillar");
+        assert_eq!(p.kinematics.vo(), 2.0);
+        assert!(p.environment.boundary().is_some());
+        assert!(p.initial.is_none());
+    }
+
+    #[test]
+    fn serde_errors_name_line_and_field() {
+        let m = message(&format!("colour = 3\n{PILLAR}"));
+        assert!(
+            m.starts_with("t.toml:1: field `colour`: unknown field `colour`"),
+            "{m}"
+        );
+        // After a table header a key belongs to that table.
+        let m = message(&format!("{PILLAR}colour = 3\n"));
+        assert!(
+            m.starts_with("t.toml:9: field `obstacles[0].colour`: unknown field"),
+            "{m}"
+        );
+        let m = message(&PILLAR.replace("[[obstacles]]\n", "[[obstacles]]\nheight = 2\n"));
+        assert!(
+            m.starts_with("t.toml:8: field `obstacles[0].height`: unknown field"),
+            "{m}"
+        );
+        let m = message(&PILLAR.replace("vt = 1.0\n", ""));
+        assert!(m.contains("field `vt`: missing field `vt`"), "{m}");
+        let m = message(&PILLAR.replace("vo = 2.0", "vo = \"fast\""));
+        assert!(m.starts_with("t.toml:3: field `vo`: invalid type"), "{m}");
+        let m = message("name = \"x\nvt = 1\n");
+        assert!(m.starts_with("t.toml:1:"), "{m}");
+    }
+
+    #[test]
+    fn validation_errors_name_line_and_field() {
+        let m = message(&PILLAR.replace("[8.0, 6.0], [0.0, 6.0]]", "[8.0, 6.0, 1.0], [0.0, 6.0]]"));
+        assert!(
+            m.starts_with("t.toml:6: field `boundary.vertices[2]`: a point is [x, y]"),
+            "{m}"
+        );
+        let m = message(&PILLAR.replace("[5.0, 4.0], [3.0, 4.0]]", "[5.0, 4.0], [5.0, 2.0]]"));
+        assert!(
+            m.starts_with("t.toml:8: field `obstacles[0].vertices[3]`: vertex 3 repeats vertex 1"),
+            "{m}"
+        );
+        let m = message(&PILLAR.replace("lss = 1.0", "lss = inf"));
+        assert!(
+            m.starts_with("t.toml:4: field `lss`: must be a finite number"),
+            "{m}"
+        );
+        let m = message(&format!("{PILLAR}[initial]\ntarget = [4.0, 3.0]\n"));
+        assert!(
+            m.starts_with("t.toml:10: field `initial.target`: the initial target lies inside"),
+            "{m}"
+        );
+        let m = message(&format!(
+            "{PILLAR}[initial]\ntarget = [0.5, 3.0]\nrod_angle_deg = 180.0\n"
+        ));
+        assert!(
+            m.starts_with("t.toml:11: field `initial.rod_angle_deg`: the rod at 180° crosses"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn optional_sections() {
+        let text = format!(
+            "{PILLAR}[[target_paths]]\nname = \"lap\"\nvertices = [[1.0, 1.0], [7.0, 1.0], [7.0, 5.0]]\n\
+             [[escape_points]]\nname = \"corner\"\nat = [3.0, 2.0]\nsafe_arc_deg = [180.0, 270.0]\n\
+             [initial]\ntarget = [1.0, 1.0]\nrod_angle_deg = 45.0\n"
+        );
+        let p = Problem::from_toml(&text, "t.toml").unwrap();
+        assert_eq!(p.target_paths[0].speed, 1.0);
+        assert_eq!(p.target_paths[0].vertices.len(), 3);
+        let arc = p.escape_points[0].safe_arc.unwrap();
+        assert!((arc.len() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(p.initial.unwrap().rod_angle, Some(45f64.to_radians()));
+        let through = text.replace("[7.0, 1.0], [7.0, 5.0]", "[7.0, 1.0], [1.0, 5.0]");
+        let m = message(&through);
+        assert!(
+            m.contains("field `target_paths[0].vertices[1]`: the path leaves the free space"),
+            "{m}"
+        );
+        let fast = text.replace("name = \"lap\"\n", "name = \"lap\"\nspeed = 1.5\n");
+        assert!(message(&fast)
+            .contains("field `target_paths[0].speed`: must be positive and at most vt"));
+    }
+}
