@@ -44,6 +44,7 @@
 //! # Ok::<(), vigil::Error>(())
 //! ```
 
+mod clearance;
 mod curves;
 mod sweep;
 mod validate;
