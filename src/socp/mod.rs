@@ -64,7 +64,10 @@
 //! # Ok::<(), vigil::Error>(())
 //! ```
 
+mod ellipse;
 mod program;
+
+pub use ellipse::{ellipse_support, EllipseSupport};
 
 use std::f64::consts::FRAC_PI_2;
 use std::time::Instant;
