@@ -15,6 +15,8 @@
 //! * [`socp`] — the minimum-time rotation as SOCPs solved with Clarabel, certified bracket.
 //! * [`table`] — sweeps of the escape distance over angles and speeds (`vigil table`).
 //! * [`path`] — target paths known in advance (straight runs, polylines).
+//! * [`nonholonomic`] — the differential-drive observer: speed bounds α and β, admissible
+//!   wheel–rod angles, the strategy u2 = u3 and the corner rule (`vigil diffdrive`).
 //! * [`report`], [`plot`] — terminal tables, CSV, JSON and SVG figures.
 //! * [`cli`] — the `vigil` command line.
 //!
@@ -34,6 +36,7 @@ pub mod angle;
 pub mod bounds;
 pub mod cli;
 pub mod error;
+pub mod nonholonomic;
 pub mod path;
 pub mod plot;
 pub mod report;

@@ -8,7 +8,10 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use plotters::coord::types::RangedCoordf64;
+
 use crate::error::{Error, Result};
+use crate::nonholonomic::CornerAngles;
 use crate::table::Row;
 
 /// Canvas size in pixels (width, height).
@@ -272,6 +275,609 @@ pub fn fmt_short(x: f64) -> String {
     } else {
         s.to_string()
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// Nonholonomic observer (`vigil diffdrive`): the control ellipse with its projections, the
+// admissible wheel–rod angles, the corner rule and a simulated run. Same canvas, fonts,
+// palette and line conventions as above; data lines solid, bounds and limits dashed.
+// ---------------------------------------------------------------------------------------
+
+/// Grey of obstacles (fill) and of construction lines.
+pub const OBSTACLE_GREY: RGBColor = RGBColor(0xBB, 0xBB, 0xBB);
+const KEY_BLACK: RGBColor = RGBColor(0x30, 0x30, 0x30);
+
+fn legend_line(c: RGBColor) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3))
+}
+
+/// The legend key of a dashed line in colour `c`.
+macro_rules! dashed_key {
+    ($c:expr) => {{
+        let c = $c;
+        move |(x, y): (i32, i32)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (9, 0)], c.stroke_width(2))
+                + PathElement::new(vec![(15, 0), (24, 0)], c.stroke_width(2))
+        }
+    }};
+}
+
+fn dashed_segment<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    a: (f64, f64),
+    b: (f64, f64),
+    style: ShapeStyle,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .draw_series(DashedLineSeries::new([a, b], DASH.0, DASH.1, style))
+        .map_err(draw_err)?;
+    Ok(())
+}
+
+fn series_labels<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    position: SeriesLabelPosition,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font((FONT, TICK_SIZE))
+        .background_style(WHITE.mix(0.9))
+        .border_style(OBSTACLE_GREY)
+        .draw()
+        .map_err(draw_err)
+}
+
+/// The control ellipse E(δ) in the (u1, u3) plane (seed 002, figures 2–4): the boundary
+/// solid, its principal axes thin, the projections on the u1 axis (±α) and the u3 axis (±β)
+/// as dashed tangent lines with the tangent points marked, and the projected intervals drawn
+/// thick along the axes.
+///
+/// # Errors
+/// [`Error::Verification`] if the ellipse's axes cannot be computed or plotters fails.
+pub fn ellipse_chart(ellipse: &crate::nonholonomic::ControlEllipse, title: &str) -> Result<String> {
+    let b = ellipse.bounds();
+    let axes = ellipse.axes()?;
+    let boundary = ellipse.boundary(360)?;
+    let tangent = ellipse.tangent_points();
+    let (xr, yr) = (b.alpha * 1.25, b.beta * 1.25);
+    render_svg(|root| {
+        let mut chart = axes_chart(
+            root,
+            title,
+            (-xr, xr),
+            (-yr, yr),
+            (
+                "linear speed u1 (length / time)",
+                "rod rate u3 (rad / time)",
+            ),
+        )?;
+        let grey = OBSTACLE_GREY.stroke_width(1);
+        chart
+            .draw_series(LineSeries::new([(-xr, 0.0), (xr, 0.0)], grey))
+            .map_err(draw_err)?;
+        chart
+            .draw_series(LineSeries::new([(0.0, -yr), (0.0, yr)], grey))
+            .map_err(draw_err)?;
+        let blue = colour(0);
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                boundary.iter().map(|p| (p.x, p.y)).collect::<Vec<_>>(),
+                blue.mix(BAND_OPACITY).filled(),
+            )))
+            .map_err(draw_err)?;
+        chart
+            .draw_series(LineSeries::new(
+                boundary.iter().map(|p| (p.x, p.y)),
+                blue.stroke_width(LINE_WIDTH),
+            ))
+            .map_err(draw_err)?
+            .label(format!(
+                "E(δ): controls needed by target velocities |v| ≤ Vt (δ = {}°)",
+                fmt_short(b.relative.to_degrees())
+            ))
+            .legend(legend_line(blue));
+        for a in &axes {
+            let d = a.direction * a.semi_length;
+            chart
+                .draw_series(LineSeries::new(
+                    [(-d.x, -d.y), (d.x, d.y)],
+                    blue.stroke_width(1),
+                ))
+                .map_err(draw_err)?;
+        }
+        let (orange, green) = (colour(1), colour(2));
+        for (sign, c) in [(1.0, orange), (-1.0, orange)] {
+            dashed_segment(
+                &mut chart,
+                (sign * b.alpha, -yr),
+                (sign * b.alpha, yr),
+                c.stroke_width(LINE_WIDTH),
+            )?;
+        }
+        for sign in [1.0, -1.0] {
+            dashed_segment(
+                &mut chart,
+                (-xr, sign * b.beta),
+                (xr, sign * b.beta),
+                green.stroke_width(LINE_WIDTH),
+            )?;
+        }
+        chart
+            .draw_series(LineSeries::new(
+                [(-b.alpha, 0.0), (b.alpha, 0.0)],
+                orange.stroke_width(5),
+            ))
+            .map_err(draw_err)?
+            .label(format!("projection on u1: ±α = ±{}", fmt_short(b.alpha)))
+            .legend(dashed_key!(orange));
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, -b.beta), (0.0, b.beta)],
+                green.stroke_width(5),
+            ))
+            .map_err(draw_err)?
+            .label(format!("projection on u3: ±β = ±{}", fmt_short(b.beta)))
+            .legend(dashed_key!(green));
+        chart
+            .draw_series(
+                [(tangent[0], orange), (tangent[1], green)]
+                    .into_iter()
+                    .flat_map(|(t, c)| {
+                        [(t.x, t.y), (-t.x, -t.y)].map(|p| Circle::new(p, 5, c.filled()))
+                    }),
+            )
+            .map_err(draw_err)?;
+        series_labels(&mut chart, SeriesLabelPosition::UpperLeft)?;
+        Ok(())
+    })
+}
+
+/// α/u1* and β/u2* against the relative angle δ = θ_w − φ over [−180°, 180°], with the
+/// admissible intervals (both ratios ≤ 1, seed 002 figure 7) shaded and the limit 1 dashed.
+///
+/// # Errors
+/// [`Error::Verification`] if plotters fails.
+pub fn admissible_chart(
+    drive: &crate::nonholonomic::DiffDrive,
+    limits: &crate::nonholonomic::Limits,
+    title: &str,
+) -> Result<String> {
+    use crate::nonholonomic::Admissible;
+    let ymax = 3.0;
+    let curve = |f: &dyn Fn(f64) -> f64| -> Vec<Vec<(f64, f64)>> {
+        // Split where a ratio leaves the chart (it blows up at ±90°), ending each piece on
+        // the top edge.
+        let mut parts: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        let mut above = false;
+        for k in 0..=3600 {
+            let d = -180.0 + 0.1 * k as f64;
+            let v = drive.bounds(d.to_radians()).map(|b| f(b.alpha)).ok();
+            match v {
+                Some(v) if v <= ymax => {
+                    if let Some(part) = parts.last_mut() {
+                        if above {
+                            part.push((d, ymax));
+                        }
+                        part.push((d, v));
+                    }
+                    above = false;
+                }
+                _ => {
+                    if !above {
+                        if let Some(part) = parts.last_mut() {
+                            part.push((d, ymax));
+                        }
+                        parts.push(Vec::new());
+                    }
+                    above = true;
+                }
+            }
+        }
+        parts.retain(|p| p.len() > 1);
+        parts
+    };
+    let (u1, u2, l) = (limits.u1_max, limits.u2_max, drive.lss());
+    let alpha_ratio = curve(&|alpha| alpha / u1);
+    let beta_ratio = curve(&|alpha| alpha / (l * u2));
+    render_svg(|root| {
+        let mut chart = axes_chart(
+            root,
+            title,
+            (-180.0, 180.0),
+            (0.0, ymax),
+            (
+                "relative angle θ_w − φ (degrees)",
+                "required fraction of the limit",
+            ),
+        )?;
+        let green = colour(2);
+        if let Admissible::Intervals {
+            intervals,
+            half_width,
+            ..
+        } = drive.admissible(limits)
+        {
+            let mut label = Some(format!(
+                "admissible: |θ_w − φ| ≤ {}° or |θ_w − φ − 180°| ≤ {}°",
+                fmt_short(half_width.to_degrees()),
+                fmt_short(half_width.to_degrees())
+            ));
+            for iv in intervals {
+                // The interval around 180° wraps: draw it as [start, 180] and [−180, end − 360].
+                let (a, b) = (iv.start.to_degrees(), iv.end.to_degrees());
+                let pieces: Vec<(f64, f64)> = if b > 180.0 {
+                    vec![(a, 180.0), (-180.0, b - 360.0)]
+                } else {
+                    vec![(a, b)]
+                };
+                for (a, b) in pieces {
+                    let s = chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [(a, 0.0), (b, ymax)],
+                            green.mix(BAND_OPACITY).filled(),
+                        )))
+                        .map_err(draw_err)?;
+                    if let Some(text) = label.take() {
+                        s.label(text).legend(move |(x, y)| {
+                            Rectangle::new(
+                                [(x, y - 5), (x + 24, y + 5)],
+                                green.mix(BAND_OPACITY).filled(),
+                            )
+                        });
+                    }
+                }
+            }
+        }
+        for (parts, c, text) in [
+            (
+                &alpha_ratio,
+                colour(0),
+                format!("α / u1* (u1* = {})", fmt_short(u1)),
+            ),
+            (
+                &beta_ratio,
+                colour(3),
+                format!("β / u2* (u2* = {}, l = {})", fmt_short(u2), fmt_short(l)),
+            ),
+        ] {
+            for (i, part) in parts.iter().enumerate() {
+                let s = chart
+                    .draw_series(LineSeries::new(
+                        part.iter().copied(),
+                        c.stroke_width(LINE_WIDTH),
+                    ))
+                    .map_err(draw_err)?;
+                if i == 0 {
+                    s.label(text.clone()).legend(legend_line(c));
+                }
+            }
+        }
+        dashed_segment(
+            &mut chart,
+            (-180.0, 1.0),
+            (180.0, 1.0),
+            KEY_BLACK.stroke_width(LINE_WIDTH),
+        )?;
+        for x in [-90.0, 90.0] {
+            chart
+                .draw_series(LineSeries::new(
+                    [(x, 0.0), (x, ymax)],
+                    OBSTACLE_GREY.stroke_width(1),
+                ))
+                .map_err(draw_err)?;
+        }
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(draw_err)?
+            .label("dashed: the limit (ratio 1); grey: wheels perpendicular to the rod")
+            .legend(dashed_key!(KEY_BLACK));
+        series_labels(&mut chart, SeriesLabelPosition::LowerMiddle)?;
+        Ok(())
+    })
+}
+
+/// Data ranges that contain `points` with a margin and have the plotting area's aspect
+/// ratio, so that lengths and angles in the plane are drawn true.
+fn equal_aspect(points: impl Iterator<Item = (f64, f64)>, aspect: f64) -> ((f64, f64), (f64, f64)) {
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (x, y) in points {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(x0.is_finite() && y0.is_finite()) {
+        return ((-1.0, 1.0), (-1.0, 1.0));
+    }
+    let (mut w, mut h) = ((x1 - x0).max(1e-9) * 1.1, (y1 - y0).max(1e-9) * 1.1);
+    if w / h < aspect {
+        w = h * aspect;
+    } else {
+        h = w / aspect;
+    }
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    ((cx - 0.5 * w, cx + 0.5 * w), (cy - 0.5 * h, cy + 0.5 * h))
+}
+
+/// Width / height of the plotting area of a plane figure (canvas minus margins, caption and
+/// label areas).
+const PLANE_ASPECT: f64 = (960.0 - 32.0 - 70.0) / (600.0 - 32.0 - 48.0 - 40.0);
+
+fn plane_chart<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    (x, y): ((f64, f64), (f64, f64)),
+) -> Result<ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    axes_chart(root, title, x, y, ("x (length units)", "y (length units)"))
+}
+
+/// Renders a figure on a fresh white canvas to an SVG string.
+fn render_svg(
+    draw: impl for<'b> FnOnce(&DrawingArea<SVGBackend<'b>, Shift>) -> Result<()>,
+) -> Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, FIGURE_SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        draw(&root)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
+
+/// A titled Cartesian chart over `x` × `y` with the house mesh and axis descriptions.
+fn axes_chart<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (x_desc, y_desc): (&str, &str),
+) -> Result<ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, TITLE_SIZE))
+        .margin(16)
+        .x_label_area_size(48)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(draw_err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&|x| fmt_short(*x))
+        .y_label_formatter(&|y| fmt_short(*y))
+        .axis_desc_style((FONT, LABEL_SIZE))
+        .label_style((FONT, TICK_SIZE))
+        .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
+        .draw()
+        .map_err(draw_err)?;
+    Ok(chart)
+}
+
+/// The corner rule's geometry (seed 002, figure 6), drawn from the four angles: the obstacle
+/// corner with internal angle p, the target's straight approach at q to the edge, the rod at
+/// γ_i and at γ_f (observer → target at those angles to the velocity), the perpendicular to
+/// the velocity dashed, and the verdict in the title.
+///
+/// # Errors
+/// [`Error::Verification`] if plotters fails.
+pub fn corner_chart(angles: &crate::nonholonomic::CornerAngles, title: &str) -> Result<String> {
+    use crate::path::{unit, Vec2};
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let CornerAngles {
+        p,
+        q,
+        gamma_i,
+        gamma_f,
+    } = *angles;
+    // Corner at the origin, first edge along −x, obstacle clockwise below it.
+    let wedge = [Vec2::zeros(), unit(PI) * 4.0, unit(PI + p) * 4.0];
+    let heading = -q;
+    let target = unit(PI - q) * 1.6;
+    let start = unit(PI - q) * 3.6;
+    // Observer on the free side: O = T − l·u(h − γ).
+    let rod_end = |g: f64| target - unit(heading - g);
+    let (oi, of) = (rod_end(gamma_i), rod_end(gamma_f));
+    let perp = unit(heading + FRAC_PI_2) * 0.7;
+    let pts: Vec<(f64, f64)> = wedge
+        .iter()
+        .chain([start, target, oi, of, target + perp, target - perp].iter())
+        .map(|v| (v.x, v.y))
+        .chain([(1.0, 0.5)])
+        .collect();
+    let ranges = equal_aspect(pts.into_iter(), PLANE_ASPECT);
+    render_svg(|root| {
+        let mut chart = plane_chart(root, title, ranges)?;
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                wedge.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>(),
+                OBSTACLE_GREY.filled(),
+            )))
+            .map_err(draw_err)?
+            .label(format!(
+                "obstacle, internal angle p = {}°",
+                fmt_short(p.to_degrees())
+            ))
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 24, y + 5)], OBSTACLE_GREY.filled()));
+        let black = KEY_BLACK;
+        chart
+            .draw_series(LineSeries::new(
+                [(start.x, start.y), (0.0, 0.0)],
+                black.stroke_width(LINE_WIDTH),
+            ))
+            .map_err(draw_err)?
+            .label(format!(
+                "target's straight approach, q = {}° to the edge",
+                fmt_short(q.to_degrees())
+            ))
+            .legend(legend_line(black));
+        dashed_segment(
+            &mut chart,
+            ((target - perp).x, (target - perp).y),
+            ((target + perp).x, (target + perp).y),
+            OBSTACLE_GREY.stroke_width(LINE_WIDTH),
+        )?;
+        for (o, g, c, name) in [
+            (oi, gamma_i, colour(0), "initial"),
+            (of, gamma_f, colour(3), "final"),
+        ] {
+            chart
+                .draw_series(LineSeries::new(
+                    [(target.x, target.y), (o.x, o.y)],
+                    c.stroke_width(3),
+                ))
+                .map_err(draw_err)?
+                .label(format!("{name} rod, γ = {}°", fmt_short(g.to_degrees())))
+                .legend(legend_line(c));
+            chart
+                .draw_series(std::iter::once(Circle::new((o.x, o.y), 6, c.filled())))
+                .map_err(draw_err)?;
+        }
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (target.x, target.y),
+                6,
+                black.filled(),
+            )))
+            .map_err(draw_err)?;
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(draw_err)?
+            .label("dashed: perpendicular to the target's velocity (γ = 90°)")
+            .legend(dashed_key!(OBSTACLE_GREY));
+        series_labels(&mut chart, SeriesLabelPosition::LowerRight)?;
+        Ok(())
+    })
+}
+
+/// A simulated differential-drive run: obstacles grey, the target's and the observer's
+/// trajectories, rod snapshots at regular times (faint, with the observer's wheel heading as
+/// a short tick) and the point where the target got away.
+///
+/// # Errors
+/// [`Error::Verification`] if plotters fails.
+pub fn diffdrive_run_chart(
+    scene: &crate::nonholonomic::Scene,
+    run: &crate::nonholonomic::Run,
+    title: &str,
+) -> Result<String> {
+    use crate::nonholonomic::RunOutcome;
+    use crate::path::unit;
+    let samples = &run.samples;
+    let pts = samples
+        .iter()
+        .flat_map(|s| [(s.target.x, s.target.y), (s.observer.x, s.observer.y)])
+        .chain(scene.obstacles().iter().flatten().map(|v| (v.x, v.y)))
+        .chain(scene.boundary().into_iter().flatten().map(|v| (v.x, v.y)));
+    let ranges = equal_aspect(pts, PLANE_ASPECT);
+    let span = (ranges.0 .1 - ranges.0 .0).max(ranges.1 .1 - ranges.1 .0);
+    render_svg(|root| {
+        let mut chart = plane_chart(root, title, ranges)?;
+        if let Some(b) = scene.boundary() {
+            let mut ring: Vec<(f64, f64)> = b.iter().map(|v| (v.x, v.y)).collect();
+            ring.push(ring[0]);
+            chart
+                .draw_series(LineSeries::new(ring, KEY_BLACK.stroke_width(LINE_WIDTH)))
+                .map_err(draw_err)?;
+        }
+        for (i, o) in scene.obstacles().iter().enumerate() {
+            let s = chart
+                .draw_series(std::iter::once(Polygon::new(
+                    o.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>(),
+                    OBSTACLE_GREY.filled(),
+                )))
+                .map_err(draw_err)?;
+            if i == 0 {
+                s.label("obstacle").legend(|(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 24, y + 5)], OBSTACLE_GREY.filled())
+                });
+            }
+        }
+        // Rod snapshots: about 24 over the run, plus the last state.
+        let every = (samples.len() / 24).max(1);
+        let snaps: Vec<_> = samples
+            .iter()
+            .step_by(every)
+            .chain(samples.last())
+            .collect();
+        let rod_colour = colour(4);
+        for (i, s) in snaps.iter().enumerate() {
+            let r = chart
+                .draw_series(LineSeries::new(
+                    [(s.target.x, s.target.y), (s.observer.x, s.observer.y)],
+                    rod_colour.mix(0.6).stroke_width(1),
+                ))
+                .map_err(draw_err)?;
+            if i == 0 {
+                r.label("rod snapshots (tick: wheel heading)")
+                    .legend(legend_line(rod_colour));
+            }
+            let tick = s.observer + unit(s.wheel) * (0.025 * span);
+            chart
+                .draw_series(LineSeries::new(
+                    [(s.observer.x, s.observer.y), (tick.x, tick.y)],
+                    colour(5).stroke_width(2),
+                ))
+                .map_err(draw_err)?;
+        }
+        for (pts, c, name) in [
+            (
+                samples
+                    .iter()
+                    .map(|s| (s.target.x, s.target.y))
+                    .collect::<Vec<_>>(),
+                KEY_BLACK,
+                "target",
+            ),
+            (
+                samples
+                    .iter()
+                    .map(|s| (s.observer.x, s.observer.y))
+                    .collect::<Vec<_>>(),
+                colour(0),
+                "observer (differential drive)",
+            ),
+        ] {
+            chart
+                .draw_series(LineSeries::new(pts, c.stroke_width(LINE_WIDTH)))
+                .map_err(draw_err)?
+                .label(name)
+                .legend(legend_line(c));
+        }
+        if let (RunOutcome::Escaped { .. }, Some(s)) = (run.outcome, samples.last()) {
+            let c = colour(3);
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    (s.target.x, s.target.y),
+                    7,
+                    c.filled(),
+                )))
+                .map_err(draw_err)?
+                .label("target gets away here")
+                .legend(move |(x, y)| Circle::new((x + 12, y), 6, c.filled()));
+            chart
+                .draw_series(LineSeries::new(
+                    [(s.target.x, s.target.y), (s.observer.x, s.observer.y)],
+                    c.stroke_width(3),
+                ))
+                .map_err(draw_err)?;
+        }
+        series_labels(&mut chart, SeriesLabelPosition::UpperRight)?;
+        Ok(())
+    })
 }
 
 #[cfg(test)]

@@ -1,0 +1,560 @@
+//! When the target wins at a corner (seed 002 §V).
+//!
+//! # The angles
+//!
+//! A target runs straight toward a convex obstacle corner (a reflex vertex of free space)
+//! and turns sharply around it. **p** is the obstacle's internal angle at the corner, **q**
+//! the angle between the target's path and the obstacle edge it approaches along. **γ** is
+//! the angle, in [0, π], between the target's velocity and the line of sight from the
+//! observer to the target (the rod as the seed's section III orients it, observer → target):
+//! γ < π/2 means the target is moving away from the observer, which trails behind it;
+//! γ > π/2 means the observer is ahead. γ_i is its value at the start, γ_f the value the rod
+//! must reach before the target rounds the corner.
+//!
+//! # Why the target wins (and how vigil reads the seed)
+//!
+//! Keeping the distance with the wheels at δ = θ_w − φ leaves the observer no say over the
+//! rod's rate (module docs of [`super`]): for a target running straight with heading h, the
+//! rod u(φ) (target → observer) at γ' = φ − h from the velocity turns at
+//! l·φ̇ = Vt·sin(γ' + δ)/cos δ. With the rod perpendicular to the velocity, γ' = ±π/2, this
+//! is ±Vt/l whatever δ is: the rod always swings backwards there, from ahead of the target to
+//! behind it. Swinging it forwards needs cos δ = 0 — the wheels perpendicular to the rod,
+//! equation 19 — where the antagonistic target breaks the distance. So an observer that
+//! trails the target (γ_i < π/2) can never get ahead of it (γ_f > π/2) while it runs straight.
+//!
+//! At the corner, the rod must end on the far side of the second edge before the target
+//! turns; the smallest such γ is γ_f = π − p − q ([`least_final_gamma`]), reached by turning
+//! the rod away from the obstacle (the other way sweeps it through the obstacle). So
+//! p + q < π/2 is exactly the case γ_f > π/2. The seed's rule, implemented by [`decide`]:
+//!
+//! ```text
+//! p + q < π/2  and  γ_i < π/2 < γ_f   ⇒   the target wins.
+//! ```
+//!
+//! The seed gives no converse: in every other case vigil answers "undecided" and says which
+//! condition failed. Equalities count as failures (the inequalities are strict), with
+//! [`crate::angle::ANGLE_EPS`] slack.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use serde::Serialize;
+
+use super::scenario::Scene;
+use crate::angle::{ccw_delta, wrap_pi, ANGLE_EPS};
+use crate::error::{require_finite, Error, Result};
+use crate::path::Vec2;
+
+/// The four angles of the seed's corner condition (radians).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CornerAngles {
+    /// Internal angle p of the obstacle at the corner, in (0, π).
+    pub p: f64,
+    /// Angle q between the obstacle edge and the target's path, in [0, π).
+    pub q: f64,
+    /// Initial γ_i, in [0, π].
+    pub gamma_i: f64,
+    /// Final γ_f, in [0, π].
+    pub gamma_f: f64,
+}
+
+impl CornerAngles {
+    /// Checked angles.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `p-deg`, `q-deg`, `gamma-i-deg` or `gamma-f-deg`
+    /// for a non-finite angle or one outside its range.
+    pub fn new(p: f64, q: f64, gamma_i: f64, gamma_f: f64) -> Result<Self> {
+        let check = |name: &str, v: f64, ok: bool, range: &str| -> Result<()> {
+            require_finite(name, v)?;
+            if ok {
+                Ok(())
+            } else {
+                Err(Error::invalid(
+                    name,
+                    format!("must lie in {range}"),
+                    format!("{}°", v.to_degrees()),
+                ))
+            }
+        };
+        check(
+            "p-deg",
+            p,
+            p > 0.0 && p < PI,
+            "(0°, 180°) (a convex corner)",
+        )?;
+        check("q-deg", q, (0.0..PI).contains(&q), "[0°, 180°)")?;
+        for (name, g) in [("gamma-i-deg", gamma_i), ("gamma-f-deg", gamma_f)] {
+            check(name, g, (0.0..=PI).contains(&g), "[0°, 180°]")?;
+        }
+        Ok(CornerAngles {
+            p,
+            q,
+            gamma_i,
+            gamma_f,
+        })
+    }
+}
+
+/// A condition of the seed's rule that does not hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UndecidedReason {
+    /// p + q ≥ π/2: the corner is not sharp enough for the seed's argument.
+    WideCorner,
+    /// γ_i ≥ π/2: the observer is not behind the target to begin with.
+    ObserverNotBehind,
+    /// γ_f ≤ π/2: the rotation does not cross the perpendicular.
+    NoPerpendicularCrossing,
+}
+
+impl UndecidedReason {
+    /// One sentence for people.
+    pub fn describe(self) -> &'static str {
+        match self {
+            UndecidedReason::WideCorner => "p + q ≥ 90°: the corner is not sharp enough",
+            UndecidedReason::ObserverNotBehind => {
+                "γ_i ≥ 90°: the observer does not start behind the target"
+            }
+            UndecidedReason::NoPerpendicularCrossing => {
+                "γ_f ≤ 90°: the rod need not pass perpendicular to the target's velocity"
+            }
+        }
+    }
+}
+
+/// The verdict of the seed's corner rule.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(tag = "winner", rename_all = "lowercase")]
+pub enum CornerDecision {
+    /// p + q < π/2 and γ_i < π/2 < γ_f: the rod would have to pass perpendicular to the
+    /// target's velocity with the wheels perpendicular to the rod; no observer strategy
+    /// survives an antagonistic target.
+    Target,
+    /// The seed's sufficient condition does not apply; `reasons` lists what fails.
+    Undecided {
+        /// The failing conditions, in the order p + q, γ_i, γ_f.
+        reasons: Vec<UndecidedReason>,
+    },
+}
+
+impl CornerDecision {
+    /// One sentence for people.
+    pub fn reason(&self) -> String {
+        match self {
+            CornerDecision::Target => "p + q < 90° and γ_i < 90° < γ_f: the rod must pass \
+                perpendicular to the target's velocity, which needs the wheels perpendicular \
+                to the rod (seed 002, eq. 19); the target wins"
+                .to_string(),
+            CornerDecision::Undecided { reasons } => {
+                let parts: Vec<&str> = reasons.iter().map(|r| r.describe()).collect();
+                format!("the seed's condition does not apply: {}", parts.join("; "))
+            }
+        }
+    }
+}
+
+/// The seed's corner rule (section V).
+///
+/// ```
+/// use vigil::nonholonomic::{decide, CornerAngles, CornerDecision};
+/// let deg = f64::to_radians;
+/// let a = CornerAngles::new(deg(30.0), deg(20.0), deg(10.0), deg(130.0))?;
+/// assert_eq!(decide(&a), CornerDecision::Target);
+/// # Ok::<(), vigil::Error>(())
+/// ```
+pub fn decide(a: &CornerAngles) -> CornerDecision {
+    let mut reasons = Vec::new();
+    if a.p + a.q >= FRAC_PI_2 - ANGLE_EPS {
+        reasons.push(UndecidedReason::WideCorner);
+    }
+    if a.gamma_i >= FRAC_PI_2 - ANGLE_EPS {
+        reasons.push(UndecidedReason::ObserverNotBehind);
+    }
+    if a.gamma_f <= FRAC_PI_2 + ANGLE_EPS {
+        reasons.push(UndecidedReason::NoPerpendicularCrossing);
+    }
+    if reasons.is_empty() {
+        CornerDecision::Target
+    } else {
+        CornerDecision::Undecided { reasons }
+    }
+}
+
+/// The smallest final γ that puts the rod beyond the corner's far edge: π − p − q (clamped
+/// to [0, π]). It exceeds π/2 exactly when p + q < π/2.
+pub fn least_final_gamma(p: f64, q: f64) -> f64 {
+    (PI - p - q).clamp(0.0, PI)
+}
+
+/// γ for a target heading `heading` and a rod angle `rod` (O = T + l·u(φ)): the angle in
+/// [0, π] between the velocity and the direction observer → target, u(φ + π).
+pub fn gamma(heading: f64, rod: f64) -> f64 {
+    wrap_pi(rod + PI - heading).abs()
+}
+
+/// A corner found in a scene: the obstacle vertex a straight approach runs into.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Corner {
+    /// The vertex.
+    pub vertex: Vec2,
+    /// Index of the obstacle (in scene order).
+    pub obstacle: usize,
+    /// Internal angle p of the obstacle there.
+    pub p: f64,
+    /// Angle q between the approach and the edge it runs along.
+    pub q: f64,
+    /// Heading of the approach.
+    pub heading: f64,
+}
+
+impl Corner {
+    /// The convex obstacle vertex nearest to `to`, the end of a straight approach from
+    /// `from`, with p its internal angle and q the angle between the approach and the
+    /// vertex's edge whose direction (toward the vertex) is closest to the approach's.
+    /// `None` when the scene has no convex obstacle vertex or the approach has no length.
+    pub fn locate(scene: &Scene, from: Vec2, to: Vec2) -> Option<Corner> {
+        let dir = to - from;
+        if dir.norm() == 0.0 {
+            return None;
+        }
+        let heading = dir.y.atan2(dir.x);
+        let angle = |v: Vec2| v.y.atan2(v.x);
+        let mut best: Option<(f64, Corner)> = None;
+        for (k, poly) in scene.obstacles().iter().enumerate() {
+            let n = poly.len();
+            let area2: f64 = (0..n)
+                .map(|i| {
+                    let (a, b) = (poly[i], poly[(i + 1) % n]);
+                    a.x * b.y - a.y * b.x
+                })
+                .sum();
+            for i in 0..n {
+                let (prev, v, next) = (poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]);
+                // Interior angle: counter-clockwise from the next edge to the previous one for
+                // a counter-clockwise polygon, the other way for a clockwise one.
+                let (a_next, a_prev) = (angle(next - v), angle(prev - v));
+                let p = if area2 > 0.0 {
+                    ccw_delta(a_next, a_prev)
+                } else {
+                    ccw_delta(a_prev, a_next)
+                };
+                if !(p > 0.0 && p < PI) {
+                    continue;
+                }
+                let toward = |w: Vec2| wrap_pi(angle(v - w) - heading).abs();
+                let q = toward(prev).min(toward(next));
+                let dist = (v - to).norm();
+                if best.as_ref().is_none_or(|(d, _)| dist < *d) {
+                    best = Some((
+                        dist,
+                        Corner {
+                            vertex: v,
+                            obstacle: k,
+                            p,
+                            q,
+                            heading,
+                        },
+                    ));
+                }
+            }
+        }
+        best.map(|(_, c)| c)
+    }
+
+    /// The seed's angles for this corner, with γ_i from the initial rod angle and γ_f the
+    /// least final angle π − p − q.
+    ///
+    /// # Errors
+    /// As [`CornerAngles::new`] (q ≥ π: an approach that runs away from the corner).
+    pub fn angles(&self, initial_rod: f64) -> Result<CornerAngles> {
+        CornerAngles::new(
+            self.p,
+            self.q,
+            gamma(self.heading, initial_rod),
+            least_final_gamma(self.p, self.q),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::simulate::{
+        simulate, EscapeReason, InitialState, RunOutcome, SimSettings, TargetMotion, WheelPolicy,
+    };
+    use super::super::{DiffDrive, Limits};
+    use super::*;
+    use crate::path::{unit, TargetPath};
+
+    fn deg(x: f64) -> f64 {
+        x.to_radians()
+    }
+
+    /// The rule on cases worked by hand.
+    ///
+    /// | p   | q   | γ_i | γ_f | p+q | γ_i<90 | γ_f>90 | winner                         |
+    /// |-----|-----|-----|-----|-----|--------|--------|--------------------------------|
+    /// | 30  | 20  | 10  | 130 | 50  | yes    | yes    | target (π−p−q = 130: the least γ_f) |
+    /// | 45  | 30  | 0   | 105 | 75  | yes    | yes    | target                         |
+    /// | 10  | 5   | 89  | 91  | 15  | yes    | yes    | target (just)                  |
+    /// | 60  | 40  | 10  | 130 | 100 | yes    | yes    | undecided: wide corner         |
+    /// | 30  | 60  | 10  | 130 | 90  | yes    | yes    | undecided: p+q = 90 not < 90   |
+    /// | 30  | 20  | 100 | 130 | 50  | no     | yes    | undecided: observer ahead      |
+    /// | 30  | 20  | 90  | 130 | 50  | no (=) | yes    | undecided: γ_i = 90 not < 90   |
+    /// | 30  | 20  | 10  | 80  | 50  | yes    | no     | undecided: no crossing         |
+    /// | 30  | 20  | 10  | 90  | 50  | yes    | no (=) | undecided: γ_f = 90 not > 90   |
+    /// | 80  | 30  | 100 | 45  | 110 | no     | no     | undecided: all three fail      |
+    #[test]
+    fn hand_worked_table() {
+        use CornerDecision::{Target, Undecided};
+        use UndecidedReason::*;
+        let cases: [(f64, f64, f64, f64, CornerDecision); 10] = [
+            (30.0, 20.0, 10.0, 130.0, Target),
+            (45.0, 30.0, 0.0, 105.0, Target),
+            (10.0, 5.0, 89.0, 91.0, Target),
+            (
+                60.0,
+                40.0,
+                10.0,
+                130.0,
+                Undecided {
+                    reasons: vec![WideCorner],
+                },
+            ),
+            (
+                30.0,
+                60.0,
+                10.0,
+                130.0,
+                Undecided {
+                    reasons: vec![WideCorner],
+                },
+            ),
+            (
+                30.0,
+                20.0,
+                100.0,
+                130.0,
+                Undecided {
+                    reasons: vec![ObserverNotBehind],
+                },
+            ),
+            (
+                30.0,
+                20.0,
+                90.0,
+                130.0,
+                Undecided {
+                    reasons: vec![ObserverNotBehind],
+                },
+            ),
+            (
+                30.0,
+                20.0,
+                10.0,
+                80.0,
+                Undecided {
+                    reasons: vec![NoPerpendicularCrossing],
+                },
+            ),
+            (
+                30.0,
+                20.0,
+                10.0,
+                90.0,
+                Undecided {
+                    reasons: vec![NoPerpendicularCrossing],
+                },
+            ),
+            (
+                80.0,
+                30.0,
+                100.0,
+                45.0,
+                Undecided {
+                    reasons: vec![WideCorner, ObserverNotBehind, NoPerpendicularCrossing],
+                },
+            ),
+        ];
+        for (p, q, gi, gf, expected) in cases {
+            let a = CornerAngles::new(deg(p), deg(q), deg(gi), deg(gf)).unwrap();
+            assert_eq!(decide(&a), expected, "p {p} q {q} γi {gi} γf {gf}");
+        }
+        // The least final angle: 180 − p − q, and it is > 90 exactly when p + q < 90.
+        assert!((least_final_gamma(deg(30.0), deg(20.0)) - deg(130.0)).abs() < 1e-12);
+        for p in (5..180).step_by(7) {
+            for q in (0..180).step_by(11) {
+                let (p, q) = (deg(p as f64), deg(q as f64));
+                let gf = least_final_gamma(p, q);
+                assert_eq!(gf > FRAC_PI_2 + ANGLE_EPS, p + q < FRAC_PI_2 - ANGLE_EPS);
+            }
+        }
+        for bad in [
+            (0.0, 10.0, 10.0, 10.0),
+            (180.0, 10.0, 10.0, 10.0),
+            (30.0, -1.0, 10.0, 10.0),
+            (30.0, 10.0, 181.0, 10.0),
+        ] {
+            assert!(CornerAngles::new(deg(bad.0), deg(bad.1), deg(bad.2), deg(bad.3)).is_err());
+        }
+    }
+
+    /// The dynamic fact behind the rule, by simulation: against a target running straight,
+    /// an observer that trails it (γ < 90°) gets ahead only through the configuration of
+    /// equation 19, wheels perpendicular to the rod at the instant the rod is perpendicular
+    /// to the velocity — where α = Vt/|cos δ| is unbounded, so an antagonistic target that
+    /// stopped cooperating would break the distance whatever u1* is. Wheel policies: u2 = u3
+    /// and biases up to ±u2*, which steer δ (and with it the rod) as hard as the limits allow.
+    #[test]
+    fn a_trailing_observer_gets_ahead_only_with_perpendicular_wheels() {
+        let drive = DiffDrive::new(1.0, 1.0).unwrap();
+        let limits = Limits::new(4.0, 3.0).unwrap();
+        let path = TargetPath::straight(Vec2::zeros(), 0.0, 1.0).unwrap();
+        let (mut kept, mut crossings, mut worst_cos): (usize, usize, f64) = (0, 0, 0.0);
+        for gamma_i in [5.0, 40.0, 80.0] {
+            for relative in [-60.0, -20.0, 0.0, 30.0, 70.0, 150.0] {
+                for bias in [
+                    None,
+                    Some(-3.0),
+                    Some(-1.0),
+                    Some(-0.3),
+                    Some(0.3),
+                    Some(1.0),
+                    Some(3.0),
+                ] {
+                    // Observer behind and to the left: O→T makes γ_i with the heading 0.
+                    let start = InitialState {
+                        target: Vec2::zeros(),
+                        rod: PI - deg(gamma_i),
+                        relative: deg(relative),
+                    };
+                    let policy = bias.map_or(WheelPolicy::FollowRod, WheelPolicy::Bias);
+                    let settings = SimSettings {
+                        duration: 6.0,
+                        ..SimSettings::default()
+                    };
+                    let run = simulate(
+                        &drive,
+                        &limits,
+                        &Scene::free_plane(),
+                        &start,
+                        &TargetMotion::Path(path.clone()),
+                        policy,
+                        &settings,
+                    )
+                    .unwrap();
+                    if run.outcome == RunOutcome::Maintained {
+                        kept += 1;
+                    }
+                    assert!(gamma(0.0, run.samples[0].rod) < FRAC_PI_2);
+                    for w in run.samples.windows(2) {
+                        let (g0, g1) = (gamma(0.0, w[0].rod), gamma(0.0, w[1].rod));
+                        if g0 < FRAC_PI_2 && g1 >= FRAC_PI_2 {
+                            crossings += 1;
+                            let c = (w[0].wheel - w[0].rod)
+                                .cos()
+                                .abs()
+                                .min((w[1].wheel - w[1].rod).cos().abs());
+                            worst_cos = worst_cos.max(c);
+                            assert!(
+                                c < 0.01,
+                                "γ_i {gamma_i}, δ {relative}, {policy:?}: crossed at t = {} \
+                                 with |cos δ| = {c}",
+                                w[0].t
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        // Many runs kept the distance throughout, and the check met real crossings.
+        assert!(kept > 30, "{kept}");
+        eprintln!(
+            "{crossings} forward crossings of the perpendicular, largest |cos δ| there: {worst_cos:e}"
+        );
+    }
+
+    /// A sharp corner: obstacle internal angle p = 35°, approach at q = 20°, the target
+    /// turning around the corner along the far edge. The rule says the target wins, and the
+    /// simulation agrees for every initial wheel offset the limits (u1* = u2* = 5) admit, on
+    /// both sides of the path: the target hides behind the corner (or, trailing on the
+    /// obstacle's side, drives the observer into it). A wide corner (p = 80°, q = 30°,
+    /// least γ_f = 70°) is undecided by the rule, and there an observer trailing at δ = 55°
+    /// with u1* = u2* = 2 keeps the target through the turn.
+    #[test]
+    fn corner_simulations_agree_with_the_rule() {
+        let drive = DiffDrive::new(1.0, 1.0).unwrap();
+        let wedge = |p: f64| vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0];
+        let route = |p: f64, q: f64| {
+            let out = unit(deg(p) / 2.0); // outward bisector of the corner
+            vec![
+                unit(PI - deg(q)) * 5.0,
+                out * 0.02,
+                unit(PI + deg(p)) * 4.0 + unit(PI + deg(p) + FRAC_PI_2) * 0.02,
+            ]
+        };
+        let run_corner = |p: f64, q: f64, relative: f64, limits: Limits| {
+            let scene = Scene::new(None, vec![wedge(p)]).unwrap();
+            let vertices = route(p, q);
+            let path = TargetPath::polyline(&vertices, 1.0).unwrap();
+            let heading = (vertices[1] - vertices[0])
+                .y
+                .atan2((vertices[1] - vertices[0]).x);
+            // Trail on the free side at the equilibrium γ = |δ| of u2 = u3.
+            let rod = heading + PI - deg(relative);
+            let corner = Corner::locate(&scene, vertices[0], vertices[1]).unwrap();
+            let angles = corner.angles(rod).unwrap();
+            let start = InitialState {
+                target: vertices[0],
+                rod,
+                relative: deg(relative),
+            };
+            let settings = SimSettings {
+                duration: 12.0,
+                ..SimSettings::default()
+            };
+            let run = simulate(
+                &drive,
+                &limits,
+                &scene,
+                &start,
+                &TargetMotion::Path(path),
+                WheelPolicy::FollowRod,
+                &settings,
+            )
+            .unwrap();
+            (angles, run)
+        };
+        let limits = Limits::new(5.0, 5.0).unwrap();
+        let mut runs = 0;
+        for relative in (-15..=15).map(|k| 5.0 * k as f64) {
+            if drive.bounds(deg(relative)).unwrap().alpha > limits.u1_max {
+                continue;
+            }
+            runs += 1;
+            let (angles, run) = run_corner(35.0, 20.0, relative, limits);
+            assert!((angles.p - deg(35.0)).abs() < 1e-9);
+            assert!(
+                (angles.q - deg(20.0)).abs() < 0.5f64.to_radians(),
+                "{}",
+                angles.q
+            );
+            assert_eq!(decide(&angles), CornerDecision::Target);
+            assert!(run.proposition_i.holds);
+            assert!(
+                matches!(
+                    run.outcome,
+                    RunOutcome::Escaped {
+                        reason: EscapeReason::Occluded | EscapeReason::Collision,
+                        ..
+                    }
+                ),
+                "δ {relative}: {:?}",
+                run.outcome
+            );
+        }
+        assert!(runs >= 25, "{runs}");
+        let (angles, run) = run_corner(80.0, 30.0, 55.0, Limits::new(2.0, 2.0).unwrap());
+        assert!(matches!(decide(&angles), CornerDecision::Undecided { .. }));
+        assert_eq!(run.outcome, RunOutcome::Maintained, "{:?}", run.outcome);
+    }
+}
