@@ -39,6 +39,9 @@ pub enum Command {
     /// A table of escape distances over sweeps of angles and speeds (default: θ₀ = 0°, θ₁ from
     /// 15° to 360°, Vt/Vo ∈ {0.25, 0.5, 0.75, 0.9}, Vo = Lss = 1).
     Table(TableArgs),
+    /// The differential-drive (nonholonomic) observer: speed bounds α and β, admissible
+    /// wheel–rod angles, the corner rule and simulations of the strategy u2 = u3.
+    Diffdrive(DiffdriveArgs),
 }
 
 /// Linear solver inside Clarabel.
@@ -144,6 +147,151 @@ pub struct TableArgs {
     pub format: Format,
 }
 
+/// Arguments of `vigil diffdrive`.
+#[derive(Debug, Args)]
+pub struct DiffdriveArgs {
+    /// What to compute.
+    #[command(subcommand)]
+    pub command: DiffdriveCommand,
+}
+
+/// Subcommands of `vigil diffdrive`. Angles are in degrees; the relative angle is
+/// θ_w − φ, the wheel heading minus the rod angle (rod from target to observer).
+#[derive(Debug, Subcommand)]
+pub enum DiffdriveCommand {
+    /// α = Vt/|cos(θ_w − φ)| ≤ u1* and β = Vt/(l|cos(θ_w − φ)|) ≤ u2* at one relative angle.
+    Bounds(DiffBoundsArgs),
+    /// The intervals of θ_w − φ in which given limits u1*, u2* satisfy both bounds.
+    Admissible(DiffAdmissibleArgs),
+    /// The seed's corner rule: does the target win (p + q < 90° and γ_i < 90° < γ_f)?
+    Corner(DiffCornerArgs),
+    /// Simulate the strategy u2 = u3 (u1 from eq. 15) on a problem file.
+    Simulate(DiffSimulateArgs),
+}
+
+/// Arguments of `vigil diffdrive bounds`.
+#[derive(Debug, Args)]
+pub struct DiffBoundsArgs {
+    /// Target speed Vt (> 0).
+    #[arg(long, value_parser = parse_finite)]
+    pub vt: f64,
+    /// Rod (surveillance) length l (> 0).
+    #[arg(long, value_parser = parse_finite)]
+    pub lss: f64,
+    /// Relative angle θ_w − φ between the wheels and the rod, in degrees (not ±90°).
+    #[arg(long = "relative-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub relative_deg: f64,
+    /// Also compute α and β from the ellipse's axes (faer) and as SOCPs (Clarabel).
+    #[arg(long)]
+    pub cross_check: bool,
+    /// Draw the control ellipse with its projections to this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+/// Arguments of `vigil diffdrive admissible`.
+#[derive(Debug, Args)]
+pub struct DiffAdmissibleArgs {
+    /// Target speed Vt (> 0).
+    #[arg(long, value_parser = parse_finite)]
+    pub vt: f64,
+    /// Rod length l (> 0).
+    #[arg(long, value_parser = parse_finite)]
+    pub lss: f64,
+    /// Linear-speed limit u1* (> 0).
+    #[arg(long, value_parser = parse_finite)]
+    pub u1max: f64,
+    /// Turn-rate limit u2* in rad per time unit (> 0).
+    #[arg(long, value_parser = parse_finite)]
+    pub u2max: f64,
+    /// Draw α/u1* and β/u2* against θ_w − φ with the admissible intervals to this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+/// Arguments of `vigil diffdrive corner`. γ is the angle between the target's velocity and
+/// the line of sight observer → target (below 90°: the observer trails the target).
+#[derive(Debug, Args)]
+pub struct DiffCornerArgs {
+    /// Internal angle p of the obstacle at the corner, in (0°, 180°).
+    #[arg(long = "p-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub p_deg: f64,
+    /// Angle q between the obstacle edge and the target's path, in [0°, 180°).
+    #[arg(long = "q-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub q_deg: f64,
+    /// Initial γ_i in [0°, 180°].
+    #[arg(long = "gamma-i-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub gamma_i_deg: f64,
+    /// Final γ_f in [0°, 180°] (the corner needs at least 180° − p − q).
+    #[arg(long = "gamma-f-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub gamma_f_deg: f64,
+    /// Draw the corner, the approach and the two rods to this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+/// Target models of `vigil diffdrive simulate` besides a scripted path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DiffAdversary {
+    /// Random piecewise-constant velocities, |v| ≤ Vt (see `--seed`, `--hold`).
+    Random,
+    /// At each instant the velocity that needs the largest fraction of a control limit.
+    Antagonistic,
+}
+
+/// Arguments of `vigil diffdrive simulate`.
+#[derive(Debug, Args)]
+pub struct DiffSimulateArgs {
+    /// Problem file (name, vt, vo = u1*, lss, optional boundary, obstacles, target_paths,
+    /// initial; see docs/nonholonomic.md).
+    pub file: PathBuf,
+    /// Run the target along this named path of the file.
+    #[arg(long, value_name = "NAME", conflicts_with = "adversary")]
+    pub target_path: Option<String>,
+    /// Or move the target with this model, from `[initial] target`.
+    #[arg(long, value_enum)]
+    pub adversary: Option<DiffAdversary>,
+    /// Turn-rate limit u2* (rad per time unit).
+    #[arg(long, value_parser = parse_finite)]
+    pub u2max: f64,
+    /// Linear-speed limit u1* (default: the file's `vo`).
+    #[arg(long, value_parser = parse_finite)]
+    pub u1max: Option<f64>,
+    /// Initial relative angle θ_w − φ in degrees.
+    #[arg(long = "relative-deg", default_value_t = 0.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub relative_deg: f64,
+    /// Initial rod angle φ in degrees (default: the file's `[initial] rod_angle_deg`).
+    #[arg(long = "rod-angle-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub rod_angle_deg: Option<f64>,
+    /// Seed of `--adversary random`.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Time between velocity changes of `--adversary random`.
+    #[arg(long, default_value_t = 0.2, value_parser = parse_finite)]
+    pub hold: f64,
+    /// Integration step.
+    #[arg(long, default_value_t = 1e-3, value_parser = parse_finite)]
+    pub dt: f64,
+    /// Horizon.
+    #[arg(long, default_value_t = 20.0, value_parser = parse_finite)]
+    pub duration: f64,
+    /// Draw the run (obstacles, trajectories, rod snapshots) to this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Output format (`csv` writes the trajectory).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
 /// A list of numbers given as `a,b,START:STOP:STEP,...`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep(pub Vec<f64>);
@@ -232,6 +380,18 @@ const FLAGS: &[&str] = &[
     "theta1-deg",
     "ratio",
     "rows",
+    "relative-deg",
+    "u1max",
+    "u2max",
+    "p-deg",
+    "q-deg",
+    "gamma-i-deg",
+    "gamma-f-deg",
+    "rod-angle-deg",
+    "target-path",
+    "hold",
+    "dt",
+    "duration",
 ];
 
 /// One-line message for an error.
@@ -319,7 +479,182 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Bound(a) => bound(a),
         Command::Table(a) => table(a),
+        Command::Diffdrive(a) => diffdrive(a.command),
     }
+}
+
+fn diffdrive(command: DiffdriveCommand) -> Result<(), Failure> {
+    use crate::nonholonomic::{self as nh, report as nr};
+    let mut out = stdout_writer();
+    match command {
+        DiffdriveCommand::Bounds(a) => {
+            let drive = nh::DiffDrive::new(a.vt, a.lss)?;
+            let r = nr::bounds(&drive, a.relative_deg, a.cross_check)?;
+            if let Some(path) = &a.svg {
+                let title = format!(
+                    "Control ellipse, Vt = {}, l = {}, θ_w − φ = {}°: α = {}, β = {}",
+                    a.vt,
+                    a.lss,
+                    a.relative_deg,
+                    plot::fmt_short(r.alpha),
+                    plot::fmt_short(r.beta)
+                );
+                let e = drive.ellipse(a.relative_deg.to_radians())?;
+                write_file(path, plot::ellipse_chart(&e, &title)?.as_bytes())?;
+            }
+            nr::write_bounds(&mut out, &r, a.format)?;
+        }
+        DiffdriveCommand::Admissible(a) => {
+            let drive = nh::DiffDrive::new(a.vt, a.lss)?;
+            let limits = nh::Limits::new(a.u1max, a.u2max)?;
+            let r = nr::admissible(&drive, &limits);
+            if let Some(path) = &a.svg {
+                let title = format!(
+                    "Admissible wheel–rod angles, Vt = {}, l = {}, u1* = {}, u2* = {}",
+                    a.vt, a.lss, a.u1max, a.u2max
+                );
+                write_file(
+                    path,
+                    plot::admissible_chart(&drive, &limits, &title)?.as_bytes(),
+                )?;
+            }
+            nr::write_admissible(&mut out, &r, a.format)?;
+        }
+        DiffdriveCommand::Corner(a) => {
+            let angles = nh::CornerAngles::new(
+                a.p_deg.to_radians(),
+                a.q_deg.to_radians(),
+                a.gamma_i_deg.to_radians(),
+                a.gamma_f_deg.to_radians(),
+            )?;
+            let r = nr::corner(&angles);
+            if let Some(path) = &a.svg {
+                let title = format!(
+                    "Corner rule, p = {}°, q = {}°, γ_i = {}°, γ_f = {}°: winner {}",
+                    a.p_deg, a.q_deg, a.gamma_i_deg, a.gamma_f_deg, r.winner
+                );
+                write_file(path, plot::corner_chart(&angles, &title)?.as_bytes())?;
+            }
+            nr::write_corner(&mut out, &r, a.format)?;
+        }
+        DiffdriveCommand::Simulate(a) => diffdrive_simulate(&a, &mut out)?,
+    }
+    out.flush()?;
+    Ok(())
+}
+
+fn diffdrive_simulate(a: &DiffSimulateArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    use crate::nonholonomic::{self as nh, report as nr};
+    let file = a.file.display().to_string();
+    let scenario = nh::Scenario::load(&a.file)?;
+    let drive = nh::DiffDrive::new(scenario.vt, scenario.lss)?;
+    let limits = nh::Limits::new(a.u1max.unwrap_or(scenario.vo), a.u2max)?;
+    let needs = |field: &str, what: &str| {
+        Failure::Vigil(Error::Problem {
+            location: crate::error::Location {
+                file: file.clone(),
+                line: None,
+                field: Some(field.to_string()),
+            },
+            message: format!("is missing; {what}"),
+        })
+    };
+    let (motion, label, target, corner) =
+        match (&a.target_path, a.adversary) {
+            (Some(name), _) => {
+                let p = scenario.path(name)?;
+                let corner = (p.vertices.len() >= 2)
+                    .then(|| nh::Corner::locate(&scenario.scene, p.vertices[0], p.vertices[1]))
+                    .flatten()
+                    .map(|c| (c, p.path.segments()[0].t_end));
+                (
+                    nh::TargetMotion::Path(p.path.clone()),
+                    format!("path:{name}"),
+                    p.vertices[0],
+                    corner,
+                )
+            }
+            (None, Some(kind)) => {
+                let target = scenario.initial_target.ok_or_else(|| {
+                    needs(
+                        "initial.target",
+                        "an adversary starts from `[initial] target`",
+                    )
+                })?;
+                let (motion, label) = match kind {
+                    DiffAdversary::Random => (
+                        nh::TargetMotion::Random {
+                            seed: a.seed,
+                            hold: a.hold,
+                        },
+                        format!("random (seed {}, hold {})", a.seed, a.hold),
+                    ),
+                    DiffAdversary::Antagonistic => {
+                        (nh::TargetMotion::Antagonistic, "antagonistic".to_string())
+                    }
+                };
+                (motion, label, target, None)
+            }
+            (None, None) => return Err(Failure::Usage(
+                "diffdrive simulate needs --target-path NAME or --adversary random|antagonistic"
+                    .into(),
+            )),
+        };
+    let rod = match a.rod_angle_deg {
+        Some(d) => d.to_radians(),
+        None => scenario.initial_rod.ok_or_else(|| {
+            needs(
+                "initial.rod_angle_deg",
+                "give it in the file or pass --rod-angle-deg",
+            )
+        })?,
+    };
+    let initial = nh::InitialState {
+        target,
+        rod,
+        relative: a.relative_deg.to_radians(),
+    };
+    let settings = nh::SimSettings {
+        dt: a.dt,
+        duration: a.duration,
+        ..nh::SimSettings::default()
+    };
+    let run = nh::simulate(
+        &drive,
+        &limits,
+        &scenario.scene,
+        &initial,
+        &motion,
+        nh::WheelPolicy::FollowRod,
+        &settings,
+    )?;
+    let report = nr::SimulationReport::new(
+        &scenario.name,
+        label,
+        initial.relative,
+        &settings,
+        &run,
+        corner.as_ref().map(|(c, t)| (c, *t)),
+    )?;
+    if let Some(path) = &a.svg {
+        let title = format!(
+            "{} — u1* = {}, u2* = {}, θ_w − φ = {}°: {}",
+            scenario.name,
+            plot::fmt_short(limits.u1_max),
+            plot::fmt_short(limits.u2_max),
+            plot::fmt_short(a.relative_deg),
+            match &report.escape {
+                None => "maintained".to_string(),
+                Some(e) => format!("escaped at t = {}", plot::fmt_short(e.time)),
+            }
+        );
+        write_file(
+            path,
+            plot::diffdrive_run_chart(&scenario.scene, &run, &title)?.as_bytes(),
+        )?;
+    }
+    nr::write_simulation(out, &report, &run, a.format)?;
+    Ok(())
 }
 
 fn stdout_writer() -> BufWriter<io::Stdout> {

@@ -1,0 +1,485 @@
+//! `vigil diffdrive` end to end: the real binary on `problems/`.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn vigil(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vigil"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = vigil(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} missing in {v}"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("diffdrive");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// α and β against the closed forms, and the two numerical routes of `--cross-check`.
+#[test]
+fn bounds_json_and_cross_check() {
+    for (vt, lss, deg) in [
+        (1.0, 1.0, 0.0),
+        (1.0, 2.0, 30.0),
+        (0.5, 0.8, -75.0),
+        (2.0, 3.0, 140.0),
+    ] {
+        let (vt_s, lss_s, deg_s) = (vt.to_string(), lss.to_string(), deg.to_string());
+        let v = json(&[
+            "diffdrive",
+            "bounds",
+            "--vt",
+            &vt_s,
+            "--lss",
+            &lss_s,
+            "--relative-deg",
+            &deg_s,
+            "--cross-check",
+            "--format",
+            "json",
+        ]);
+        let c = f64::to_radians(deg).cos().abs();
+        let (alpha, beta) = (vt / c, vt / (lss * c));
+        assert!((num(&v, "alpha") - alpha).abs() < 1e-12 * alpha);
+        assert!((num(&v, "beta") - beta).abs() < 1e-12 * beta);
+        let x = &v["cross_check"];
+        for (key, want) in [
+            ("axes_alpha", alpha),
+            ("axes_beta", beta),
+            ("socp_alpha", alpha),
+            ("socp_beta", beta),
+        ] {
+            assert!(
+                (num(x, key) - want).abs() < 1e-6 * want,
+                "{deg}°: {key} {x}"
+            );
+        }
+    }
+}
+
+/// Near ±90° the answer is a clear message and exit status 2, never inf.
+#[test]
+fn perpendicular_wheels_are_refused() {
+    for deg in ["90", "-90", "270", "89.999999999"] {
+        let out = vigil(&[
+            "diffdrive",
+            "bounds",
+            "--vt",
+            "1",
+            "--lss",
+            "1",
+            "--relative-deg",
+            deg,
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{deg}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with("vigil: --relative-deg"), "{err}");
+        assert!(
+            err.contains("perpendicular") && err.lines().count() == 1,
+            "{err}"
+        );
+        assert!(out.stdout.is_empty());
+    }
+    // Close but outside the band: a finite, large number.
+    let v = json(&[
+        "diffdrive",
+        "bounds",
+        "--vt",
+        "1",
+        "--lss",
+        "1",
+        "--relative-deg",
+        "89.9",
+        "--format",
+        "json",
+    ]);
+    assert!(num(&v, "alpha") > 500.0 && num(&v, "alpha").is_finite());
+}
+
+#[test]
+fn admissible_intervals() {
+    let v = json(&[
+        "diffdrive",
+        "admissible",
+        "--vt",
+        "1",
+        "--lss",
+        "2",
+        "--u1max",
+        "2",
+        "--u2max",
+        "1",
+        "--format",
+        "json",
+    ]);
+    // c = max(1/2, 1/(2·1)) = 1/2: half-width 60°, both limits bind.
+    assert!((num(&v, "half_width_deg") - 60.0).abs() < 1e-9);
+    assert_eq!(v["binding"], "both");
+    let iv = v["intervals"].as_array().unwrap();
+    assert_eq!(iv.len(), 2);
+    assert!((num(&iv[0], "start_deg") + 60.0).abs() < 1e-9);
+    assert!((num(&iv[1], "end_deg") - 240.0).abs() < 1e-9);
+    let none = json(&[
+        "diffdrive",
+        "admissible",
+        "--vt",
+        "1",
+        "--lss",
+        "2",
+        "--u1max",
+        "0.9",
+        "--u2max",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert!(none["intervals"].as_array().unwrap().is_empty());
+    assert_eq!(none["needed"][0], 1.0);
+}
+
+/// The corner rule from the command line, on cases worked by hand (see the unit test's
+/// table): 35 + 20 < 90 with 30 < 90 < 125 → target; a wide corner → undecided.
+#[test]
+fn corner_rule() {
+    let run = |p: &str, q: &str, gi: &str, gf: &str| {
+        json(&[
+            "diffdrive",
+            "corner",
+            "--p-deg",
+            p,
+            "--q-deg",
+            q,
+            "--gamma-i-deg",
+            gi,
+            "--gamma-f-deg",
+            gf,
+            "--format",
+            "json",
+        ])
+    };
+    let v = run("35", "20", "30", "125");
+    assert_eq!(v["winner"], "target");
+    assert_eq!(num(&v, "least_gamma_f_deg"), 125.0);
+    let v = run("80", "30", "30", "70");
+    assert_eq!(v["winner"], "undecided");
+    assert_eq!(
+        v["failing"],
+        serde_json::json!(["wide-corner", "no-perpendicular-crossing"])
+    );
+    let out = vigil(&[
+        "diffdrive",
+        "corner",
+        "--p-deg",
+        "200",
+        "--q-deg",
+        "1",
+        "--gamma-i-deg",
+        "1",
+        "--gamma-f-deg",
+        "1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--p-deg"));
+}
+
+/// The corner problem file: the seed's strategy keeps the distance exactly (Proposition I
+/// holds, nothing saturates) and the rod never gets past the perpendicular on the approach,
+/// yet the target hides behind the corner; the rule, from the file's geometry, agrees.
+#[test]
+fn corner_problem_shows_the_target_winning() {
+    for relative in ["-150", "30", "-170", "50"] {
+        let v = json(&[
+            "diffdrive",
+            "simulate",
+            "problems/diffdrive-corner.toml",
+            "--target-path",
+            "round-the-corner",
+            "--u2max",
+            "2",
+            "--relative-deg",
+            relative,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(v["outcome"], "escaped", "{relative}: {v}");
+        assert_eq!(v["escape"]["reason"], "occluded");
+        assert!(v["proposition_i"]["holds"].as_bool().unwrap());
+        assert!(num(&v, "max_distance_error") < 1e-9);
+        assert!(v["first_saturation"].is_null());
+        let c = &v["corner"];
+        assert_eq!(c["rule"]["winner"], "target");
+        assert!((num(&c["rule"], "p_deg") - 35.0).abs() < 0.01);
+        assert!(num(c, "max_gamma_approach_deg") < 90.0);
+        // The target rounds the corner 5 length units in, at speed 1.
+        let t = num(&v["escape"], "time");
+        assert!(t > 5.0 && t < 5.5, "{t}");
+    }
+}
+
+/// Free space: the antagonist loses when Proposition I holds and wins when (9) fails.
+#[test]
+fn open_problem_proposition_i() {
+    let run = |u2: &str| {
+        json(&[
+            "diffdrive",
+            "simulate",
+            "problems/diffdrive-open.toml",
+            "--adversary",
+            "antagonistic",
+            "--u2max",
+            u2,
+            "--relative-deg",
+            "30",
+            "--duration",
+            "10",
+            "--format",
+            "json",
+        ])
+    };
+    let held = run("1.2");
+    assert_eq!(held["outcome"], "maintained");
+    assert!(num(&held, "max_distance_error") < 1e-9);
+    assert!(num(&held, "max_required_u1") <= 1.2);
+    let lost = run("1.1");
+    assert_eq!(lost["outcome"], "escaped");
+    assert_eq!(lost["escape"]["reason"], "distance");
+    assert!(!lost["proposition_i"]["holds"].as_bool().unwrap());
+}
+
+/// Same input, same bytes: JSON, CSV trajectory and SVG.
+#[test]
+fn deterministic_output() {
+    let args = |svg: &str, format: &str| {
+        vec![
+            "diffdrive".to_string(),
+            "simulate".into(),
+            "problems/diffdrive-open.toml".into(),
+            "--adversary".into(),
+            "random".into(),
+            "--seed".into(),
+            "11".into(),
+            "--u2max".into(),
+            "1.2".into(),
+            "--relative-deg".into(),
+            "20".into(),
+            "--duration".into(),
+            "3".into(),
+            "--svg".into(),
+            svg.into(),
+            "--format".into(),
+            format.into(),
+        ]
+    };
+    let (a, b) = (scratch("a.svg"), scratch("b.svg"));
+    for format in ["json", "csv"] {
+        let oa = vigil(
+            &args(a.to_str().unwrap(), format)
+                .iter()
+                .map(String::as_str)
+                .collect::<Vec<_>>(),
+        );
+        let ob = vigil(
+            &args(b.to_str().unwrap(), format)
+                .iter()
+                .map(String::as_str)
+                .collect::<Vec<_>>(),
+        );
+        assert!(oa.status.success());
+        assert_eq!(oa.stdout, ob.stdout);
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    }
+    let csv = String::from_utf8(
+        vigil(
+            &args(a.to_str().unwrap(), "csv")
+                .iter()
+                .map(String::as_str)
+                .collect::<Vec<_>>(),
+        )
+        .stdout,
+    )
+    .unwrap();
+    assert!(csv.starts_with("t,target_x,target_y,observer_x,observer_y,rod_deg,wheel_deg,u1,u2\n"));
+    assert!(csv.lines().count() > 3000);
+}
+
+/// Each picture is written and is an SVG.
+#[test]
+fn svg_figures() {
+    let cases: [(&str, Vec<&str>); 4] = [
+        (
+            "ellipse.svg",
+            vec![
+                "diffdrive",
+                "bounds",
+                "--vt",
+                "1",
+                "--lss",
+                "2",
+                "--relative-deg",
+                "30",
+            ],
+        ),
+        (
+            "admissible.svg",
+            vec![
+                "diffdrive",
+                "admissible",
+                "--vt",
+                "1",
+                "--lss",
+                "1",
+                "--u1max",
+                "2",
+                "--u2max",
+                "1.5",
+            ],
+        ),
+        (
+            "corner.svg",
+            vec![
+                "diffdrive",
+                "corner",
+                "--p-deg",
+                "35",
+                "--q-deg",
+                "20",
+                "--gamma-i-deg",
+                "30",
+                "--gamma-f-deg",
+                "125",
+            ],
+        ),
+        (
+            "run.svg",
+            vec![
+                "diffdrive",
+                "simulate",
+                "problems/diffdrive-corner.toml",
+                "--target-path",
+                "round-the-corner",
+                "--u2max",
+                "2",
+                "--relative-deg",
+                "-150",
+            ],
+        ),
+    ];
+    for (name, mut args) in cases {
+        let path = scratch(name);
+        let p = path.to_str().unwrap().to_string();
+        args.extend(["--svg", &p]);
+        let out = vigil(&args);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{name}");
+        assert!(svg.len() > 2000, "{name}");
+    }
+}
+
+/// Bad problem files and flags: one line, file:line: field, exit status 2.
+#[test]
+fn bad_input() {
+    let bad = scratch("bad.toml");
+    for (text, needle) in [
+        (
+            "name = \"b\"\nvt = 1.0\nvo = 0.5\nlss = 1.0\n",
+            "bad.toml:3: field `vo`",
+        ),
+        // No [initial] target for an adversary.
+        (
+            "name = \"b\"\nvt = 1.0\nvo = 2.0\nlss = 1.0\n",
+            "initial.target",
+        ),
+        (
+            "name = \"b\"\nvt = 1.0\nvo = 2.0\nlss = 1.0\nwheels = 2\n",
+            "bad.toml:5",
+        ),
+    ] {
+        std::fs::write(&bad, text).unwrap();
+        let file = bad.to_str().unwrap();
+        let out = vigil(&[
+            "diffdrive",
+            "simulate",
+            file,
+            "--adversary",
+            "random",
+            "--u2max",
+            "1",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{text}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle) && err.lines().count() == 1, "{err}");
+    }
+    // Neither a path nor an adversary; an unknown path; a zero limit.
+    for args in [
+        vec![
+            "diffdrive",
+            "simulate",
+            "problems/diffdrive-open.toml",
+            "--u2max",
+            "1",
+        ],
+        vec![
+            "diffdrive",
+            "simulate",
+            "problems/diffdrive-corner.toml",
+            "--target-path",
+            "nope",
+            "--u2max",
+            "1",
+        ],
+        vec![
+            "diffdrive",
+            "simulate",
+            "problems/diffdrive-open.toml",
+            "--adversary",
+            "random",
+            "--u2max",
+            "0",
+        ],
+        vec![
+            "diffdrive",
+            "admissible",
+            "--vt",
+            "1",
+            "--lss",
+            "1",
+            "--u1max",
+            "nan",
+            "--u2max",
+            "1",
+        ],
+    ] {
+        let out = vigil(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with("vigil: ") && err.lines().count() == 1,
+            "{args:?}: {err}"
+        );
+    }
+}
