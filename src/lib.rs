@@ -15,6 +15,8 @@
 //! * [`socp`] — the minimum-time rotation as SOCPs solved with Clarabel, certified bracket.
 //! * [`table`] — sweeps of the escape distance over angles and speeds (`vigil table`).
 //! * [`path`] — target paths known in advance (straight runs, polylines).
+//! * [`nonholonomic`] — the differential-drive observer: speed bounds α and β, admissible
+//!   wheel–rod angles, the strategy u2 = u3 and the corner rule (`vigil diffdrive`).
 //! * [`report`], [`plot`] — terminal tables, CSV, JSON and SVG figures.
 //! * [`cli`] — the `vigil` command line.
 //!
@@ -36,6 +38,7 @@ pub mod cli;
 pub mod decomposition;
 pub mod error;
 pub mod geometry;
+pub mod nonholonomic;
 pub mod path;
 pub mod plot;
 pub mod problem;
