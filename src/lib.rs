@@ -43,7 +43,9 @@ pub mod path;
 pub mod plot;
 pub mod problem;
 pub mod report;
+pub mod simulation;
 pub mod socp;
+pub mod strategy;
 pub mod table;
 
 pub use error::{Error, Result};

@@ -46,11 +46,6 @@ use crate::problem::Problem;
 /// Settings of the policy, with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StrategySettings {
-    /// Rotational motion starts when the distance to an escape point is at most
-    /// `trigger_factor` times its exact straight-line escape distance (default 1: the seed's
-    /// rule with the exact L). Larger values buy safety against targets that curve their
-    /// paths.
-    pub trigger_factor: f64,
     /// Relative safety margin kept below Vo by the rotation rate (default 1e-12), so that
     /// rounding cannot push the observer's speed over Vo.
     pub speed_margin: f64,
@@ -62,7 +57,6 @@ pub struct StrategySettings {
 impl Default for StrategySettings {
     fn default() -> Self {
         StrategySettings {
-            trigger_factor: 1.0,
             speed_margin: 1e-12,
             contact_tolerance: 1e-9,
         }
@@ -197,7 +191,7 @@ impl<'a> Policy<'a> {
     }
 
     /// The observer's margin at a configuration: min over escape points with a safe arc of
-    /// (distance to the point − trigger_factor · exact escape distance); +∞ without any.
+    /// (distance to the point − exact escape distance); +∞ without any.
     /// Negative means the observer is late for some point.
     ///
     /// # Errors
@@ -206,7 +200,7 @@ impl<'a> Policy<'a> {
         let a = assess_with(&self.problem.kinematics, &self.points, config, &self.conditions)?;
         Ok(a.statuses
             .iter()
-            .filter_map(|s| s.escape.as_ref().map(|e| s.distance - self.settings.trigger_factor * e.exact.distance))
+            .filter_map(|s| s.escape.as_ref().map(|e| s.distance - e.exact.distance))
             .fold(f64::INFINITY, f64::min))
     }
 
@@ -224,7 +218,7 @@ impl<'a> Policy<'a> {
         let kin = &self.problem.kinematics;
         let (vo, lss) = (kin.vo(), kin.lss());
         let phi = config.phi;
-        let assessment = assess_with(kin, &self.scaled_points(), config, &self.conditions)?;
+        let assessment = assess_with(kin, &self.points, config, &self.conditions)?;
         // The wanted motion: reactive, or a rotation toward a safe arc.
         let (mut motion, mut why, wanted, escape_point) = match &assessment.motion {
             Assessed::Reactive => (
@@ -310,11 +304,6 @@ impl<'a> Policy<'a> {
             escape_point,
             next,
         })
-    }
-
-    /// Escape points as the trigger sees them (a factor > 1 makes them act early).
-    fn scaled_points(&self) -> std::borrow::Cow<'_, [EscapePoint]> {
-        std::borrow::Cow::Borrowed(&self.points)
     }
 
     /// The rate toward `goal` in `sense`: maximal within the speed bound over the step,
