@@ -75,10 +75,10 @@ pub struct DecomposeArgs {
     pub samples_per_lss: f64,
     /// Target position X,Y of a rod configuration to assess (with --rod-angle-deg; default:
     /// the file's [initial] when it has a rod angle).
-    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true, requires = "rod_angle_deg")]
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true)]
     pub at: Option<Vec2>,
-    /// Absolute rod angle φ of that configuration, in degrees.
-    #[arg(long = "rod-angle-deg", value_parser = parse_finite, allow_hyphen_values = true, requires = "at")]
+    /// Absolute rod angle φ of that configuration, in degrees (with --at).
+    #[arg(long = "rod-angle-deg", value_parser = parse_finite, allow_hyphen_values = true)]
     pub rod_angle_deg: Option<f64>,
     /// With --format json and a rod configuration, also export each escape point's
     /// escape-distance locus (exact and SOCP bracket, every 5°).
@@ -515,6 +515,11 @@ fn decompose(a: DecomposeArgs) -> Result<(), Failure> {
     }
     if a.loci && a.format != Format::Json {
         return Err(Failure::Usage("--loci needs --format json".into()));
+    }
+    if a.at.is_some() != a.rod_angle_deg.is_some() {
+        return Err(Failure::Usage(
+            "--at and --rod-angle-deg go together: give both to assess a rod configuration".into(),
+        ));
     }
     let problem = Problem::load(&a.file)?;
     let settings = DecompositionSettings {

@@ -15,6 +15,14 @@
 //! * [`socp`] — the minimum-time rotation as SOCPs solved with Clarabel, certified bracket.
 //! * [`table`] — sweeps of the escape distance over angles and speeds (`vigil table`).
 //! * [`path`] — target paths known in advance (straight runs, polylines).
+//! * [`problem`] — problem files (`problems/*.toml`): workspace, speeds, rod length, known
+//!   paths, declared escape points, initial configuration; validated with file, line, field.
+//! * [`geometry`] — the workspace and the rod's free angles: exact free arcs with contact
+//!   labels, rod freedom at a configuration and along a motion, reflex vertices, critical
+//!   curves (the one module that uses parry).
+//! * [`decomposition`] — regions and cells of the configuration space, recursive
+//!   elimination of escapable cells and Proposition 1; escape points with safe arcs, the
+//!   escape-distance loci and Proposition 3 (`vigil arcs`, `vigil decompose`).
 //! * [`report`], [`plot`] — terminal tables, CSV, JSON and SVG figures.
 //! * [`cli`] — the `vigil` command line.
 //!

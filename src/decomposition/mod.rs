@@ -579,9 +579,9 @@ fn eliminate_ordered(routes: &[Vec<Route>], order: &[usize]) -> Vec<bool> {
         }
     }
     // Cells missing from `order` are examined last.
-    for k in 0..n {
-        if !queued[k] {
-            queued[k] = true;
+    for (k, q) in queued.iter_mut().enumerate() {
+        if !*q {
+            *q = true;
             queue.push_back(k);
         }
     }

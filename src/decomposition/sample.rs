@@ -559,11 +559,14 @@ fn bisect_link(
     })
 }
 
+/// A boundary stretch's key: the two components (smaller first) and the continuation pairs.
+pub(super) type StretchKey = (u32, u32, Vec<(u32, u32)>);
+
 /// Groups links by (component pair, continuation pairs), normalised so the first
 /// component is the smaller. Each group is one boundary stretch with one continuation
-/// pattern.
-pub(super) fn group_links(links: &[Link]) -> BTreeMap<(u32, u32, Vec<(u32, u32)>), Vec<usize>> {
-    let mut groups: BTreeMap<(u32, u32, Vec<(u32, u32)>), Vec<usize>> = BTreeMap::new();
+/// pattern; the values are indices into `links`.
+pub(super) fn group_links(links: &[Link]) -> BTreeMap<StretchKey, Vec<usize>> {
+    let mut groups: BTreeMap<StretchKey, Vec<usize>> = BTreeMap::new();
     for (i, l) in links.iter().enumerate() {
         let (a, b) = l.comps;
         let key = if a < b {

@@ -58,6 +58,31 @@ fn rooms_match_the_hand_count() {
         let env = Environment::new(1.0, Some(rect(0.0, 0.0, w, h)), vec![]).unwrap();
         let d = decompose(&env).unwrap();
         assert_eq!(counts(&d), (13, 17, 4, "strategy-may-exist"), "{w} × {h}");
+        // Areas: the regions tile the room; each corner disc is a quarter of the unit disc
+        // and the rest of its corner square holds the two-cell region.
+        let total: f64 = d.regions.iter().map(|r| r.area).sum();
+        assert!((total - w * h).abs() < 1e-9 * w * h);
+        let corners = [v(0.0, 0.0), v(w, 0.0), v(w, h), v(0.0, h)];
+        let in_disc = |p: Vec2| corners.iter().any(|c| (p - c).norm() < 1.0);
+        let discs: Vec<f64> = d
+            .regions
+            .iter()
+            .filter(|r| r.cells.len() == 1 && in_disc(r.representative))
+            .map(|r| r.area)
+            .collect();
+        let zones: Vec<f64> = d
+            .regions
+            .iter()
+            .filter(|r| r.cells.len() == 2)
+            .map(|r| r.area)
+            .collect();
+        assert_eq!((discs.len(), zones.len()), (4, 4));
+        for a in discs {
+            assert!((a - PI / 4.0).abs() < 0.01, "disc area {a}");
+        }
+        for a in zones {
+            assert!((a - (1.0 - PI / 4.0)).abs() < 0.01, "corner zone area {a}");
+        }
         // The escapable cells point into the corners.
         for c in d.cells.iter().filter(|c| !c.alive) {
             let r = d.regions[c.region].representative;
@@ -72,12 +97,12 @@ fn rooms_match_the_hand_count() {
     }
 }
 
-/// The seed's rectangle, and any W × H with Lss < H < 2·Lss < W: three bands across the
-/// middle (bottom wall only, both walls, top wall only: 1 + 2 + 1 cells); in each end column
-/// the same three bands, the middle one cut into four by the two corner circles, which
-/// cross there (cells 3 + 1·1 + 2·2 + 3 = 11 for the middle band's four pieces: both discs 1,
-/// one disc 2 each, none 3 — with 3 + 3 for the outer bands split by one circle each). That
-/// is 3 + 2·8 = 19 regions and 4 + 2·14 = 32 cells. Every cell is escapable.
+/// The seed's rectangle, and any W × H with Lss < H < 2·Lss < W: the middle column has three
+/// bands (floor only, both walls, roof only: 1 + 2 + 1 cells). Each end column (within Lss of
+/// the end wall) has the same bands; the outer two are cut by one corner circle (inside: the
+/// blocked arcs merge, 1 cell; outside: 2), the middle one in four by the two corner
+/// circles, which cross there (inside both 1, inside one 2 and 2, inside neither 3). That is
+/// 3 + 2·(2 + 4 + 2) = 19 regions and 4 + 2·(3 + 8 + 3) = 32 cells. Every cell is escapable.
 #[test]
 fn narrow_rectangles_match_the_hand_count() {
     for (w, h) in [(5.0, 1.6), (6.0, 1.3)] {
@@ -105,7 +130,8 @@ fn square_obstacle_matches_the_hand_count() {
 
 #[test]
 fn counts_do_not_depend_on_orientation_or_position() {
-    let cases: Vec<(Option<Vec<Vec2>>, Vec<Vec<Vec2>>)> = vec![
+    type Layout = (Option<Vec<Vec2>>, Vec<Vec<Vec2>>);
+    let cases: Vec<Layout> = vec![
         (Some(rect(0.0, 0.0, 5.0, 1.6)), vec![]),
         (Some(rect(0.0, 0.0, 6.0, 5.0)), vec![]),
         (None, vec![rect(0.0, 0.0, 4.0, 4.0)]),
@@ -144,7 +170,8 @@ fn problem_files_are_stable_under_doubled_resolution() {
         assert_eq!(a.diagnostics.unsampled_labels, 0, "{name}");
         assert_eq!(b.diagnostics.unsampled_labels, 0, "{name}");
         // The same cells are eliminated: compare their labels.
-        let gone = |d: &Decomposition| -> Vec<(Option<Contact>, Option<Contact>, usize)> {
+        type Gone = Vec<(Option<Contact>, Option<Contact>, usize)>;
+        let gone = |d: &Decomposition| -> Gone {
             let mut v: Vec<_> = d
                 .cells
                 .iter()

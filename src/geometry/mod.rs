@@ -646,34 +646,10 @@ impl Environment {
         }
     }
 
-    /// Where `p` lies: free, on the boundary of an obstacle or of the workspace, or forbidden.
+    /// Where `p` lies: free, on the boundary of an obstacle or of the workspace, or forbidden
+    /// (the location the free-arc query reports).
     pub fn locate(&self, p: Vec2) -> PointLocation {
-        let mut location = PointLocation::Free;
-        for poly in &self.polys {
-            if !in_box(p, poly.lo, poly.hi) {
-                if poly.boundary {
-                    return PointLocation::Forbidden;
-                }
-                continue;
-            }
-            let mut inside = false;
-            let mut touching = false;
-            for e in &self.edges[poly.first..poly.end] {
-                inside ^= crosses_ray(e, p);
-                let d = p - e.a;
-                let along = d.dot(&e.t);
-                if d.dot(&e.nl).abs() <= self.tol && along >= -self.tol && along <= e.len + self.tol
-                {
-                    touching = true;
-                }
-            }
-            if touching {
-                location = PointLocation::OnBoundary;
-            } else if inside != poly.boundary {
-                return PointLocation::Forbidden;
-            }
-        }
-        location
+        self.free_arcs(p).location()
     }
 
     /// The free arcs A(p) (allocating). See [`Environment::free_arcs_into`].
