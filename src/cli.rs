@@ -48,7 +48,7 @@ pub enum Command {
     Arcs(ArcsArgs),
     /// The cell decomposition of a problem file: regions, cells, recursive elimination of
     /// escapable cells, the decision of Proposition 1 and the escape points; with a rod
-    /// configuration (flags or the file's [initial]), the second and third conditions.
+    /// configuration (flags or the file's `[initial]`), the second and third conditions.
     Decompose(DecomposeArgs),
 }
 
@@ -74,7 +74,7 @@ pub struct DecomposeArgs {
     #[arg(long, default_value_t = DecompositionSettings::default().samples_per_lss, value_parser = parse_finite)]
     pub samples_per_lss: f64,
     /// Target position X,Y of a rod configuration to assess (with --rod-angle-deg; default:
-    /// the file's [initial] when it has a rod angle).
+    /// the file's `[initial]` when it has a rod angle).
     #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true)]
     pub at: Option<Vec2>,
     /// Absolute rod angle φ of that configuration, in degrees (with --at).

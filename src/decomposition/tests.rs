@@ -129,6 +129,14 @@ fn square_obstacle_matches_the_hand_count() {
 }
 
 #[test]
+fn the_empty_plane_is_one_region() {
+    let env = Environment::new(1.0, None, vec![]).unwrap();
+    let d = decompose(&env).unwrap();
+    assert_eq!(counts(&d), (1, 1, 0, "strategy-may-exist"));
+    assert!(d.cells[0].arc.is_full());
+}
+
+#[test]
 fn counts_do_not_depend_on_orientation_or_position() {
     type Layout = (Option<Vec<Vec2>>, Vec<Vec<Vec2>>);
     let cases: Vec<Layout> = vec![

@@ -84,6 +84,26 @@ pub struct GeometrySettings {
     pub collinear: f64,
 }
 
+impl GeometrySettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the field that is not a finite number ≥ 0.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("on-boundary", self.on_boundary),
+            ("merge-gap", self.merge_gap),
+            ("sweep-tolerance", self.sweep_tolerance),
+            ("collinear", self.collinear),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::invalid(name, "must be a finite number ≥ 0", v));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for GeometrySettings {
     fn default() -> Self {
         GeometrySettings {
@@ -414,6 +434,7 @@ impl Environment {
         if lss <= 0.0 {
             return Err(Error::invalid("lss", "must be positive", lss));
         }
+        settings.validate()?;
         let named = boundary.iter().map(|b| ("boundary".to_string(), b)).chain(
             obstacles
                 .iter()
@@ -431,11 +452,19 @@ impl Environment {
                 }
             }
             if let Some(issue) = check_polygon(poly, &settings) {
-                return Err(Error::invalid(name, issue.to_string(), "see rule"));
+                return Err(Error::invalid(
+                    name,
+                    format!("is not a simple polygon: {issue}"),
+                    format!("{} vertices", poly.len()),
+                ));
             }
         }
         if let Some(issue) = check_layout(boundary.as_deref(), &obstacles) {
-            return Err(Error::invalid("obstacles", issue.to_string(), "see rule"));
+            return Err(Error::invalid(
+                "obstacles",
+                format!("break the layout rules: {issue}"),
+                format!("{} obstacles", obstacles.len()),
+            ));
         }
         Ok(Self::build(lss, boundary, obstacles, settings))
     }

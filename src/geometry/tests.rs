@@ -324,6 +324,19 @@ fn validation_rules() {
         None
     );
     assert!(Environment::new(0.0, None, vec![]).is_err());
+    let e = Environment::new(
+        1.0,
+        None,
+        vec![vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0), v(1.0, 1.0)]],
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(e, "obstacles[0] is not a simple polygon: vertex 1 is collinear with its neighbours (a degenerate corner: remove it) (got 4 vertices)");
+    let bad = GeometrySettings {
+        on_boundary: f64::NAN,
+        ..GeometrySettings::default()
+    };
+    assert!(Environment::with_settings(1.0, None, vec![], bad).is_err());
     assert!(Environment::new(
         1.0,
         None,

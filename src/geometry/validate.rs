@@ -118,7 +118,8 @@ pub fn check_polygon(v: &[Vec2], settings: &GeometrySettings) -> Option<PolygonI
         return Some(PolygonIssue::TooFewVertices { count: n });
     }
     let scale = scale_of(v);
-    let same = 1e-12 * scale;
+    // Well above the on-boundary tolerance, so that a target is never "on" two vertices.
+    let same = 1e3 * settings.on_boundary.max(1e-15) * scale;
     for j in 1..n {
         for i in 0..j {
             if (v[i] - v[j]).norm() <= same {
