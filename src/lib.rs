@@ -17,6 +17,14 @@
 //! * [`path`] — target paths known in advance (straight runs, polylines).
 //! * [`nonholonomic`] — the differential-drive observer: speed bounds α and β, admissible
 //!   wheel–rod angles, the strategy u2 = u3 and the corner rule (`vigil diffdrive`).
+//! * [`problem`] — problem files (`problems/*.toml`): workspace, speeds, rod length, known
+//!   paths, declared escape points, initial configuration; validated with file, line, field.
+//! * [`geometry`] — the workspace and the rod's free angles: exact free arcs with contact
+//!   labels, rod freedom at a configuration and along a motion, reflex vertices, critical
+//!   curves (the one module that uses parry).
+//! * [`decomposition`] — regions and cells of the configuration space, recursive
+//!   elimination of escapable cells and Proposition 1; escape points with safe arcs, the
+//!   escape-distance loci and Proposition 3 (`vigil arcs`, `vigil decompose`).
 //! * [`report`], [`plot`] — terminal tables, CSV, JSON and SVG figures.
 //! * [`cli`] — the `vigil` command line.
 //!
@@ -35,10 +43,13 @@
 pub mod angle;
 pub mod bounds;
 pub mod cli;
+pub mod decomposition;
 pub mod error;
+pub mod geometry;
 pub mod nonholonomic;
 pub mod path;
 pub mod plot;
+pub mod problem;
 pub mod report;
 pub mod socp;
 pub mod table;
