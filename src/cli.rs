@@ -577,6 +577,24 @@ pub fn describe(e: &Error) -> String {
     }
 }
 
+/// Folds clap's message into one line: everything before its usage and help hints (the
+/// rule broken and, for missing arguments, which ones), joined with spaces.
+fn one_line(text: &str) -> String {
+    let parts: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty() && !l.starts_with("tip:"))
+        .collect();
+    let joined = parts.join(" ");
+    let joined = joined.trim_start_matches("error: ").trim();
+    if joined.is_empty() {
+        "bad arguments (see `vigil --help`)".to_string()
+    } else {
+        joined.to_string()
+    }
+}
+
 /// Runs the command line: parses `std::env::args`, runs the command, prints errors.
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -596,10 +614,7 @@ pub fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            // One line: clap's first line names the flag and the rule.
-            let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("error: bad arguments");
-            eprintln!("vigil: {}", first.trim_start_matches("error: ").trim());
+            eprintln!("vigil: {}", one_line(&e.render().to_string()));
             return ExitCode::from(2);
         }
     };

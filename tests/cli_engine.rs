@@ -298,6 +298,7 @@ fn bad_input_is_a_one_line_error() {
             "--theta1-deg",
         ),
         (vec!["table", "--lss", "0"], "--lss"),
+        (vec!["bound", "--vt", "0.5", "--vo", "1"], "--lss"),
     ];
     for (args, flag) in cases {
         let o = vigil(&args);
