@@ -45,16 +45,16 @@ pub enum Command {
     Table(TableArgs),
     /// Figures (SVG) in the house style; `vigil plot all` redraws every committed figure.
     Plot(PlotArgs),
+    /// The differential-drive (nonholonomic) observer: speed bounds α and β, admissible
+    /// wheel–rod angles, the corner rule and simulations of the strategy u2 = u3.
+    Diffdrive(DiffdriveArgs),
     /// The free rod angles at one target position of a problem file, with what the rod
     /// touches at each arc's ends.
     Arcs(ArcsArgs),
     /// The cell decomposition of a problem file: regions, cells, recursive elimination of
     /// escapable cells, the decision of Proposition 1 and the escape points; with a rod
-    /// configuration (flags or the file's [initial]), the second and third conditions.
+    /// configuration (flags or the file's `[initial]`), the second and third conditions.
     Decompose(DecomposeArgs),
-    /// The differential-drive (nonholonomic) observer: speed bounds α and β, admissible
-    /// wheel–rod angles, the corner rule and simulations of the strategy u2 = u3.
-    Diffdrive(DiffdriveArgs),
 }
 
 /// Arguments of `vigil plot`.
@@ -187,11 +187,11 @@ pub struct DecomposeArgs {
     #[arg(long, default_value_t = DecompositionSettings::default().samples_per_lss, value_parser = parse_finite)]
     pub samples_per_lss: f64,
     /// Target position X,Y of a rod configuration to assess (with --rod-angle-deg; default:
-    /// the file's [initial] when it has a rod angle).
-    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true, requires = "rod_angle_deg")]
+    /// the file's `[initial]` when it has a rod angle).
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true)]
     pub at: Option<Vec2>,
-    /// Absolute rod angle φ of that configuration, in degrees.
-    #[arg(long = "rod-angle-deg", value_parser = parse_finite, allow_hyphen_values = true, requires = "at")]
+    /// Absolute rod angle φ of that configuration, in degrees (with --at).
+    #[arg(long = "rod-angle-deg", value_parser = parse_finite, allow_hyphen_values = true)]
     pub rod_angle_deg: Option<f64>,
     /// With --format json and a rod configuration, also export each escape point's
     /// escape-distance locus (exact and SOCP bracket, every 5°).
@@ -552,8 +552,6 @@ const FLAGS: &[&str] = &[
     "theta0-deg",
     "theta1-deg",
     "ratio",
-    "samples-per-lss",
-    "rod-angle-deg",
     "relative-deg",
     "u1max",
     "u2max",
@@ -561,10 +559,12 @@ const FLAGS: &[&str] = &[
     "q-deg",
     "gamma-i-deg",
     "gamma-f-deg",
+    "rod-angle-deg",
     "target-path",
     "hold",
     "dt",
     "duration",
+    "samples-per-lss",
 ];
 
 /// One-line message for an error.
@@ -574,6 +574,24 @@ pub fn describe(e: &Error) -> String {
             format!("--{name} {rule} (got {value})")
         }
         other => other.to_string(),
+    }
+}
+
+/// Folds clap's message into one line: everything before its usage and help hints (the
+/// rule broken and, for missing arguments, which ones), joined with spaces.
+fn one_line(text: &str) -> String {
+    let parts: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty() && !l.starts_with("tip:"))
+        .collect();
+    let joined = parts.join(" ");
+    let joined = joined.trim_start_matches("error: ").trim();
+    if joined.is_empty() {
+        "bad arguments (see `vigil --help`)".to_string()
+    } else {
+        joined.to_string()
     }
 }
 
@@ -596,10 +614,7 @@ pub fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            // One line: clap's first line names the flag and the rule.
-            let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("error: bad arguments");
-            eprintln!("vigil: {}", first.trim_start_matches("error: ").trim());
+            eprintln!("vigil: {}", one_line(&e.render().to_string()));
             return ExitCode::from(2);
         }
     };
@@ -658,9 +673,9 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             PlotCommand::Convergence(a) => plot_convergence(&a),
             PlotCommand::All(a) => plot_all(&a),
         },
+        Command::Diffdrive(a) => diffdrive(a.command),
         Command::Arcs(a) => arcs(a),
         Command::Decompose(a) => decompose(a),
-        Command::Diffdrive(a) => diffdrive(a.command),
     }
 }
 
@@ -1138,6 +1153,11 @@ fn decompose(a: DecomposeArgs) -> Result<(), Failure> {
     }
     if a.loci && a.format != Format::Json {
         return Err(Failure::Usage("--loci needs --format json".into()));
+    }
+    if a.at.is_some() != a.rod_angle_deg.is_some() {
+        return Err(Failure::Usage(
+            "--at and --rod-angle-deg go together: give both to assess a rod configuration".into(),
+        ));
     }
     let problem = Problem::load(&a.file)?;
     let settings = DecompositionSettings {

@@ -85,6 +85,26 @@ pub struct GeometrySettings {
     pub collinear: f64,
 }
 
+impl GeometrySettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the field that is not a finite number ≥ 0.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("on-boundary", self.on_boundary),
+            ("merge-gap", self.merge_gap),
+            ("sweep-tolerance", self.sweep_tolerance),
+            ("collinear", self.collinear),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::invalid(name, "must be a finite number ≥ 0", v));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for GeometrySettings {
     fn default() -> Self {
         GeometrySettings {
@@ -415,6 +435,7 @@ impl Environment {
         if lss <= 0.0 {
             return Err(Error::invalid("lss", "must be positive", lss));
         }
+        settings.validate()?;
         let named = boundary.iter().map(|b| ("boundary".to_string(), b)).chain(
             obstacles
                 .iter()
@@ -432,11 +453,19 @@ impl Environment {
                 }
             }
             if let Some(issue) = check_polygon(poly, &settings) {
-                return Err(Error::invalid(name, issue.to_string(), "see rule"));
+                return Err(Error::invalid(
+                    name,
+                    format!("is not a simple polygon: {issue}"),
+                    format!("{} vertices", poly.len()),
+                ));
             }
         }
         if let Some(issue) = check_layout(boundary.as_deref(), &obstacles) {
-            return Err(Error::invalid("obstacles", issue.to_string(), "see rule"));
+            return Err(Error::invalid(
+                "obstacles",
+                format!("break the layout rules: {issue}"),
+                format!("{} obstacles", obstacles.len()),
+            ));
         }
         Ok(Self::build(lss, boundary, obstacles, settings))
     }
@@ -647,34 +676,10 @@ impl Environment {
         }
     }
 
-    /// Where `p` lies: free, on the boundary of an obstacle or of the workspace, or forbidden.
+    /// Where `p` lies: free, on the boundary of an obstacle or of the workspace, or forbidden
+    /// (the location the free-arc query reports).
     pub fn locate(&self, p: Vec2) -> PointLocation {
-        let mut location = PointLocation::Free;
-        for poly in &self.polys {
-            if !in_box(p, poly.lo, poly.hi) {
-                if poly.boundary {
-                    return PointLocation::Forbidden;
-                }
-                continue;
-            }
-            let mut inside = false;
-            let mut touching = false;
-            for e in &self.edges[poly.first..poly.end] {
-                inside ^= crosses_ray(e, p);
-                let d = p - e.a;
-                let along = d.dot(&e.t);
-                if d.dot(&e.nl).abs() <= self.tol && along >= -self.tol && along <= e.len + self.tol
-                {
-                    touching = true;
-                }
-            }
-            if touching {
-                location = PointLocation::OnBoundary;
-            } else if inside != poly.boundary {
-                return PointLocation::Forbidden;
-            }
-        }
-        location
+        self.free_arcs(p).location()
     }
 
     /// The free arcs A(p) (allocating). See [`Environment::free_arcs_into`].
