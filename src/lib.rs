@@ -52,9 +52,7 @@ pub mod plot;
 pub mod problem;
 pub mod report;
 pub mod simulation;
-pub mod simulation;
 pub mod socp;
-pub mod strategy;
 pub mod strategy;
 pub mod table;
 

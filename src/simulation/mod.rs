@@ -1,1 +1,245 @@
-//! Simulation (wip).
+//! Simulation of the observer's policy ([`crate::strategy::Policy`]) against scripted and
+//! antagonistic targets, with the invariants checked at every step.
+//!
+//! A fixed-step integrator: each step of length dt the target picks its velocity v (its model
+//! sees the state and, for the antagonistic models, the policy), the policy picks the rod
+//! rate ω, and the state advances to T + v·dt, φ + ω·dt. The observer is at
+//! O = T + Lss·u(φ), so |O − T| = Lss holds exactly; vigil also advances O by its own
+//! displacement v·dt + Lss·(u(φ') − u(φ)) and reports the drift as `max_distance_error`.
+//! The observer's speed is bounded over the whole step (the policy's rate is the largest that
+//! keeps max |v + Lss ω u⊥(ψ)| ≤ Vo for ψ along the step; the maximum is exact), and the rod's
+//! freedom is checked along every step by [`crate::geometry::Environment::sweep`].
+//!
+//! Targets ([`TargetModel`]):
+//! * a named polyline of the problem file at its speed;
+//! * `straight` — the seed's model: full speed straight at the nearest escape point, then on
+//!   through it in the escape direction that defeats the rod (the direction among the point's
+//!   candidates in which the observer's next step fails, or the one leaving the rod the least
+//!   slack to its free arc's ends);
+//! * `greedy` — at each step, among discretised headings (and the straight one, and standing
+//!   still), the velocity after which the observer's margin (distance to the escape point
+//!   minus escape distance) is smallest, a step that defeats the observer first of all;
+//! * `random` — full speed with a heading that wanders (a seeded random walk).
+
+mod target;
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::geometry::{PointLocation, RodConfig};
+use crate::path::{unit, Vec2};
+use crate::strategy::{EscapeReason, MotionKind, Policy};
+
+pub use target::TargetModel;
+
+/// Settings of a simulation, with documented defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationSettings {
+    /// Time step (default 1e-3).
+    pub dt: f64,
+    /// Simulated duration (default 60).
+    pub duration: f64,
+    /// Headings the greedy and straight targets consider (default 16).
+    pub headings: usize,
+    /// Standard deviation of the random target's heading change per √time (default 1.5
+    /// rad/√s).
+    pub random_turn: f64,
+    /// Keep every k-th step in the trajectory (default 1: all of them).
+    pub record_every: usize,
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        SimulationSettings {
+            dt: 1e-3,
+            duration: 60.0,
+            headings: 16,
+            random_turn: 1.5,
+            record_every: 1,
+        }
+    }
+}
+
+impl SimulationSettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `dt`, `duration`, `headings` or `record-every`.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::require_finite("dt", self.dt)?;
+        crate::error::require_finite("duration", self.duration)?;
+        if self.dt <= 0.0 {
+            return Err(Error::invalid("dt", "must be positive", self.dt));
+        }
+        if self.duration < 0.0 {
+            return Err(Error::invalid("duration", "must not be negative", self.duration));
+        }
+        if self.duration / self.dt > 1e8 {
+            return Err(Error::invalid(
+                "dt",
+                "gives more than 10⁸ steps for this duration",
+                format!("{} / {}", self.duration, self.dt),
+            ));
+        }
+        if !(self.random_turn.is_finite() && self.random_turn >= 0.0) {
+            return Err(Error::invalid("random-turn", "must be a non-negative number", self.random_turn));
+        }
+        if self.headings < 4 || self.headings > 4096 {
+            return Err(Error::invalid("headings", "must be between 4 and 4096", self.headings));
+        }
+        if self.record_every == 0 {
+            return Err(Error::invalid("record-every", "must be at least 1", 0));
+        }
+        Ok(())
+    }
+}
+
+/// One recorded step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time.
+    pub t: f64,
+    /// Target position.
+    pub target: Vec2,
+    /// Observer position.
+    pub observer: Vec2,
+    /// Rod angle φ (radians).
+    pub phi: f64,
+    /// The motion used in the step that starts here.
+    pub motion: MotionKind,
+}
+
+/// How a simulation ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "outcome", rename_all = "kebab-case")]
+pub enum Outcome {
+    /// The observer kept the target in view for the whole duration.
+    Maintained,
+    /// The target escaped.
+    Escaped {
+        /// When (start of the step that could not be made).
+        time: f64,
+        /// Why.
+        reason: EscapeReason,
+    },
+}
+
+/// The result of a simulation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Run {
+    /// Maintained or escaped.
+    pub outcome: Outcome,
+    /// Steps integrated.
+    pub steps: usize,
+    /// Smallest distance from the rod to an edge of the workspace (0 in contact).
+    pub min_clearance: f64,
+    /// Largest observer speed over every step (exact for each step's constant rate).
+    pub max_observer_speed: f64,
+    /// Largest | |O − T| − Lss | with O advanced by its own displacements.
+    pub max_distance_error: f64,
+    /// Steps per motion kind, in [`MotionKind::ALL`] order.
+    pub motion_counts: Vec<(MotionKind, usize)>,
+    /// The rod was free at the end of every completed step (checked along the step).
+    pub rod_free: bool,
+    /// Recorded states.
+    pub trajectory: Vec<Sample>,
+}
+
+/// Runs `policy` against `target` from `start`.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for bad settings, a start outside the free space
+/// (`target` position) or a rod that is not free at the start (`rod-angle-deg`).
+pub fn simulate(policy: &Policy, target: &TargetModel, start: RodConfig, settings: &SimulationSettings) -> Result<Run> {
+    settings.validate()?;
+    let env = &policy.problem().environment;
+    let kin = &policy.problem().kinematics;
+    let lss = kin.lss();
+    if env.locate(start.target) == PointLocation::Forbidden {
+        return Err(Error::invalid(
+            "start",
+            "must lie in the free space",
+            format!("({}, {})", start.target.x, start.target.y),
+        ));
+    }
+    if !env.is_free(start.target, start.phi) {
+        return Err(Error::invalid(
+            "rod-angle-deg",
+            "must give a free rod at the start",
+            format!("{}°", start.phi.to_degrees()),
+        ));
+    }
+    let dt = settings.dt;
+    let steps = (settings.duration / dt).round() as usize;
+    let mut state = target.start_state(settings);
+    let mut config = start;
+    let mut observer = start.observer(lss);
+    let mut run = Run {
+        outcome: Outcome::Maintained,
+        steps: 0,
+        min_clearance: env.clearance(start),
+        max_observer_speed: 0.0,
+        max_distance_error: 0.0,
+        motion_counts: MotionKind::ALL.iter().map(|&k| (k, 0)).collect(),
+        rod_free: true,
+        trajectory: Vec::new(),
+    };
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let v = target.velocity(&mut state, policy, config, t, settings)?;
+        let d = policy.decide(config, v, dt)?;
+        if k % settings.record_every == 0 {
+            run.trajectory.push(Sample {
+                t,
+                target: config.target,
+                observer,
+                phi: config.phi,
+                motion: d.motion,
+            });
+        }
+        let next = match d.next {
+            Ok(next) => next,
+            Err(reason) => {
+                run.outcome = Outcome::Escaped { time: t, reason };
+                break;
+            }
+        };
+        if let Some(c) = run.motion_counts.iter_mut().find(|c| c.0 == d.motion) {
+            c.1 += 1;
+        }
+        run.max_observer_speed = run.max_observer_speed.max(d.max_speed);
+        observer += v * dt + (unit(next.phi) - unit(config.phi)) * lss;
+        run.max_distance_error = run
+            .max_distance_error
+            .max(((observer - next.target).norm() - lss).abs());
+        run.rod_free &= env.is_free(next.target, next.phi);
+        run.min_clearance = run.min_clearance.min(env.clearance(next));
+        config = next;
+        run.steps = k + 1;
+    }
+    if run.outcome == Outcome::Maintained {
+        run.trajectory.push(Sample {
+            t: run.steps as f64 * dt,
+            target: config.target,
+            observer,
+            phi: config.phi,
+            motion: run.trajectory.last().map_or(MotionKind::Reactive, |s| s.motion),
+        });
+    }
+    Ok(run)
+}
+
+impl Run {
+    /// Steps that used `kind`.
+    pub fn count(&self, kind: MotionKind) -> usize {
+        self.motion_counts.iter().find(|c| c.0 == kind).map_or(0, |c| c.1)
+    }
+
+    /// True when the target escaped.
+    pub fn escaped(&self) -> bool {
+        matches!(self.outcome, Outcome::Escaped { .. })
+    }
+}
+
+#[cfg(test)]
+mod tests;
