@@ -34,6 +34,7 @@ pub mod angle;
 pub mod bounds;
 pub mod cli;
 pub mod error;
+pub mod game;
 pub mod path;
 pub mod plot;
 pub mod report;

@@ -1,0 +1,636 @@
+//! The seed's observer against an antagonistic target: the escape distance when the observer
+//! turns the rod at its maximal rate in the positive sense and the target picks any path at
+//! speed ≤ Vt.
+//!
+//! # The characterisation
+//!
+//! Against this observer the rod angle φ increases monotonically at the rate
+//! ω₊(v, φ) = (√(Vo² − |v|² sin²θ) − |v| cos θ)/Lss, θ = φ + π/2 − heading(v), which depends
+//! on the target's velocity v but not on its position. Reparametrised by φ, the target moves
+//! v/ω₊(v, φ) per radian, so the displacements it can reach while the rod turns from φ₀ to
+//! φ₁ form the Aumann integral
+//!
+//! ```text
+//! K = ∫_{φ₀}^{φ₁} conv V(φ) dφ,   V(φ) = { v/ω₊(v, φ) : |v| ≤ Vt },
+//! ```
+//!
+//! a compact convex set containing 0 (the target may chatter between velocities, and may
+//! stand still), with support function h_K(u) = ∫ max_{|v|≤Vt} ⟨v, u⟩/ω₊(v, φ) dφ. The target
+//! wins from distance D exactly when D·ĥ₀ ∈ K (ĥ₀ the unit vector from the target to the
+//! escape point: it may arrive early and wait, because 0 ∈ V(φ)), so the escape distance is
+//! the radial function of K:
+//!
+//! ```text
+//! D* = min over unit u with ⟨u, ĥ₀⟩ > 0 of h_K(u)/⟨u, ĥ₀⟩.
+//! ```
+//!
+//! ⟨v, u⟩/ω₊ grows with |v| when ⟨v, u⟩ > 0 (|v|/ω₊ = 1/(√(1/|v|² − sin²θ) − cos θ) grows in
+//! |v|), so the inner maximum is at full speed, over the velocity angle β relative to u only.
+//! By rotation invariance it depends on φ − ψ alone (ψ the angle of u):
+//! G(χ) = max_β Vt cos β · S(χ + π/2 − β), S = 1/ω₊ at full speed, and
+//! h_K(ψ) = A(φ₁ − ψ) − A(φ₀ − ψ) with A the antiderivative of the 2π-periodic G. vigil
+//! tabulates G and G' (envelope theorem) on a uniform grid over one period, integrates the
+//! cubic Hermite interpolant exactly, minimises over ψ (the ratio is quasi-convex: its
+//! sublevel sets are the arcs of directions separating a point from K) and estimates its
+//! own error by repeating the whole computation on every other node. The target's optimal
+//! path follows the maximisers β*(φ − ψ*) at the optimal normal ψ*.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::bounds::Kinematics;
+use crate::error::{Error, Result};
+use crate::path::{unit, Vec2};
+
+/// Settings of [`fixed_sense_with`], with documented defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixedSenseSettings {
+    /// Nodes of the table of G over one turn (default 8192, must be even and ≥ 64). The
+    /// error estimate compares against the table on every other node.
+    pub table: usize,
+    /// Samples of the velocity angle β ∈ [−90°, 90°] that bracket the local maxima of the
+    /// inner maximisation before golden-section refinement (default 96).
+    pub velocity_samples: usize,
+    /// Integration steps of the optimal path (default 4096).
+    pub path_steps: usize,
+    /// Points of the returned path, start and end included (default 257).
+    pub path_points: usize,
+}
+
+impl Default for FixedSenseSettings {
+    fn default() -> Self {
+        FixedSenseSettings {
+            table: 8192,
+            velocity_samples: 96,
+            path_steps: 4096,
+            path_points: 257,
+        }
+    }
+}
+
+impl FixedSenseSettings {
+    fn validate(&self) -> Result<()> {
+        if self.table < 64 || self.table % 2 != 0 || self.table > 1 << 24 {
+            return Err(Error::invalid(
+                "table",
+                "must be even and between 64 and 2^24",
+                self.table,
+            ));
+        }
+        if !(4..=1 << 16).contains(&self.velocity_samples) {
+            return Err(Error::invalid(
+                "velocity-samples",
+                "must be between 4 and 65536",
+                self.velocity_samples,
+            ));
+        }
+        if self.path_steps == 0 || self.path_points < 2 || self.path_points > self.path_steps + 1 {
+            return Err(Error::invalid(
+                "path-points",
+                "must be at least 2 and at most path_steps + 1",
+                self.path_points,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One point of a target path with its time, the rod angle and the target's heading there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PathPoint {
+    /// Time since the start of the rotation.
+    pub t: f64,
+    /// Absolute rod angle φ (radians).
+    pub phi: f64,
+    /// Target position (the target starts at the origin; the escape point is at (0, D)).
+    pub position: [f64; 2],
+    /// Target heading on the step that ends here (radians; the first point carries the
+    /// first step's).
+    pub heading: f64,
+}
+
+/// The escape distance against the seed's observer, with the target's optimal path.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FixedSense {
+    /// The escape distance D* (radial function of K towards the escape point).
+    pub distance: f64,
+    /// Estimated absolute error of `distance` (difference to the computation on every other
+    /// table node; the Hermite rule's error falls 16-fold per halving).
+    pub error: f64,
+    /// Time the rotation takes along the optimal path (the target arrives as it completes).
+    pub time: f64,
+    /// Angle ψ* of the outward normal of K at the escape point (radians).
+    pub normal: f64,
+    /// The target's optimal path from the origin towards the escape point (0, D*).
+    pub path: Vec<PathPoint>,
+}
+
+/// The escape distance of the seed's observer (positive sense, maximal rate) against an
+/// antagonistic target, for the free-space requirement of `vigil bound`: the target starts
+/// at the origin heading along +y towards the escape point (0, D) with relative angle θ₀,
+/// so the rod starts at φ₀ = θ₀ and must turn through `delta` ≥ 0 radians. Default settings;
+/// see [`fixed_sense_with`].
+///
+/// ```
+/// use vigil::bounds::Kinematics;
+/// use vigil::game::fixed_sense;
+/// let k = Kinematics::new(0.75, 1.0, 1.0)?;
+/// let (theta0, delta) = (90f64.to_radians(), 180f64.to_radians());
+/// let straight = k.paper(theta0, theta0 + delta).distance;
+/// let curved = fixed_sense(&k, theta0, delta)?;
+/// // A target that curves its path beats this observer from 1.44 times farther away.
+/// assert!((curved.distance / straight - 1.444).abs() < 1e-3);
+/// # Ok::<(), vigil::Error>(())
+/// ```
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a non-finite θ₀ or a rotation outside [0, 2π].
+pub fn fixed_sense(kinematics: &Kinematics, theta0: f64, delta: f64) -> Result<FixedSense> {
+    fixed_sense_with(kinematics, theta0, delta, &FixedSenseSettings::default())
+}
+
+/// [`fixed_sense`] with explicit settings.
+///
+/// # Errors
+/// As [`fixed_sense`], and [`Error::InvalidParameter`] for bad settings.
+pub fn fixed_sense_with(
+    kinematics: &Kinematics,
+    theta0: f64,
+    delta: f64,
+    settings: &FixedSenseSettings,
+) -> Result<FixedSense> {
+    settings.validate()?;
+    crate::error::require_finite("theta0-deg", theta0)?;
+    if !(0.0..=TAU).contains(&delta) {
+        return Err(Error::invalid(
+            "rotation",
+            "must lie between 0 and 360 degrees",
+            delta.to_degrees(),
+        ));
+    }
+    let heading = FRAC_PI_2;
+    let (phi0, phi1) = (theta0, theta0 + delta);
+    if delta == 0.0 {
+        return Ok(FixedSense {
+            distance: 0.0,
+            error: 0.0,
+            time: 0.0,
+            normal: heading,
+            path: vec![PathPoint {
+                t: 0.0,
+                phi: phi0,
+                position: [0.0, 0.0],
+                heading,
+            }],
+        });
+    }
+    let inner = Inner::new(kinematics, settings.velocity_samples);
+    let fine = Table::new(&inner, settings.table);
+    let (distance, normal) = fine.radial(phi0, phi1, heading);
+    let (coarse, _) = fine.every_other().radial(phi0, phi1, heading);
+    let (path, time) = optimal_path(&inner, phi0, phi1, normal, settings);
+    Ok(FixedSense {
+        distance,
+        error: (distance - coarse).abs(),
+        time,
+        normal,
+        path,
+    })
+}
+
+/// The inner maximisation over the velocity angle β relative to the normal.
+struct Inner {
+    vt: f64,
+    vo2: f64,
+    vt2: f64,
+    /// Lss / (Vo² − Vt²).
+    scale: f64,
+    betas: Vec<f64>,
+}
+
+impl Inner {
+    fn new(k: &Kinematics, samples: usize) -> Self {
+        let betas = (0..=samples)
+            .map(|i| -FRAC_PI_2 + PI * i as f64 / samples as f64)
+            .collect();
+        Inner {
+            vt: k.vt(),
+            vo2: k.vo() * k.vo(),
+            vt2: k.vt() * k.vt(),
+            scale: k.lss() / ((k.vo() - k.vt()) * (k.vo() + k.vt())),
+            betas,
+        }
+    }
+
+    /// Slowness 1/ω₊ at full speed and relative angle θ, in the conjugate form
+    /// Lss (√(Vo² − Vt² sin²θ) + Vt cos θ)/(Vo² − Vt²), free of cancellation.
+    #[inline]
+    fn slowness(&self, theta: f64) -> f64 {
+        let (s, c) = theta.sin_cos();
+        self.scale * ((self.vo2 - self.vt2 * s * s).sqrt() + self.vt * c)
+    }
+
+    /// dS/dθ.
+    #[inline]
+    fn slowness_derivative(&self, theta: f64) -> f64 {
+        let (s, c) = theta.sin_cos();
+        let root = (self.vo2 - self.vt2 * s * s).sqrt();
+        self.scale * (-self.vt2 * s * c / root - self.vt * s)
+    }
+
+    /// f(β) = Vt cos β · S(χ + π/2 − β): displacement per radian along the normal.
+    #[inline]
+    fn f(&self, chi: f64, beta: f64) -> f64 {
+        self.vt * beta.cos() * self.slowness(chi + FRAC_PI_2 - beta)
+    }
+
+    /// (G(χ), G'(χ), β*): the maximum over β, its derivative in χ (envelope theorem) and
+    /// the maximiser (the smallest one on ties).
+    fn max(&self, chi: f64) -> (f64, f64, f64) {
+        let vals: Vec<f64> = self.betas.iter().map(|&b| self.f(chi, b)).collect();
+        let mut best = (f64::NEG_INFINITY, 0.0);
+        for i in 1..vals.len() - 1 {
+            if vals[i] >= vals[i - 1] && vals[i] >= vals[i + 1] {
+                let (b, v) = self.golden(chi, self.betas[i - 1], self.betas[i + 1]);
+                if v > best.0 {
+                    best = (v, b);
+                }
+            }
+        }
+        let (g, beta) = best;
+        let theta = chi + FRAC_PI_2 - beta;
+        (
+            g,
+            self.vt * beta.cos() * self.slowness_derivative(theta),
+            beta,
+        )
+    }
+
+    /// Golden-section search for the maximum of f(·) on [a, b], to rounding.
+    fn golden(&self, chi: f64, mut a: f64, mut b: f64) -> (f64, f64) {
+        const R: f64 = 0.618_033_988_749_894_8;
+        let mut c = b - R * (b - a);
+        let mut d = a + R * (b - a);
+        let (mut fc, mut fd) = (self.f(chi, c), self.f(chi, d));
+        while b - a > 1e-11 {
+            if fc >= fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - R * (b - a);
+                fc = self.f(chi, c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + R * (b - a);
+                fd = self.f(chi, d);
+            }
+        }
+        let m = 0.5 * (a + b);
+        (m, self.f(chi, m))
+    }
+}
+
+/// G and G' on a uniform periodic grid over [0, 2π) with the cumulative Hermite integral.
+struct Table {
+    h: f64,
+    g: Vec<f64>,
+    dg: Vec<f64>,
+    /// cum[i] = ∫₀^{χᵢ} G, i = 0..=M.
+    cum: Vec<f64>,
+}
+
+impl Table {
+    fn new(inner: &Inner, m: usize) -> Self {
+        let h = TAU / m as f64;
+        let (g, dg): (Vec<f64>, Vec<f64>) = (0..m)
+            .into_par_iter()
+            .map(|i| {
+                let (g, dg, _) = inner.max(i as f64 * h);
+                (g, dg)
+            })
+            .unzip();
+        Self::from_nodes(h, g, dg)
+    }
+
+    fn from_nodes(h: f64, g: Vec<f64>, dg: Vec<f64>) -> Self {
+        let m = g.len();
+        let mut cum = Vec::with_capacity(m + 1);
+        cum.push(0.0);
+        for i in 0..m {
+            let j = (i + 1) % m;
+            let seg = 0.5 * h * (g[i] + g[j]) + h * h * (dg[i] - dg[j]) / 12.0;
+            cum.push(cum[i] + seg);
+        }
+        Table { h, g, dg, cum }
+    }
+
+    fn every_other(&self) -> Table {
+        let g = self.g.iter().step_by(2).copied().collect();
+        let dg = self.dg.iter().step_by(2).copied().collect();
+        Self::from_nodes(2.0 * self.h, g, dg)
+    }
+
+    /// ∫₀^χ G for any real χ, from the Hermite interpolant.
+    fn antiderivative(&self, chi: f64) -> f64 {
+        let m = self.g.len();
+        let period = self.cum[m];
+        let turns = (chi / TAU).floor();
+        let rem = chi - turns * TAU;
+        let x = rem / self.h;
+        let i = (x.floor() as usize).min(m - 1);
+        let t = (x - i as f64).clamp(0.0, 1.0);
+        let j = (i + 1) % m;
+        let (t2, t3, t4) = (t * t, t * t * t, t * t * t * t);
+        let part = self.h
+            * (self.g[i] * (t4 / 2.0 - t3 + t)
+                + self.h * self.dg[i] * (t4 / 4.0 - 2.0 * t3 / 3.0 + t2 / 2.0)
+                + self.g[j] * (-t4 / 2.0 + t3)
+                + self.h * self.dg[j] * (t4 / 4.0 - t3 / 3.0));
+        turns * period + self.cum[i] + part
+    }
+
+    /// Support function h_K(ψ) of the rotation φ₀ → φ₁.
+    fn support(&self, phi0: f64, phi1: f64, psi: f64) -> f64 {
+        self.antiderivative(phi1 - psi) - self.antiderivative(phi0 - psi)
+    }
+
+    /// (D*, ψ*): the radial function towards `heading` and the optimal normal.
+    fn radial(&self, phi0: f64, phi1: f64, heading: f64) -> (f64, f64) {
+        let ratio = |psi: f64| self.support(phi0, phi1, psi) / (psi - heading).cos();
+        const SCAN: usize = 1440;
+        let step = PI / SCAN as f64;
+        let at = |i: usize| heading - FRAC_PI_2 + step * i as f64;
+        let (mut best_i, mut best) = (1, f64::INFINITY);
+        for i in 1..SCAN {
+            let r = ratio(at(i));
+            if r < best {
+                best = r;
+                best_i = i;
+            }
+        }
+        // Quasi-convex: refine inside the neighbouring samples.
+        const R: f64 = 0.618_033_988_749_894_8;
+        let (mut a, mut b) = (at(best_i - 1), at(best_i + 1));
+        let mut c = b - R * (b - a);
+        let mut d = a + R * (b - a);
+        let (mut fc, mut fd) = (ratio(c), ratio(d));
+        while b - a > 1e-12 {
+            if fc <= fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - R * (b - a);
+                fc = ratio(c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + R * (b - a);
+                fd = ratio(d);
+            }
+        }
+        let psi = 0.5 * (a + b);
+        let r = ratio(psi);
+        if r < best {
+            (r, psi)
+        } else {
+            (best, at(best_i))
+        }
+    }
+}
+
+/// Integrates the target's optimal path (maximisers at the normal ψ) by the midpoint rule
+/// in φ; returns the decimated path and the total time.
+fn optimal_path(
+    inner: &Inner,
+    phi0: f64,
+    phi1: f64,
+    psi: f64,
+    settings: &FixedSenseSettings,
+) -> (Vec<PathPoint>, f64) {
+    let steps = settings.path_steps;
+    let dphi = (phi1 - phi0) / steps as f64;
+    let stride = steps as f64 / (settings.path_points - 1) as f64;
+    let mut next_mark = 1usize;
+    let (mut p, mut t) = (Vec2::zeros(), 0.0);
+    let mut out = Vec::with_capacity(settings.path_points);
+    let first_heading = psi + inner.max(phi0 + 0.5 * dphi - psi).2;
+    out.push(PathPoint {
+        t: 0.0,
+        phi: phi0,
+        position: [0.0, 0.0],
+        heading: first_heading,
+    });
+    for s in 0..steps {
+        let phi = phi0 + (s as f64 + 0.5) * dphi;
+        let beta = inner.max(phi - psi).2;
+        let heading = psi + beta;
+        let slow = inner.slowness(phi + FRAC_PI_2 - heading);
+        p += unit(heading) * (inner.vt * slow * dphi);
+        t += slow * dphi;
+        let mark = (next_mark as f64 * stride).round() as usize;
+        if s + 1 == mark || s + 1 == steps {
+            out.push(PathPoint {
+                t,
+                phi: phi0 + (s + 1) as f64 * dphi,
+                position: [p.x, p.y],
+                heading,
+            });
+            next_mark += 1;
+        }
+    }
+    (out, t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bounds::Sense;
+
+    fn kin(ratio: f64) -> Kinematics {
+        Kinematics::new(ratio * 1.5, 1.5, 0.8).unwrap()
+    }
+
+    #[test]
+    fn at_least_the_straight_run_and_at_most_the_guaranteed_bound() {
+        for ratio in [0.1, 0.3, 0.5, 0.75, 0.9] {
+            let k = kin(ratio);
+            for t0 in [-150.0, -90.0, -30.0, 0.0, 45.0, 90.0, 170.0] {
+                for d in [10.0, 60.0, 120.0, 180.0, 270.0, 350.0] {
+                    let (t0, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
+                    let fs = fixed_sense(&k, t0, d).unwrap();
+                    let straight = k.time(t0, d, Sense::Positive) * k.vt();
+                    let guaranteed = k.vt() * k.lss() * d / (k.vo() - k.vt());
+                    assert!(fs.distance >= straight * (1.0 - 1e-9), "{ratio} {t0} {d}");
+                    assert!(fs.distance <= guaranteed * (1.0 + 1e-9), "{ratio} {t0} {d}");
+                    assert!(fs.error <= 1e-6 * fs.distance, "error {}", fs.error);
+                }
+            }
+        }
+    }
+
+    /// The optimal path, integrated independently (fine RK-free midpoint in φ with the
+    /// rate from `Kinematics::max_rate`), reaches the escape point as the rotation ends.
+    #[test]
+    fn optimal_path_reaches_the_escape_point_when_the_rotation_completes() {
+        for (ratio, t0, d) in [(0.75, 90.0, 180.0), (0.5, 0.0, 90.0), (0.9, -60.0, 240.0)] {
+            let k = kin(ratio);
+            let (t0, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
+            let settings = FixedSenseSettings {
+                path_points: 4097,
+                ..FixedSenseSettings::default()
+            };
+            let fs = fixed_sense_with(&k, t0, d, &settings).unwrap();
+            // Re-integrate the returned polyline in time: heading of each piece, rod turning
+            // at the maximal rate for that heading.
+            let (mut p, mut phi, mut t) = (Vec2::zeros(), t0, 0.0);
+            for w in fs.path.windows(2) {
+                let heading = w[1].heading;
+                let dt = w[1].t - w[0].t;
+                let sub = 4;
+                for _ in 0..sub {
+                    let h = dt / sub as f64;
+                    let rate = |phi: f64| k.max_rate(phi + FRAC_PI_2 - heading, Sense::Positive);
+                    let k1 = rate(phi);
+                    let k2 = rate(phi + 0.5 * h * k1);
+                    let k3 = rate(phi + 0.5 * h * k2);
+                    let k4 = rate(phi + h * k3);
+                    phi += h * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+                    p += unit(heading) * (k.vt() * h);
+                    t += h;
+                }
+            }
+            let e = Vec2::new(0.0, fs.distance);
+            assert!((p - e).norm() < 2e-3 * fs.distance, "end {p:?} vs {e:?}");
+            assert!((phi - (t0 + d)).abs() < 2e-3 * d, "φ {phi} vs {}", t0 + d);
+            assert!((t - fs.time).abs() < 1e-9 * fs.time);
+        }
+    }
+
+    /// Brute force: the reachable displacements of a target that holds one of many headings
+    /// (or stands still) per small rotation step are the Minkowski sum of the convex hulls
+    /// of the per-step displacement sets; its radial function towards the escape point must
+    /// approach D* from below.
+    #[test]
+    fn minkowski_sum_of_step_hulls_agrees() {
+        for (ratio, t0, d) in [(0.75, 90.0, 180.0), (0.5, -45.0, 90.0), (0.25, 30.0, 300.0)] {
+            let k = kin(ratio);
+            let (t0, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
+            let fs = fixed_sense(&k, t0, d).unwrap();
+            let (steps, headings) = (600, 720);
+            let dphi = d / steps as f64;
+            // Edge vectors of every step's hull, sorted by angle, make the sum's boundary.
+            let mut edges: Vec<Vec2> = Vec::new();
+            let mut start = Vec2::zeros();
+            for s in 0..steps {
+                let phi = t0 + (s as f64 + 0.5) * dphi;
+                let mut pts: Vec<Vec2> = (0..headings)
+                    .map(|a| {
+                        let h = TAU * a as f64 / headings as f64;
+                        let rate = k.max_rate(phi + FRAC_PI_2 - h, Sense::Positive);
+                        unit(h) * (k.vt() * dphi / rate)
+                    })
+                    .collect();
+                pts.push(Vec2::zeros());
+                let hull = convex_hull(&pts);
+                let low = hull
+                    .iter()
+                    .copied()
+                    .min_by(|a, b| a.y.total_cmp(&b.y).then(a.x.total_cmp(&b.x)))
+                    .unwrap();
+                start += low;
+                let n = hull.len();
+                for i in 0..n {
+                    edges.push(hull[(i + 1) % n] - hull[i]);
+                }
+            }
+            let angle = |v: &Vec2| wrap(v.y.atan2(v.x));
+            edges.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
+            let mut poly = vec![start];
+            for e in &edges {
+                let last = *poly.last().unwrap();
+                poly.push(last + e);
+            }
+            // Ray from 0 along +y: the farthest crossing of the boundary.
+            let mut reach: f64 = 0.0;
+            for w in poly.windows(2) {
+                let (a, b) = (w[0], w[1]);
+                if (a.x <= 0.0) != (b.x <= 0.0) {
+                    let y = a.y + (b.y - a.y) * (-a.x) / (b.x - a.x);
+                    reach = reach.max(y);
+                }
+            }
+            let rel = (reach - fs.distance) / fs.distance;
+            assert!(
+                rel.abs() < 2e-3,
+                "{ratio}: brute {reach} vs {}",
+                fs.distance
+            );
+        }
+    }
+
+    /// Edge angle in [0, 2π): walking the edges in this order from the sum of the hulls'
+    /// lowest (then leftmost) points traces the Minkowski sum counter-clockwise.
+    fn wrap(a: f64) -> f64 {
+        if a < 0.0 {
+            a + TAU
+        } else {
+            a
+        }
+    }
+
+    /// Andrew's monotone chain, counter-clockwise.
+    fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
+        let mut p = points.to_vec();
+        p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp(&(b - o));
+        let mut lower: Vec<Vec2> = Vec::new();
+        for &q in &p {
+            while lower.len() >= 2
+                && cross(lower[lower.len() - 2], lower[lower.len() - 1], q) <= 0.0
+            {
+                lower.pop();
+            }
+            lower.push(q);
+        }
+        let mut upper: Vec<Vec2> = Vec::new();
+        for &q in p.iter().rev() {
+            while upper.len() >= 2
+                && cross(upper[upper.len() - 2], upper[upper.len() - 1], q) <= 0.0
+            {
+                upper.pop();
+            }
+            upper.push(q);
+        }
+        lower.pop();
+        upper.pop();
+        lower.extend(upper);
+        lower
+    }
+
+    /// Full speed is optimal in the inner maximisation: sampling speeds too never beats it.
+    #[test]
+    fn full_speed_is_optimal() {
+        let k = kin(0.8);
+        let inner = Inner::new(&k, 96);
+        for i in 0..50 {
+            let chi = i as f64 * 0.13;
+            let (g, _, _) = inner.max(chi);
+            for s in 1..=20 {
+                let speed = k.vt() * s as f64 / 20.0;
+                for a in 0..360 {
+                    let beta = (a as f64).to_radians();
+                    let theta = chi + FRAC_PI_2 - beta;
+                    let (sn, c) = theta.sin_cos();
+                    let rate =
+                        ((k.vo().powi(2) - (speed * sn).powi(2)).sqrt() - speed * c) / k.lss();
+                    assert!(speed * beta.cos() / rate <= g * (1.0 + 1e-9));
+                }
+            }
+        }
+    }
+}

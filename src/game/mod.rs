@@ -1,0 +1,8 @@
+//! L* as the value of a differential game (DESIGN.md §7).
+//!
+//! * [`fixed_sense`] — the seed's observer (maximal rate, positive sense) against any target
+//!   path: an exact characterisation as the radial function of a convex set.
+
+mod fixed_sense;
+
+pub use fixed_sense::{fixed_sense, fixed_sense_with, FixedSense, FixedSenseSettings, PathPoint};
