@@ -40,7 +40,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::bounds::Kinematics;
+use crate::bounds::{Kinematics, Sense};
 use crate::error::{Error, Result};
 use crate::path::{unit, Vec2};
 
@@ -186,7 +186,7 @@ pub fn fixed_sense_with(
             }],
         });
     }
-    let inner = Inner::new(kinematics, settings.velocity_samples);
+    let inner = Inner::new(kinematics, settings.velocity_samples, Sense::Positive);
     let fine = Table::new(&inner, settings.table);
     let (distance, normal) = fine.radial(phi0, phi1, heading);
     let (coarse, _) = fine.every_other().radial(phi0, phi1, heading);
@@ -202,6 +202,8 @@ pub fn fixed_sense_with(
 
 /// The inner maximisation over the velocity angle β relative to the normal.
 struct Inner {
+    /// +1 for the positive sense, −1 for the negative one.
+    sign: f64,
     vt: f64,
     vo2: f64,
     vt2: f64,
@@ -211,11 +213,12 @@ struct Inner {
 }
 
 impl Inner {
-    fn new(k: &Kinematics, samples: usize) -> Self {
+    fn new(k: &Kinematics, samples: usize, sense: Sense) -> Self {
         let betas = (0..=samples)
             .map(|i| -FRAC_PI_2 + PI * i as f64 / samples as f64)
             .collect();
         Inner {
+            sign: sense.sign(),
             vt: k.vt(),
             vo2: k.vo() * k.vo(),
             vt2: k.vt() * k.vt(),
@@ -224,12 +227,12 @@ impl Inner {
         }
     }
 
-    /// Slowness 1/ω₊ at full speed and relative angle θ, in the conjugate form
-    /// Lss (√(Vo² − Vt² sin²θ) + Vt cos θ)/(Vo² − Vt²), free of cancellation.
+    /// Slowness 1/|ω±| at full speed and relative angle θ, in the conjugate form
+    /// Lss (√(Vo² − Vt² sin²θ) ± Vt cos θ)/(Vo² − Vt²), free of cancellation.
     #[inline]
     fn slowness(&self, theta: f64) -> f64 {
         let (s, c) = theta.sin_cos();
-        self.scale * ((self.vo2 - self.vt2 * s * s).sqrt() + self.vt * c)
+        self.scale * ((self.vo2 - self.vt2 * s * s).sqrt() + self.sign * self.vt * c)
     }
 
     /// dS/dθ.
@@ -237,7 +240,7 @@ impl Inner {
     fn slowness_derivative(&self, theta: f64) -> f64 {
         let (s, c) = theta.sin_cos();
         let root = (self.vo2 - self.vt2 * s * s).sqrt();
-        self.scale * (-self.vt2 * s * c / root - self.vt * s)
+        self.scale * (-self.vt2 * s * c / root - self.sign * self.vt * s)
     }
 
     /// f(β) = Vt cos β · S(χ + π/2 − β): displacement per radian along the normal.
@@ -403,6 +406,74 @@ impl Table {
     }
 }
 
+/// The support function of the reachable displacements against the maximal-rate observer
+/// in one sense, for any start angle and rotation: the kernel's lower bound beyond its grid.
+pub(crate) struct SupportTable {
+    sense: Sense,
+    table: Table,
+}
+
+impl SupportTable {
+    /// Tabulates G for `sense` on `nodes` nodes (even, ≥ 64).
+    pub(crate) fn new(k: &Kinematics, sense: Sense, nodes: usize) -> Self {
+        let inner = Inner::new(k, FixedSenseSettings::default().velocity_samples, sense);
+        SupportTable {
+            sense,
+            table: Table::new(&inner, nodes),
+        }
+    }
+
+    /// The sense of rotation.
+    pub(crate) fn sense(&self) -> Sense {
+        self.sense
+    }
+
+    /// The distance from `y` (escape point minus target position) to the displacements the
+    /// target can reach while the maximal-rate observer turns from φ by `delta` ≥ 0 in the
+    /// table's sense: the value that observer guarantees, max(0, max_u ⟨u, y⟩ − h_K(u)).
+    pub(crate) fn distance(&self, y: Vec2, phi: f64, delta: f64) -> f64 {
+        if delta <= 0.0 {
+            return y.norm();
+        }
+        let (lo, hi) = match self.sense {
+            Sense::Positive => (phi, phi + delta),
+            Sense::Negative => (phi - delta, phi),
+        };
+        let f = |psi: f64| unit(psi).dot(&y) - self.table.support(lo, hi, psi);
+        const SCAN: usize = 256;
+        let step = TAU / SCAN as f64;
+        let (mut best_i, mut best) = (0, f64::NEG_INFINITY);
+        for i in 0..SCAN {
+            let v = f(step * i as f64);
+            if v > best {
+                best = v;
+                best_i = i;
+            }
+        }
+        const R: f64 = 0.618_033_988_749_894_8;
+        let (mut a, mut b) = (step * (best_i as f64 - 1.0), step * (best_i as f64 + 1.0));
+        let mut c = b - R * (b - a);
+        let mut d = a + R * (b - a);
+        let (mut fc, mut fd) = (f(c), f(d));
+        while b - a > 1e-9 {
+            if fc >= fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - R * (b - a);
+                fc = f(c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + R * (b - a);
+                fd = f(d);
+            }
+        }
+        best.max(f(0.5 * (a + b))).max(0.0)
+    }
+}
+
 /// Integrates the target's optimal path (maximisers at the normal ψ) by the midpoint rule
 /// in φ; returns the decimated path and the total time.
 fn optimal_path(
@@ -449,7 +520,6 @@ fn optimal_path(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bounds::Sense;
 
     fn kin(ratio: f64) -> Kinematics {
         Kinematics::new(ratio * 1.5, 1.5, 0.8).unwrap()
@@ -616,7 +686,7 @@ mod tests {
     #[test]
     fn full_speed_is_optimal() {
         let k = kin(0.8);
-        let inner = Inner::new(&k, 96);
+        let inner = Inner::new(&k, 96, Sense::Positive);
         for i in 0..50 {
             let chi = i as f64 * 0.13;
             let (g, _, _) = inner.max(chi);
