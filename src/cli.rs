@@ -39,6 +39,11 @@ pub enum Command {
     /// A table of escape distances over sweeps of angles and speeds (default: θ₀ = 0°, θ₁ from
     /// 15° to 360°, Vt/Vo ∈ {0.25, 0.5, 0.75, 0.9}, Vo = Lss = 1).
     Table(TableArgs),
+    /// L* as a game: the straight-line numbers beside the exact fixed-sense distance, an
+    /// antagonistic lower bound and the discriminating kernel's value, for the free-space
+    /// requirement of `bound` (or, with FILE --compare, every escape point of a problem
+    /// file).
+    Game(GameArgs),
 }
 
 /// Linear solver inside Clarabel.
@@ -144,6 +149,43 @@ pub struct TableArgs {
     pub format: Format,
 }
 
+/// Arguments of `vigil game`.
+#[derive(Debug, Args)]
+pub struct GameArgs {
+    /// A problem file (with --compare: every escape point of it).
+    pub file: Option<PathBuf>,
+    /// Compare straight-line numbers with L* at every escape point of FILE.
+    #[arg(long, requires = "file")]
+    pub compare: bool,
+    /// Target speed Vt (> 0).
+    #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub vt: Option<f64>,
+    /// Observer speed Vo (> Vt).
+    #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub vo: Option<f64>,
+    /// Rod (surveillance) length Lss (> 0).
+    #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub lss: Option<f64>,
+    /// Initial relative angle θ₀ in degrees.
+    #[arg(long = "theta0-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub theta0_deg: Option<f64>,
+    /// Final relative angle θ₁ in degrees (the positive-sense rotation is θ₁ − θ₀ mod 360°).
+    #[arg(long = "theta1-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub theta1_deg: Option<f64>,
+    /// Kernel grid nodes per side in x and y.
+    #[arg(long, default_value_t = 101)]
+    pub grid: usize,
+    /// Kernel grid nodes in φ (raised so that the rotation spans at least 24 of them).
+    #[arg(long, default_value_t = 128)]
+    pub angles: usize,
+    /// With FILE --compare: draw a kernel slice and the L* loci to this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
 /// A list of numbers given as `a,b,START:STOP:STEP,...`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep(pub Vec<f64>);
@@ -232,6 +274,8 @@ const FLAGS: &[&str] = &[
     "theta1-deg",
     "ratio",
     "rows",
+    "grid",
+    "angles",
 ];
 
 /// One-line message for an error.
@@ -319,7 +363,51 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Bound(a) => bound(a),
         Command::Table(a) => table(a),
+        Command::Game(a) => game(a),
     }
+}
+
+fn game(a: GameArgs) -> Result<(), Failure> {
+    if let Some(file) = &a.file {
+        return Err(Failure::Vigil(Error::Unsupported(format!(
+            "{}: `vigil game FILE --compare` needs the problem-file loader and geometry (issue 3), which this build does not have yet",
+            file.display()
+        ))));
+    }
+    if a.svg.is_some() {
+        return Err(Failure::Usage(
+            "--svg draws the kernel of a problem file: use it with FILE --compare".into(),
+        ));
+    }
+    let (Some(vt), Some(vo), Some(lss), Some(t0), Some(t1)) =
+        (a.vt, a.vo, a.lss, a.theta0_deg, a.theta1_deg)
+    else {
+        return Err(Failure::Usage(
+            "game needs --vt, --vo, --lss, --theta0-deg and --theta1-deg (or FILE --compare)"
+                .into(),
+        ));
+    };
+    let k = crate::bounds::Kinematics::new(vt, vo, lss)?;
+    let settings = crate::game::GameSettings {
+        kernel: crate::game::KernelSettings {
+            nodes: a.grid,
+            angles: a.angles,
+            ..crate::game::KernelSettings::default()
+        },
+        ..crate::game::GameSettings::default()
+    };
+    let g = crate::game::evaluate(&k, t0.to_radians(), t1.to_radians(), &settings)?;
+    let input = report::GameInput {
+        vt,
+        vo,
+        lss,
+        theta0_deg: t0,
+        theta1_deg: t1,
+    };
+    let mut out = stdout_writer();
+    report::write_game(&mut out, input, &g, a.format)?;
+    out.flush()?;
+    Ok(())
 }
 
 fn stdout_writer() -> BufWriter<io::Stdout> {

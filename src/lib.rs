@@ -13,6 +13,8 @@
 //!
 //! * [`bounds`] — closed forms: the paper's bound and the exact straight-line time.
 //! * [`socp`] — the minimum-time rotation as SOCPs solved with Clarabel, certified bracket.
+//! * [`game`] — L* as a game value: fixed-sense exact distance, antagonistic lower bound,
+//!   discriminating kernel (`vigil game`).
 //! * [`table`] — sweeps of the escape distance over angles and speeds (`vigil table`).
 //! * [`path`] — target paths known in advance (straight runs, polylines).
 //! * [`report`], [`plot`] — terminal tables, CSV, JSON and SVG figures.

@@ -369,3 +369,147 @@ mod tests {
         assert_eq!(human(1.5e-7), "1.50000e-7");
     }
 }
+
+/// The inputs of `vigil game` (free-space requirement), as echoed in its output.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GameInput {
+    /// Target speed.
+    pub vt: f64,
+    /// Observer speed.
+    pub vo: f64,
+    /// Rod length.
+    pub lss: f64,
+    /// θ₀ in degrees.
+    pub theta0_deg: f64,
+    /// θ₁ in degrees.
+    pub theta1_deg: f64,
+}
+
+#[derive(Serialize)]
+struct GameJson<'a> {
+    input: GameInput,
+    straight: RotationJson,
+    paper: RotationJson,
+    fixed_sense: &'a crate::game::FixedSense,
+    antagonistic: &'a crate::game::Antagonistic,
+    kernel: &'a crate::game::KernelDistance,
+    guaranteed: GuaranteedJson,
+    paper_unsafe: bool,
+}
+
+#[derive(Serialize)]
+struct GuaranteedJson {
+    upper: f64,
+    rotation_deg: f64,
+}
+
+/// Writes the report of `vigil game` for one free-space requirement.
+///
+/// # Errors
+/// Any I/O error of `out`.
+pub fn write_game(
+    out: &mut dyn Write,
+    input: GameInput,
+    g: &crate::game::GameReport,
+    format: Format,
+) -> io::Result<()> {
+    let kernel = g.kernel.distance.unwrap_or(f64::NAN);
+    let r = &g.kernel.resolution;
+    match format {
+        Format::Json => {
+            let report = GameJson {
+                input,
+                straight: (&g.straight).into(),
+                paper: (&g.paper).into(),
+                fixed_sense: &g.fixed_sense,
+                antagonistic: &g.antagonistic,
+                kernel: &g.kernel,
+                guaranteed: GuaranteedJson {
+                    upper: g.guaranteed_upper,
+                    rotation_deg: g.paper.delta.to_degrees(),
+                },
+                paper_unsafe: g.paper_unsafe,
+            };
+            serde_json::to_writer_pretty(&mut *out, &report).map_err(io::Error::other)?;
+            writeln!(out)
+        }
+        Format::Csv => {
+            writeln!(out, "vt,vo,lss,theta0_deg,theta1_deg,straight_distance,paper_distance,antagonistic_lower,kernel_distance,fixed_sense_distance,guaranteed_upper,paper_unsafe,kernel_cell,kernel_angle_cell_deg,kernel_time_step")?;
+            writeln!(
+                out,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                input.vt,
+                input.vo,
+                input.lss,
+                input.theta0_deg,
+                input.theta1_deg,
+                g.straight.distance,
+                g.paper.distance,
+                g.antagonistic.lower,
+                kernel,
+                g.fixed_sense.distance,
+                g.guaranteed_upper,
+                g.paper_unsafe,
+                r.cell,
+                r.angle_cell_deg,
+                r.time_step
+            )
+        }
+        Format::Table => {
+            writeln!(
+                out,
+                "Vt = {}, Vo = {}, Lss = {}, θ₀ = {}°, θ₁ = {}° (free space, any target path)",
+                input.vt, input.vo, input.lss, input.theta0_deg, input.theta1_deg
+            )?;
+            let row =
+                |name: &str, d: f64, what: &str| vec![name.to_string(), human(d), what.to_string()];
+            let rows = vec![
+                row(
+                    "straight",
+                    g.straight.distance,
+                    "exact, target running straight (both senses)",
+                ),
+                row("paper", g.paper.distance, "seed's bound, positive sense"),
+                row(
+                    "antagonistic",
+                    g.antagonistic.lower,
+                    "lower bound on L*: worst polyline vs a path-knowing observer",
+                ),
+                row("kernel L*", kernel, "game value from the grid"),
+                row(
+                    "fixed sense",
+                    g.fixed_sense.distance,
+                    "seed's observer vs any target path (exact)",
+                ),
+                row(
+                    "guaranteed",
+                    g.guaranteed_upper,
+                    "Vt·Lss·Δ/(Vo − Vt), safe against every target",
+                ),
+            ];
+            write_text_table(out, &["", "distance", "meaning"], &rows)?;
+            writeln!(
+                out,
+                "kernel grid {}×{}×{} (cell {}, φ cell {:.3}°, Δt {}, {} headings + standing, {} sweeps{})",
+                r.nodes,
+                r.nodes,
+                r.angles,
+                human(r.cell),
+                r.angle_cell_deg,
+                human(r.time_step),
+                r.headings,
+                r.sweeps,
+                if r.converged { "" } else { ", NOT converged" }
+            )?;
+            writeln!(
+                out,
+                "antagonistic bound certified for the SOCP's segment assignment only; paper bound {}",
+                if g.paper_unsafe {
+                    "UNSAFE: a curving target beats the seed's own strategy from farther away"
+                } else {
+                    "safe against the seed's strategy"
+                }
+            )
+        }
+    }
+}

@@ -113,9 +113,11 @@ pub struct KernelSettings {
     pub angles: usize,
     /// Target headings at full speed (default 64, at least 4), plus standing still.
     pub headings: usize,
-    /// Target displacement per time step, in cells (default 1).
+    /// Target displacement per time step, in cells (default 4: the scheme's interpolation
+    /// error grows as cell²/Δt, its time error as Δt; 4 was the most accurate against the
+    /// exact maximal-rate observer, see docs/game.md).
     pub cfl: f64,
-    /// Largest rod rotation per time step, in φ cells (default 6); caps Δt when the target
+    /// Largest rod rotation per time step, in φ cells (default 24); caps Δt when the target
     /// is slow.
     pub max_angle_cells: f64,
     /// The observer.
@@ -132,8 +134,8 @@ impl Default for KernelSettings {
             nodes: 101,
             angles: 128,
             headings: 64,
-            cfl: 1.0,
-            max_angle_cells: 6.0,
+            cfl: 4.0,
+            max_angle_cells: 24.0,
             observer: Observer::Optimal,
             tolerance: 1e-5,
             max_sweeps: 100_000,
@@ -316,15 +318,17 @@ impl Answers {
         }
     }
 
-    /// Fills the answers for target velocity `v` and the rate rule `sign` (+1: ω₊, −1: ω₋).
+    /// Fills the answers for target velocity `v` and the rate rule `sign` (+1: ω₊, −1: ω₋):
+    /// the rod angle follows φ̇ = ω(v, φ) over the step, integrated with `RK4_STEPS`
+    /// classical Runge–Kutta steps, the arc crossing interpolated within its sub-step.
     fn fill(&mut self, grid: &Grid, v: Vec2, k: &Kinematics, dt: f64, sign: f64) {
         let (vo, lss) = (k.vo(), k.lss());
         let nphi = grid.nphi;
         let speed = v.norm();
         let heading = if speed > 0.0 { v.y.atan2(v.x) } else { 0.0 };
-        self.hits.clear();
-        for j in grid.arc_nodes..nphi {
-            let phi = grid.phi0 + j as f64 * grid.hphi;
+        // Rate in φ cells per unit time.
+        let rate = |u: f64| {
+            let phi = grid.phi0 + u * grid.hphi;
             let (s, c) = (phi + FRAC_PI_2 - heading).sin_cos();
             let root = (vo * vo - speed * speed * s * s).sqrt();
             let omega = if sign > 0.0 {
@@ -332,15 +336,37 @@ impl Answers {
             } else {
                 -(root + speed * c) / lss
             };
-            let off = omega * dt / grid.hphi;
-            let u = j as f64;
-            if off > 0.0 && u + off >= nphi as f64 {
-                self.hits.push((j as u32, ((nphi as f64 - u) / off) as f32));
-            } else if off < 0.0 && u + off <= grid.arc_cells {
-                self.hits
-                    .push((j as u32, ((u - grid.arc_cells) / -off) as f32));
+            omega / grid.hphi
+        };
+        let h = dt / RK4_STEPS as f64;
+        self.hits.clear();
+        for j in grid.arc_nodes..nphi {
+            let start = j as f64;
+            let mut u = start;
+            let mut hit = None;
+            for step in 0..RK4_STEPS {
+                let k1 = rate(u);
+                let k2 = rate(u + 0.5 * h * k1);
+                let k3 = rate(u + 0.5 * h * k2);
+                let k4 = rate(u + h * k3);
+                let next = u + h * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+                // The arc is [0, arc_cells] (mod nphi); the start lies outside it.
+                let edge = if sign > 0.0 {
+                    nphi as f64
+                } else {
+                    grid.arc_cells
+                };
+                if (sign > 0.0 && next >= edge) || (sign < 0.0 && next <= edge) {
+                    let frac = (edge - u) / (next - u);
+                    hit = Some((step as f64 + frac) / RK4_STEPS as f64);
+                    break;
+                }
+                u = next;
             }
-            let land = (u + off).rem_euclid(nphi as f64);
+            if let Some(lam) = hit {
+                self.hits.push((j as u32, lam as f32));
+            }
+            let land = u.rem_euclid(nphi as f64);
             let lo = (land.floor() as usize).min(nphi - 1);
             self.lo[j] = lo as u32;
             self.w[j] = (land - lo as f64) as f32;
@@ -348,6 +374,12 @@ impl Answers {
         }
     }
 }
+
+/// Runge–Kutta steps per time step for the rod angle.
+const RK4_STEPS: usize = 4;
+
+/// Headings of the precomputed table for the action aimed straight at E.
+const AIM_HEADINGS: usize = 1024;
 
 /// Distance from the origin to the segment a → a + d.
 #[inline]
@@ -408,7 +440,11 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
     let nphi = settings.angles;
     let h = 2.0 * w.half_width / (n - 1) as f64;
     let hphi = TAU / nphi as f64;
-    let dt = (settings.cfl * h / vt).min(settings.max_angle_cells * hphi * lss / (vo + vt));
+    // A step moves the target `cfl` cells or turns the rod `cfl` φ cells at the standing
+    // target's rate Vo/Lss, whichever is longer (semi-Lagrangian interpolation errors grow
+    // as cell²/Δt), but never more than `max_angle_cells` φ cells at the fastest rate.
+    let dt = (settings.cfl * (h / vt).max(hphi * lss / vo))
+        .min(settings.max_angle_cells * hphi * lss / (vo + vt));
     // The ring of fixed values beyond the window is as wide as one step reaches.
     let pad = (vt * dt / h).ceil() as usize + 1;
     let nt = n + 2 * pad;
@@ -462,18 +498,20 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
             Sense::Negative => &[-1.0],
         },
     };
-    let answers: Vec<Vec<Answers>> = actions
-        .iter()
-        .map(|&v| {
-            signs
-                .iter()
-                .map(|&sign| {
-                    let mut a = Answers::new(nphi);
-                    a.fill(&grid, v, k, dt, sign);
-                    a
-                })
-                .collect()
-        })
+    let table = |v: Vec2| -> Vec<Answers> {
+        signs
+            .iter()
+            .map(|&sign| {
+                let mut a = Answers::new(nphi);
+                a.fill(&grid, v, k, dt, sign);
+                a
+            })
+            .collect()
+    };
+    let answers: Vec<Vec<Answers>> = actions.par_iter().map(|&v| table(v)).collect();
+    let aim: Vec<Vec<Answers>> = (0..AIM_HEADINGS)
+        .into_par_iter()
+        .map(|i| table(unit(TAU * i as f64 / AIM_HEADINGS as f64) * vt))
         .collect();
 
     // Collision mask (empty in free space): 1 = free.
@@ -517,6 +555,7 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
         kinematics: k,
         actions: &actions,
         answers: &answers,
+        aim: &aim,
         signs,
         dt,
         free: &free,
@@ -574,6 +613,8 @@ struct Sweep<'a> {
     actions: &'a [Vec2],
     /// For each action, the answers of each rate rule the observer may use.
     answers: &'a [Vec<Answers>],
+    /// The same for `AIM_HEADINGS` headings at full speed (the action aimed at E).
+    aim: &'a [Vec<Answers>],
     signs: &'a [f64],
     dt: f64,
     /// Collision mask (empty in free space): 1 = free.
@@ -626,23 +667,32 @@ impl Sweep<'_> {
         // The fixed headings and standing still, then the heading straight at E (at the
         // speed that lands on E when it is within one step).
         for a in 0..=self.actions.len() {
-            let v = if a < self.actions.len() {
-                self.actions[a]
+            let mut answers = std::mem::take(&mut s.aim);
+            let (v, rules): (Vec2, &[Answers]) = if a < self.actions.len() {
+                (self.actions[a], &self.answers[a])
             } else {
                 let dist = r.norm();
+                let vt = self.kinematics.vt();
                 if dist == 0.0 {
+                    s.aim = answers;
                     continue;
                 }
-                -r * (self.kinematics.vt().min(dist / self.dt) / dist)
-            };
-            let mut answers = std::mem::take(&mut s.aim);
-            let rules: &[Answers] = if a < self.actions.len() {
-                &self.answers[a]
-            } else {
-                for (ans, &sign) in answers.iter_mut().zip(self.signs) {
-                    ans.fill(g, v, self.kinematics, self.dt, sign);
+                if dist >= vt * self.dt {
+                    // Snap to the nearest tabulated heading (it passes within
+                    // |p − E|·π/1024 of E).
+                    let heading = (-r.y).atan2(-r.x);
+                    let idx = ((heading / TAU * AIM_HEADINGS as f64).round() as i64)
+                        .rem_euclid(AIM_HEADINGS as i64) as usize;
+                    let snapped = TAU * idx as f64 / AIM_HEADINGS as f64;
+                    (unit(snapped) * vt, &self.aim[idx])
+                } else {
+                    // Within one step of E: land on it.
+                    let v = -r / self.dt;
+                    for (ans, &sign) in answers.iter_mut().zip(self.signs) {
+                        ans.fill(g, v, self.kinematics, self.dt, sign);
+                    }
+                    (v, &answers)
                 }
-                &answers
             };
             self.action(old, c, p, r, v, rules, s);
             s.aim = answers;

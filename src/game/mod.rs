@@ -1,13 +1,183 @@
-//! L* as the value of a differential game (DESIGN.md §7).
+//! L* as the value of a differential game (DESIGN.md §7): the target picks any path at
+//! speed ≤ Vt, the observer reacts without delay. The straight-line numbers of
+//! [`bounds`](crate::bounds) bound L* only for a target that runs straight; this module
+//! brackets the game value itself and says which numbers are safe against every target.
 //!
 //! * [`fixed_sense`] — the seed's observer (maximal rate, positive sense) against any target
-//!   path: an exact characterisation as the radial function of a convex set.
+//!   path: an exact characterisation as the radial function of a convex set, with the
+//!   target's optimal path.
+//! * [`antagonistic`] — a lower bound on L*: the worst polyline found against an observer
+//!   that knows the path (the engine's SOCP).
+//! * [`kernel`] — the discriminating kernel on a grid over (x, y, φ) and L* read off its
+//!   boundary, with its resolution.
+//! * [`evaluate`] — all of them, with the paper's bound, the exact straight-line distance
+//!   and the guaranteed bound Vt·Lss·Δ/(Vo − Vt), for the free-space requirement of
+//!   `vigil bound` (`vigil game`).
+//!
+//! In every case straight ≤ antagonistic ≤ L* ≤ fixed_sense ≤ guaranteed, up to the
+//! kernel's grid error.
+//!
+//! ```
+//! use vigil::bounds::Kinematics;
+//! use vigil::game::{self, GameSettings, KernelSettings};
+//! let k = Kinematics::new(0.5, 1.0, 1.0)?;
+//! let settings = GameSettings {
+//!     kernel: KernelSettings { nodes: 31, angles: 64, headings: 16, ..KernelSettings::default() },
+//!     ..GameSettings::default()
+//! };
+//! let g = game::evaluate(&k, 0.0, 90f64.to_radians(), &settings)?;
+//! assert!(g.straight.distance <= g.fixed_sense.distance);
+//! assert!(g.fixed_sense.distance <= g.guaranteed_upper);
+//! # Ok::<(), vigil::Error>(())
+//! ```
 
+mod antagonistic;
 mod fixed_sense;
 mod kernel;
 
+pub use antagonistic::{antagonistic, Antagonistic, AntagonisticSettings};
 pub use fixed_sense::{fixed_sense, fixed_sense_with, FixedSense, FixedSenseSettings, PathPoint};
 pub use kernel::{
     kernel, Arena, EscapeRequirement, FreeSpace, GridWindow, Kernel, KernelProblem, KernelSettings,
     Observer, Resolution,
 };
+
+use std::f64::consts::TAU;
+
+use serde::Serialize;
+
+use crate::angle::ccw_delta;
+use crate::bounds::{Goal, Kinematics, Rotation, SafeArc};
+use crate::error::{require_finite, Result};
+use crate::path::Vec2;
+
+/// Settings of [`evaluate`], with documented defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GameSettings {
+    /// The kernel grid (default [`KernelSettings::default`]: 101 × 101 × 128). The φ nodes
+    /// are raised so that the rotation spans at least `min_rotation_cells` of them.
+    pub kernel: KernelSettings,
+    /// At least this many φ cells across the rotation (default 24, at most 2048 nodes).
+    pub min_rotation_cells: usize,
+    /// The window's half width, relative to the farthest the fixed-sense optimal path gets
+    /// from the escape point (default 1.3; beyond it the maximal-rate observers' value is a
+    /// sound lower bound).
+    pub window_factor: f64,
+    /// The exact fixed-sense computation.
+    pub fixed_sense: FixedSenseSettings,
+    /// The antagonistic search.
+    pub antagonistic: AntagonisticSettings,
+}
+
+impl Default for GameSettings {
+    fn default() -> Self {
+        GameSettings {
+            kernel: KernelSettings::default(),
+            min_rotation_cells: 24,
+            window_factor: 1.3,
+            fixed_sense: FixedSenseSettings::default(),
+            antagonistic: AntagonisticSettings::default(),
+        }
+    }
+}
+
+/// L* from the kernel, with the resolution it was computed at.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KernelDistance {
+    /// L* read off the kernel's boundary along the approach ray (`None` if the target wins
+    /// all the way to the window's edge).
+    pub distance: Option<f64>,
+    /// The grid it was read from.
+    pub resolution: Resolution,
+}
+
+/// Everything vigil knows about one free-space requirement as a game.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GameReport {
+    /// The exact straight-line minimum (both senses), as `vigil bound`'s `exact`.
+    pub straight: Rotation,
+    /// The seed's bound (positive sense).
+    pub paper: Rotation,
+    /// The seed's observer against any target path.
+    pub fixed_sense: FixedSense,
+    /// A lower bound on L* from polylines against a path-knowing observer.
+    pub antagonistic: Antagonistic,
+    /// L* from the kernel.
+    pub kernel: KernelDistance,
+    /// Vt·Lss·Δ/(Vo − Vt), Δ the positive-sense rotation: safe against every target.
+    pub guaranteed_upper: f64,
+    /// True when the paper's distance is below the fixed-sense one: the seed's own strategy
+    /// started at the paper's distance loses to a target that curves its path.
+    pub paper_unsafe: bool,
+}
+
+/// Evaluates the free-space requirement of `vigil bound` as a game: the escape point lies
+/// ahead of a target that starts heading straight at it with relative angle θ₀; the rod
+/// must reach the absolute angle that corresponds to θ₁, the positive-sense rotation being
+/// Δ = θ₁ − θ₀ mod 2π (the optimal observer may turn either way).
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for non-finite angles or bad
+/// settings; errors of the SOCP layer.
+pub fn evaluate(
+    k: &Kinematics,
+    theta0: f64,
+    theta1: f64,
+    settings: &GameSettings,
+) -> Result<GameReport> {
+    require_finite("theta0-deg", theta0)?;
+    require_finite("theta1-deg", theta1)?;
+    settings.kernel.validate()?;
+    let delta = ccw_delta(theta0, theta1);
+    let paper = k.paper(theta0, theta1);
+    let straight = k.exact(theta0, Goal::Angle(theta1));
+    let fixed = fixed_sense_with(k, theta0, delta, &settings.fixed_sense)?;
+    let anta = antagonistic(k, theta0, delta, &fixed.path, &settings.antagonistic)?;
+    let guaranteed_upper = k.vt() * k.lss() * delta / (k.vo() - k.vt());
+
+    // The kernel, in coordinates with E at the origin and the target approaching along +y
+    // (as fixed_sense: target at the origin, E at (0, D)).
+    let e = Vec2::new(0.0, fixed.distance);
+    let reach = fixed
+        .path
+        .iter()
+        .map(|p| (Vec2::new(p.position[0], p.position[1]) - e).norm())
+        .fold(fixed.distance, f64::max);
+    let half = settings.window_factor * reach.max(k.lss() * 1e-3);
+    let mut ks = settings.kernel.clone();
+    if delta > 0.0 {
+        let want = (settings.min_rotation_cells as f64 * TAU / delta / 8.0).ceil() as usize * 8;
+        ks.angles = ks.angles.max(want.min(2048));
+    }
+    let goal = theta0 + delta;
+    let problem = KernelProblem {
+        kinematics: *k,
+        arena: &FreeSpace,
+        requirement: EscapeRequirement {
+            point: Vec2::zeros(),
+            safe_arc: SafeArc::new(goal, goal)?,
+        },
+        window: GridWindow {
+            center: [0.0, 0.0],
+            half_width: half,
+        },
+    };
+    let grid = kernel(&problem, &ks)?;
+    let distance = if delta == 0.0 {
+        Some(0.0)
+    } else {
+        grid.escape_distance(Vec2::new(0.0, 1.0), theta0)
+    };
+    Ok(GameReport {
+        paper_unsafe: paper.distance < fixed.distance,
+        straight,
+        paper,
+        fixed_sense: fixed,
+        antagonistic: anta,
+        kernel: KernelDistance {
+            distance,
+            resolution: grid.resolution().clone(),
+        },
+        guaranteed_upper,
+    })
+}

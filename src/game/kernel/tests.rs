@@ -58,3 +58,31 @@ fn calibration() {
         }
     }
 }
+
+#[test]
+fn calibration2() {
+    let k = Kinematics::new(0.75, 1.0, 1.0).unwrap();
+    let (t0, d) = (90f64.to_radians(), 180f64.to_radians());
+    let fs = fixed_sense(&k, t0, d).unwrap();
+    for (nodes, angles, cfl, headings) in [
+        (61, 128, 4.0, 64),
+        (101, 128, 4.0, 64),
+        (61, 128, 6.0, 64),
+        (101, 128, 6.0, 64),
+    ] {
+        let settings = KernelSettings {
+            nodes,
+            angles,
+            cfl,
+            headings,
+            observer: Observer::MaximalRate(Sense::Positive),
+            max_angle_cells: 24.0,
+            ..KernelSettings::default()
+        };
+        let start = std::time::Instant::now();
+        let kern = kernel(&free_problem(k, t0, d, 1.3 * fs.distance), &settings).unwrap();
+        let l = kern.escape_distance(Vec2::new(0.0, 1.0), t0);
+        let r = kern.resolution();
+        eprintln!("n {nodes} a {angles} cfl {cfl} hd {headings}: L* {:?} fixed {:.4} dt {:.3} sweeps {} {:.1}s", l, fs.distance, r.time_step, r.sweeps, start.elapsed().as_secs_f64());
+    }
+}
