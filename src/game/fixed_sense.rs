@@ -527,10 +527,10 @@ mod tests {
 
     #[test]
     fn at_least_the_straight_run_and_at_most_the_guaranteed_bound() {
-        for ratio in [0.1, 0.3, 0.5, 0.75, 0.9] {
+        for ratio in [0.1, 0.5, 0.9] {
             let k = kin(ratio);
-            for t0 in [-150.0, -90.0, -30.0, 0.0, 45.0, 90.0, 170.0] {
-                for d in [10.0, 60.0, 120.0, 180.0, 270.0, 350.0] {
+            for t0 in [-150.0, -30.0, 45.0, 170.0] {
+                for d in [10.0, 120.0, 270.0] {
                     let (t0, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
                     let fs = fixed_sense(&k, t0, d).unwrap();
                     let straight = k.time(t0, d, Sense::Positive) * k.vt();

@@ -181,3 +181,69 @@ pub fn evaluate(
         guaranteed_upper,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quick() -> GameSettings {
+        GameSettings {
+            kernel: KernelSettings {
+                nodes: 41,
+                headings: 32,
+                ..KernelSettings::default()
+            },
+            ..GameSettings::default()
+        }
+    }
+
+    /// straight ≤ antagonistic ≤ kernel L* ≤ fixed_sense ≤ guaranteed, within the kernel's
+    /// grid error (3%, see the maximal-rate calibration test) and the SOCP's 1e-3.
+    #[test]
+    fn ordering_of_every_bound() {
+        for (ratio, t0, t1) in [(0.5, 0.0, 90.0), (0.75, 90.0, 270.0), (0.25, -15.0, 15.0)] {
+            let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+            let g = evaluate(&k, f64::to_radians(t0), f64::to_radians(t1), &quick()).unwrap();
+            let l = g.kernel.distance.unwrap();
+            let grid = 0.03 * l;
+            let s = g.straight.distance;
+            assert!(s <= g.antagonistic.lower * (1.0 + 1e-3), "{ratio}: {g:?}");
+            assert!(
+                g.antagonistic.lower <= l + grid,
+                "{ratio}: anta {} kernel {l}",
+                g.antagonistic.lower
+            );
+            assert!(
+                l <= g.fixed_sense.distance + grid,
+                "{ratio}: kernel {l} fixed {}",
+                g.fixed_sense.distance
+            );
+            assert!(g.fixed_sense.distance <= g.guaranteed_upper * (1.0 + 1e-9));
+            assert_eq!(g.paper_unsafe, g.paper.distance < g.fixed_sense.distance);
+        }
+    }
+
+    /// Small rotation, slow target: the best path is straight and the kernel reproduces the
+    /// straight-line L; Vt/Vo = 0.75 and 180° from θ₀ = 90°: curved paths win and the kernel
+    /// exceeds it by far more than its grid error.
+    #[test]
+    fn kernel_reproduces_straight_where_straight_is_best_and_exceeds_it_elsewhere() {
+        let k = Kinematics::new(0.25, 1.0, 1.0).unwrap();
+        let g = evaluate(&k, f64::to_radians(-15.0), f64::to_radians(15.0), &quick()).unwrap();
+        let l = g.kernel.distance.unwrap();
+        assert!(
+            (l - g.straight.distance).abs() < 0.03 * l,
+            "{l} vs {}",
+            g.straight.distance
+        );
+        let k = Kinematics::new(0.75, 1.0, 1.0).unwrap();
+        let g = evaluate(&k, f64::to_radians(90.0), f64::to_radians(270.0), &quick()).unwrap();
+        let l = g.kernel.distance.unwrap();
+        assert!(
+            l > 1.15 * g.straight.distance,
+            "{l} vs {}",
+            g.straight.distance
+        );
+        assert!(g.paper_unsafe);
+    }
+}

@@ -17,72 +17,119 @@ fn free_problem(k: Kinematics, theta0: f64, delta: f64, half: f64) -> KernelProb
     }
 }
 
-#[test]
-fn calibration() {
-    for (ratio, t0, d) in [
-        (0.75f64, 90.0f64, 180.0f64),
-        (0.5, 0.0, 90.0),
-        (0.25, -15.0, 30.0),
-    ] {
-        let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
-        let (t0, d) = (t0.to_radians(), d.to_radians());
-        let fs = fixed_sense(&k, t0, d).unwrap();
-        let straight = k.time(t0, d, Sense::Positive) * k.vt();
-        for nodes in [41, 61, 81] {
-            for observer in [Observer::MaximalRate(Sense::Positive), Observer::Optimal] {
-                let settings = KernelSettings {
-                    nodes,
-                    observer,
-                    ..KernelSettings::default()
-                };
-                let start = std::time::Instant::now();
-                let kern = kernel(&free_problem(k, t0, d, 1.3 * fs.distance), &settings).unwrap();
-                let l = kern.escape_distance(Vec2::new(0.0, 1.0), t0);
-                let r = kern.resolution();
-                if nodes == 0 {
-                    let prof: Vec<String> = (0..=24)
-                        .map(|i| {
-                            let dd = fs.distance * 1.2 * i as f64 / 24.0;
-                            format!("{:.3}:{:.4}", dd, kern.value(Vec2::new(0.0, -dd), t0))
-                        })
-                        .collect();
-                    eprintln!("  {}", prof.join(" "));
-                }
-                eprintln!(
-                    "ratio {ratio} Δ {:.0} n {nodes} {observer:?}: L* {:?} fixed {:.4} straight {:.4} sweeps {} updates {} ({:.2}) {:.2}s",
-                    d.to_degrees(), l, fs.distance, straight, r.sweeps, r.column_updates,
-                    r.column_updates as f64 / (r.sweeps * nodes * nodes) as f64,
-                    start.elapsed().as_secs_f64()
-                );
-            }
-        }
+fn small(nodes: usize, observer: Observer) -> KernelSettings {
+    KernelSettings {
+        nodes,
+        headings: 32,
+        observer,
+        ..KernelSettings::default()
     }
 }
 
+/// The grid with the maximal-rate observer against the exact characterisation of
+/// `fixed_sense` (support functions of an Aumann integral): independent methods.
 #[test]
-fn calibration2() {
-    let k = Kinematics::new(0.75, 1.0, 1.0).unwrap();
-    let (t0, d) = (90f64.to_radians(), 180f64.to_radians());
-    let fs = fixed_sense(&k, t0, d).unwrap();
-    for (nodes, angles, cfl, headings) in [
-        (61, 128, 4.0, 64),
-        (101, 128, 4.0, 64),
-        (61, 128, 6.0, 64),
-        (101, 128, 6.0, 64),
-    ] {
-        let settings = KernelSettings {
-            nodes,
-            angles,
-            cfl,
-            headings,
-            observer: Observer::MaximalRate(Sense::Positive),
-            max_angle_cells: 24.0,
-            ..KernelSettings::default()
-        };
-        let start = std::time::Instant::now();
+fn maximal_rate_kernel_matches_the_exact_fixed_sense_distance() {
+    for (ratio, t0, d) in [(0.5f64, 0.0f64, 90.0f64), (0.75, 90.0, 180.0)] {
+        let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+        let (t0, d) = (t0.to_radians(), d.to_radians());
+        let fs = fixed_sense(&k, t0, d).unwrap();
+        let settings = small(41, Observer::MaximalRate(Sense::Positive));
         let kern = kernel(&free_problem(k, t0, d, 1.3 * fs.distance), &settings).unwrap();
-        let l = kern.escape_distance(Vec2::new(0.0, 1.0), t0);
-        let r = kern.resolution();
-        eprintln!("n {nodes} a {angles} cfl {cfl} hd {headings}: L* {:?} fixed {:.4} dt {:.3} sweeps {} {:.1}s", l, fs.distance, r.time_step, r.sweeps, start.elapsed().as_secs_f64());
+        assert!(kern.resolution().converged);
+        let l = kern.escape_distance(Vec2::new(0.0, 1.0), t0).unwrap();
+        let rel = (l - fs.distance) / fs.distance;
+        assert!(
+            rel.abs() < 0.03,
+            "ratio {ratio}: grid {l} exact {}",
+            fs.distance
+        );
     }
+}
+
+/// The kernel shrinks as Vo decreases and as Vt increases: L* grows, and (on one window)
+/// hardly any state the weaker observer keeps is lost by the stronger one.
+#[test]
+fn kernel_shrinks_with_a_slower_observer_or_a_faster_target() {
+    let (t0, d) = (0.0f64, 90f64.to_radians());
+    let base = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let half = 1.3 * fixed_sense(&base, t0, d).unwrap().distance * 1.3;
+    let run = |vt: f64, vo: f64| {
+        let k = Kinematics::new(vt, vo, 1.0).unwrap();
+        kernel(&free_problem(k, t0, d, half), &small(31, Observer::Optimal)).unwrap()
+    };
+    let strong = run(0.5, 1.0);
+    for weak in [run(0.5, 0.9), run(0.55, 1.0)] {
+        let ls = strong.escape_distance(Vec2::new(0.0, 1.0), t0).unwrap();
+        let lw = weak.escape_distance(Vec2::new(0.0, 1.0), t0).unwrap();
+        assert!(lw > ls, "L* {lw} (weaker observer) vs {ls}");
+        let (mut kept, mut violations) = (0, 0);
+        for phi_i in 0..32 {
+            let phi = TAU * phi_i as f64 / 32.0;
+            for i in 0..31 {
+                for j in 0..31 {
+                    let p = Vec2::new(
+                        -half + 2.0 * half * i as f64 / 30.0,
+                        -half + 2.0 * half * j as f64 / 30.0,
+                    );
+                    if weak.keeps(p, phi) {
+                        kept += 1;
+                        if !strong.keeps(p, phi) {
+                            violations += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(kept > 1000);
+        assert!(
+            (violations as f64) < 0.005 * kept as f64,
+            "{violations} of {kept}"
+        );
+    }
+}
+
+/// Refinement: L* on grids of 25, 37, 49 nodes settles (each step moves it less than the
+/// cell size and the last two agree within 2%).
+#[test]
+fn refinement_converges() {
+    let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let (t0, d) = (0.0f64, 90f64.to_radians());
+    let half = 1.7 * fixed_sense(&k, t0, d).unwrap().distance;
+    let seq: Vec<(f64, f64)> = [25, 37, 49]
+        .iter()
+        .map(|&n| {
+            let kern = kernel(&free_problem(k, t0, d, half), &small(n, Observer::Optimal)).unwrap();
+            let l = kern.escape_distance(Vec2::new(0.0, 1.0), t0);
+            (l.unwrap_or(f64::NAN), kern.resolution().cell)
+        })
+        .collect();
+    for w in seq.windows(2) {
+        assert!((w[1].0 - w[0].0).abs() < w[0].1, "{seq:?}");
+    }
+    assert!((seq[2].0 - seq[1].0).abs() < 0.02 * seq[2].0, "{seq:?}");
+}
+
+#[test]
+fn bad_settings_and_windows() {
+    let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let mut p = free_problem(k, 0.0, 1.0, 1.0);
+    assert!(kernel(
+        &p,
+        &KernelSettings {
+            nodes: 3,
+            ..KernelSettings::default()
+        }
+    )
+    .is_err());
+    assert!(kernel(
+        &p,
+        &KernelSettings {
+            cfl: f64::NAN,
+            ..KernelSettings::default()
+        }
+    )
+    .is_err());
+    p.window.half_width = 0.0;
+    assert!(kernel(&p, &KernelSettings::default()).is_err());
 }
