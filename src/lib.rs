@@ -13,6 +13,8 @@
 //!
 //! * [`bounds`] — closed forms: the paper's bound and the exact straight-line time.
 //! * [`socp`] — the minimum-time rotation as SOCPs solved with Clarabel, certified bracket.
+//! * [`game`] — L* as a game value: fixed-sense exact distance, antagonistic lower bound,
+//!   discriminating kernel (`vigil game`).
 //! * [`table`] — sweeps of the escape distance over angles and speeds (`vigil table`).
 //! * [`path`] — target paths known in advance (straight runs, polylines).
 //! * [`nonholonomic`] — the differential-drive observer: speed bounds α and β, admissible
@@ -45,6 +47,7 @@ pub mod bounds;
 pub mod cli;
 pub mod decomposition;
 pub mod error;
+pub mod game;
 pub mod geometry;
 pub mod nonholonomic;
 pub mod path;
