@@ -7,6 +7,8 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod simulate;
+
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -50,6 +52,9 @@ pub enum Command {
     /// requirement of `bound` (or, with FILE --compare, every escape point of a problem
     /// file).
     Game(GameArgs),
+    /// Simulates the observer's policy (reactive, rotational and compliant motion) against a
+    /// scripted or antagonistic target, checking speed, distance and rod freedom every step.
+    Simulate(simulate::SimulateArgs),
     /// The differential-drive (nonholonomic) observer: speed bounds α and β, admissible
     /// wheel–rod angles, the corner rule and simulations of the strategy u2 = u3.
     Diffdrive(DiffdriveArgs),
@@ -607,6 +612,8 @@ const FLAGS: &[&str] = &[
     "dt",
     "duration",
     "samples-per-lss",
+    "start",
+    "record-every",
     "grid",
     "angles",
 ];
@@ -712,6 +719,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Bound(a) => bound(a),
         Command::Table(a) => table(a),
         Command::Game(a) => game(a),
+        Command::Simulate(a) => simulate::simulate(a),
         Command::Plot(a) => match a.chart {
             PlotCommand::Bounds(a) => plot_bounds(&a),
             PlotCommand::Table(a) => plot_table(&a),

@@ -6,10 +6,12 @@
 //! Every chart renders to a string, so the same input gives the same bytes.
 
 mod engine;
+mod map;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+pub use map::{motion_colour, trajectory_chart, MAX_TRAJECTORY_POINTS, OBSTACLE_FILL, OUTLINE, ROD_SNAPSHOTS};
 pub use engine::{convergence_chart, heat_map_chart, viridis, COLOUR_BAR_STEPS, COLOUR_BAR_WIDTH};
 use plotters::coord::types::RangedCoordf64;
 

@@ -21,6 +21,7 @@
 //!   minus escape distance) is smallest, a step that defeats the observer first of all;
 //! * `random` — full speed with a heading that wanders (a seeded random walk).
 
+pub mod report;
 mod target;
 
 use serde::Serialize;

@@ -1,0 +1,149 @@
+//! `vigil simulate`: the observer's policy against a scripted or antagonistic target.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+
+use super::{parse_finite, parse_point, stdout_writer, write_file, Failure};
+use crate::decomposition;
+use crate::error::Error;
+use crate::geometry::RodConfig;
+use crate::path::Vec2;
+use crate::problem::Problem;
+use crate::report::Format;
+use crate::simulation::{self, SimulationSettings, TargetModel};
+use crate::strategy::Policy;
+
+/// Antagonistic target models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Adversary {
+    /// Full speed straight at the nearest escape point, then on in the escape direction.
+    Straight,
+    /// One-step lookahead minimising the observer's margin.
+    Greedy,
+    /// A seeded random walk of the heading at full speed.
+    Random,
+}
+
+/// Arguments of `vigil simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Problem file (TOML).
+    pub file: PathBuf,
+    /// Follow this named target path of the file (at its speed, from its first vertex).
+    #[arg(long = "target-path", conflicts_with = "adversary")]
+    pub target_path: Option<String>,
+    /// An antagonistic target instead of a path (default: straight, when no path is given).
+    #[arg(long, value_enum)]
+    pub adversary: Option<Adversary>,
+    /// Seed of the random target.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Time step.
+    #[arg(long, default_value_t = SimulationSettings::default().dt, value_parser = parse_finite)]
+    pub dt: f64,
+    /// Simulated duration.
+    #[arg(long, default_value_t = SimulationSettings::default().duration, value_parser = parse_finite)]
+    pub duration: f64,
+    /// Target start X,Y (default: the file's [initial], or the path's first vertex).
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true)]
+    pub start: Option<Vec2>,
+    /// Absolute rod angle at the start, degrees (default: the file's [initial], else the
+    /// middle of the widest free arc at the start).
+    #[arg(long = "rod-angle-deg", value_parser = parse_finite, allow_hyphen_values = true)]
+    pub rod_angle_deg: Option<f64>,
+    /// Headings the greedy and straight targets consider.
+    #[arg(long, default_value_t = SimulationSettings::default().headings)]
+    pub headings: usize,
+    /// Output format (`csv` writes the trajectory).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Draw the environment, both trajectories, rod snapshots and the escape points to this
+    /// SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+}
+
+pub(super) fn simulate(a: SimulateArgs) -> Result<(), Failure> {
+    let problem = Problem::load(&a.file)?;
+    let env = &problem.environment;
+    let d = decomposition::decompose(env)?;
+    let points = decomposition::escape_points(env, &d, &problem.escape_points);
+    let policy = Policy::new(&problem, points);
+    let (model, path_start) = match (&a.target_path, a.adversary) {
+        (Some(name), _) => {
+            let Some(p) = problem.target_paths.iter().find(|p| &p.name == name) else {
+                let names: Vec<&str> = problem.target_paths.iter().map(|p| p.name.as_str()).collect();
+                return Err(Error::invalid(
+                    "target-path",
+                    format!("must name a target path of {} (it has: {})", a.file.display(), if names.is_empty() { "none".to_string() } else { names.join(", ") }),
+                    name,
+                )
+                .into());
+            };
+            (TargetModel::Path(p.path.clone()), p.vertices.first().copied())
+        }
+        (None, Some(Adversary::Greedy)) => (TargetModel::Greedy, None),
+        (None, Some(Adversary::Random)) => (TargetModel::Random { seed: a.seed }, None),
+        (None, Some(Adversary::Straight) | None) => (TargetModel::Straight, None),
+    };
+    let target = match (path_start, a.start, problem.initial) {
+        (Some(p), Some(s), _) if (p - s).norm() > 1e-12 => {
+            return Err(Error::invalid(
+                "start",
+                "must be the target path's first vertex (or be left out)",
+                format!("{},{}", s.x, s.y),
+            )
+            .into())
+        }
+        (Some(p), _, _) => p,
+        (None, Some(s), _) => s,
+        (None, None, Some(init)) => init.target,
+        (None, None, None) => {
+            return Err(Failure::Usage(format!(
+                "{}: no start: give --start X,Y (the file has no [initial])",
+                a.file.display()
+            )))
+        }
+    };
+    let phi = match (a.rod_angle_deg, problem.initial.and_then(|i| i.rod_angle)) {
+        (Some(deg), _) => deg.to_radians(),
+        (None, Some(phi)) if problem.initial.is_some_and(|i| (i.target - target).norm() <= 1e-12) => phi,
+        _ => {
+            let arcs = env.free_arcs(target);
+            let Some(widest) = arcs.arcs().iter().max_by(|x, y| x.len().total_cmp(&y.len())) else {
+                return Err(Error::invalid("start", "must be a target position where a rod fits", format!("{},{}", target.x, target.y)).into());
+            };
+            0.5 * (widest.start() + widest.end())
+        }
+    };
+    let settings = SimulationSettings {
+        dt: a.dt,
+        duration: a.duration,
+        headings: a.headings,
+        ..SimulationSettings::default()
+    };
+    let run = simulation::simulate(&policy, &model, RodConfig::new(target, phi), &settings)?;
+    if let Some(svg) = &a.svg {
+        let title = format!(
+            "{} — {} target, Vt = {}, Vo = {}, Lss = {}: {}",
+            problem.name,
+            a.target_path.as_deref().unwrap_or(model.name()),
+            crate::plot::fmt_short(problem.kinematics.vt()),
+            crate::plot::fmt_short(problem.kinematics.vo()),
+            crate::plot::fmt_short(problem.kinematics.lss()),
+            match run.outcome {
+                simulation::Outcome::Maintained => "maintained".to_string(),
+                simulation::Outcome::Escaped { time, reason } => format!("escaped at t = {} ({})", crate::plot::fmt_short(time), reason.name()),
+            }
+        );
+        let chart = crate::plot::trajectory_chart(env, policy.escape_points(), &run, &title)?;
+        write_file(svg, chart.as_bytes())?;
+    }
+    let mut out = stdout_writer();
+    let label = a.target_path.clone().unwrap_or_else(|| model.name().to_string());
+    simulation::report::write_run(&mut out, &problem, &label, &settings, &run, a.format)?;
+    out.flush()?;
+    Ok(())
+}

@@ -1,0 +1,194 @@
+//! Maps of the workspace in the house style (equal aspect ratio): the boundary and obstacles,
+//! escape points, and a simulation's trajectories with rod snapshots coloured by motion.
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+
+use super::{colour, draw_err, FIGURE_SIZE, FONT, TICK_SIZE};
+use crate::decomposition::EscapePoint;
+use crate::error::Result;
+use crate::geometry::Environment;
+use crate::path::Vec2;
+use crate::simulation::Run;
+use crate::strategy::MotionKind;
+
+/// Fill of obstacles (and of the outside of the boundary).
+pub const OBSTACLE_FILL: RGBColor = RGBColor(0xD9, 0xD9, 0xD9);
+/// Outline of obstacles and boundary.
+pub const OUTLINE: RGBColor = RGBColor(0x40, 0x40, 0x40);
+/// At most this many trajectory points are drawn (the run is subsampled evenly).
+pub const MAX_TRAJECTORY_POINTS: usize = 2000;
+/// Rod snapshots drawn along a trajectory.
+pub const ROD_SNAPSHOTS: usize = 12;
+
+/// The colour of a motion kind on maps.
+pub fn motion_colour(k: MotionKind) -> RGBColor {
+    match k {
+        MotionKind::Reactive => colour(0),
+        MotionKind::Rotational => colour(3),
+        MotionKind::PivotVertex => colour(2),
+        MotionKind::SlideEdge => colour(1),
+        MotionKind::NoDeterminable => colour(5),
+    }
+}
+
+type MapChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Starts a map: caption, equal-aspect axes with units, the workspace drawn.
+pub(crate) fn draw_map<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    env: &Environment,
+    lo: Vec2,
+    hi: Vec2,
+    title: &str,
+) -> Result<MapChart<'a, 'b>> {
+    let ranges = super::equal_aspect([(lo.x, lo.y), (hi.x, hi.y)].into_iter(), super::PLANE_ASPECT);
+    let mut chart = super::plane_chart(root, title, ranges)?;
+    if let Some(b) = env.boundary() {
+        let v: Vec<(f64, f64)> = b.vertices().iter().map(|p| (p.x, p.y)).collect();
+        let mut closed = v.clone();
+        closed.push(v[0]);
+        chart
+            .draw_series(std::iter::once(PathElement::new(closed, OUTLINE.stroke_width(2))))
+            .map_err(draw_err)?;
+    }
+    for o in env.obstacles() {
+        let v: Vec<(f64, f64)> = o.vertices().iter().map(|p| (p.x, p.y)).collect();
+        let mut closed = v.clone();
+        closed.push(v[0]);
+        chart
+            .draw_series(std::iter::once(Polygon::new(v, OBSTACLE_FILL.filled())))
+            .map_err(draw_err)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(closed, OUTLINE.stroke_width(1))))
+            .map_err(draw_err)?;
+    }
+    Ok(chart)
+}
+
+/// Marks escape points (a black diamond, numbered), with a legend entry.
+pub(crate) fn draw_escape_points(chart: &mut MapChart, points: &[EscapePoint]) -> Result<()> {
+    let black = RGBColor(0, 0, 0);
+    chart
+        .draw_series(points.iter().enumerate().map(|(i, e)| {
+            let p = (e.position.x, e.position.y);
+            EmptyElement::at(p)
+                + Polygon::new(vec![(0, -6), (6, 0), (0, 6), (-6, 0)], black.filled())
+                + Text::new(format!("E{i}"), (8, -16), (FONT, TICK_SIZE).into_font())
+        }))
+        .map_err(draw_err)?
+        .label("escape point")
+        .legend(move |(x, y)| Polygon::new(vec![(x + 12, y - 5), (x + 17, y), (x + 12, y + 5), (x + 7, y)], black.filled()));
+    Ok(())
+}
+
+/// A simulation on its workspace: the target's path coloured by the motion used, the
+/// observer's path, rod snapshots, start and end, and the escape points.
+///
+/// # Errors
+/// [`crate::Error::Verification`] if plotters fails.
+pub fn trajectory_chart(env: &Environment, points: &[EscapePoint], run: &Run, title: &str) -> Result<String> {
+    let step = run.trajectory.len().div_ceil(MAX_TRAJECTORY_POINTS).max(1);
+    let samples: Vec<_> = run
+        .trajectory
+        .iter()
+        .step_by(step)
+        .chain(run.trajectory.last())
+        .copied()
+        .collect();
+    let mut lo = Vec2::repeat(f64::INFINITY);
+    let mut hi = Vec2::repeat(f64::NEG_INFINITY);
+    for s in &samples {
+        for p in [s.target, s.observer] {
+            lo = lo.inf(&p);
+            hi = hi.sup(&p);
+        }
+    }
+    for e in points {
+        lo = lo.inf(&e.position);
+        hi = hi.sup(&e.position);
+    }
+    if let Some(b) = env.boundary() {
+        for p in b.vertices() {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+    }
+    if !lo.x.is_finite() {
+        let (a, b) = env.bounding_box(env.lss());
+        lo = a;
+        hi = b;
+    }
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, FIGURE_SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let mut chart = draw_map(&root, env, lo, hi, title)?;
+        // Rod snapshots, light.
+        let grey = RGBColor(0x99, 0x99, 0x99);
+        let every = (samples.len() / ROD_SNAPSHOTS).max(1);
+        chart
+            .draw_series(samples.iter().step_by(every).map(|s| {
+                PathElement::new(vec![(s.target.x, s.target.y), (s.observer.x, s.observer.y)], grey.stroke_width(1))
+            }))
+            .map_err(draw_err)?
+            .label("rod snapshots")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1)));
+        // Observer path, dashed grey-black.
+        let dark = RGBColor(0x55, 0x55, 0x55);
+        chart
+            .draw_series(DashedLineSeries::new(
+                samples.iter().map(|s| (s.observer.x, s.observer.y)),
+                6,
+                4,
+                dark.stroke_width(1),
+            ))
+            .map_err(draw_err)?
+            .label("observer")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], dark.stroke_width(1)));
+        // Target path, one polyline per run of the same motion.
+        let mut used: Vec<MotionKind> = Vec::new();
+        let mut i = 0;
+        while i + 1 < samples.len() {
+            let k = samples[i].motion;
+            let mut j = i + 1;
+            while j + 1 < samples.len() && samples[j].motion == k {
+                j += 1;
+            }
+            let c = motion_colour(k);
+            let series = chart
+                .draw_series(std::iter::once(PathElement::new(
+                    samples[i..=j].iter().map(|s| (s.target.x, s.target.y)).collect::<Vec<_>>(),
+                    c.stroke_width(3),
+                )))
+                .map_err(draw_err)?;
+            if !used.contains(&k) {
+                used.push(k);
+                series
+                    .label(format!("target: {} motion", k.name()))
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3)));
+            }
+            i = j;
+        }
+        if let (Some(first), Some(last)) = (samples.first(), samples.last()) {
+            let black = RGBColor(0, 0, 0);
+            chart
+                .draw_series([
+                    Circle::new((first.target.x, first.target.y), 5, black.filled()),
+                    Circle::new((last.target.x, last.target.y), 5, black.stroke_width(2)),
+                ])
+                .map_err(draw_err)?;
+        }
+        draw_escape_points(&mut chart, points)?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, TICK_SIZE))
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(0xBB, 0xBB, 0xBB))
+            .draw()
+            .map_err(draw_err)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
