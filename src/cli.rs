@@ -407,18 +407,23 @@ pub enum DiffAdversary {
     Random,
     /// At each instant the velocity that needs the largest fraction of a control limit.
     Antagonistic,
+    /// The seed's corner attack: straight into the sharpest corner in sight (least p + q),
+    /// then along its far edge, touching the obstacle; punishes wheels that make
+    /// α = Vt/|cos(θ_w − φ)| exceed u1*.
+    Corner,
 }
 
 /// Arguments of `vigil diffdrive simulate`.
 #[derive(Debug, Args)]
 pub struct DiffSimulateArgs {
-    /// Problem file (name, vt, vo = u1*, lss, optional boundary, obstacles, target_paths,
-    /// initial; see docs/nonholonomic.md).
+    /// Problem file (the shared schema: name, vt, vo = u1*, lss, optional boundary,
+    /// obstacles, target_paths, initial; see docs/nonholonomic.md).
     pub file: PathBuf,
     /// Run the target along this named path of the file.
     #[arg(long, value_name = "NAME", conflicts_with = "adversary")]
     pub target_path: Option<String>,
-    /// Or move the target with this model, from `[initial] target`.
+    /// Or move the target with this model, from `[initial] target` (`corner`: into the
+    /// corner with the least p + q in sight).
     #[arg(long, value_enum)]
     pub adversary: Option<DiffAdversary>,
     /// Turn-rate limit u2* (rad per time unit).
@@ -741,64 +746,106 @@ fn diffdrive(command: DiffdriveCommand) -> Result<(), Failure> {
 
 fn diffdrive_simulate(a: &DiffSimulateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     use crate::nonholonomic::{self as nh, report as nr};
-    let file = a.file.display().to_string();
-    let scenario = nh::Scenario::load(&a.file)?;
-    let drive = nh::DiffDrive::new(scenario.vt, scenario.lss)?;
-    let limits = nh::Limits::new(a.u1max.unwrap_or(scenario.vo), a.u2max)?;
+    let problem = Problem::load(&a.file)?;
+    let kin = &problem.kinematics;
+    let drive = nh::DiffDrive::new(kin.vt(), kin.lss())?;
+    let limits = nh::Limits::new(a.u1max.unwrap_or(kin.vo()), a.u2max)?;
     let needs = |field: &str, what: &str| {
         Failure::Vigil(Error::Problem {
             location: crate::error::Location {
-                file: file.clone(),
+                file: problem.file.clone(),
                 line: None,
                 field: Some(field.to_string()),
             },
             message: format!("is missing; {what}"),
         })
     };
-    let (motion, label, target, corner) =
-        match (&a.target_path, a.adversary) {
-            (Some(name), _) => {
-                let p = scenario.path(name)?;
-                let corner = (p.vertices.len() >= 2)
-                    .then(|| nh::Corner::locate(&scenario.scene, p.vertices[0], p.vertices[1]))
-                    .flatten()
-                    .map(|c| (c, p.path.segments()[0].t_end));
-                (
-                    nh::TargetMotion::Path(p.path.clone()),
-                    format!("path:{name}"),
-                    p.vertices[0],
-                    corner,
-                )
-            }
-            (None, Some(kind)) => {
-                let target = scenario.initial_target.ok_or_else(|| {
-                    needs(
-                        "initial.target",
-                        "an adversary starts from `[initial] target`",
+    let env = &problem.environment;
+    let (motion, label, target, corner) = match (&a.target_path, a.adversary) {
+        (Some(name), _) => {
+            let p = problem
+                .target_paths
+                .iter()
+                .find(|p| &p.name == name)
+                .ok_or_else(|| {
+                    let names: Vec<&str> = problem
+                        .target_paths
+                        .iter()
+                        .map(|p| p.name.as_str())
+                        .collect();
+                    Error::invalid(
+                        "target-path",
+                        format!(
+                            "must name a path of the problem file ({})",
+                            if names.is_empty() {
+                                "it has none".to_string()
+                            } else {
+                                names.join(", ")
+                            }
+                        ),
+                        name,
                     )
                 })?;
-                let (motion, label) = match kind {
-                    DiffAdversary::Random => (
-                        nh::TargetMotion::Random {
-                            seed: a.seed,
-                            hold: a.hold,
-                        },
-                        format!("random (seed {}, hold {})", a.seed, a.hold),
-                    ),
-                    DiffAdversary::Antagonistic => {
-                        (nh::TargetMotion::Antagonistic, "antagonistic".to_string())
-                    }
-                };
-                (motion, label, target, None)
-            }
-            (None, None) => return Err(Failure::Usage(
-                "diffdrive simulate needs --target-path NAME or --adversary random|antagonistic"
+            let corner = nh::Corner::locate(env, p.vertices[0], p.vertices[1])
+                .map(|c| (c, p.path.segments()[0].t_end));
+            (
+                nh::TargetMotion::Path(p.path.clone()),
+                format!("path:{name}"),
+                p.vertices[0],
+                corner,
+            )
+        }
+        (None, Some(kind)) => {
+            let target = problem.initial.map(|i| i.target).ok_or_else(|| {
+                needs(
+                    "initial.target",
+                    "an adversary starts from `[initial] target`",
+                )
+            })?;
+            let (motion, label, corner) = match kind {
+                DiffAdversary::Random => (
+                    nh::TargetMotion::Random {
+                        seed: a.seed,
+                        hold: a.hold,
+                    },
+                    format!("random (seed {}, hold {})", a.seed, a.hold),
+                    None,
+                ),
+                DiffAdversary::Antagonistic => (
+                    nh::TargetMotion::Antagonistic,
+                    "antagonistic".to_string(),
+                    None,
+                ),
+                DiffAdversary::Corner => {
+                    let c = nh::Corner::sharpest_in_sight(env, target).ok_or_else(|| {
+                        Error::invalid(
+                            "adversary",
+                            "corner needs a convex obstacle corner (or reflex boundary corner) \
+                             in sight of `[initial] target`",
+                            "corner",
+                        )
+                    })?;
+                    let arrival = (c.vertex - target).norm() / drive.vt();
+                    (
+                        nh::TargetMotion::Corner(c),
+                        format!("corner at ({}, {})", c.vertex.x, c.vertex.y),
+                        Some((c, arrival)),
+                    )
+                }
+            };
+            (motion, label, target, corner)
+        }
+        (None, None) => {
+            return Err(Failure::Usage(
+                "diffdrive simulate needs --target-path NAME or --adversary \
+                 random|antagonistic|corner"
                     .into(),
-            )),
-        };
+            ))
+        }
+    };
     let rod = match a.rod_angle_deg {
         Some(d) => d.to_radians(),
-        None => scenario.initial_rod.ok_or_else(|| {
+        None => problem.initial.and_then(|i| i.rod_angle).ok_or_else(|| {
             needs(
                 "initial.rod_angle_deg",
                 "give it in the file or pass --rod-angle-deg",
@@ -818,14 +865,14 @@ fn diffdrive_simulate(a: &DiffSimulateArgs, out: &mut dyn Write) -> Result<(), F
     let run = nh::simulate(
         &drive,
         &limits,
-        &scenario.scene,
+        env,
         &initial,
         &motion,
         nh::WheelPolicy::FollowRod,
         &settings,
     )?;
     let report = nr::SimulationReport::new(
-        &scenario.name,
+        &problem.name,
         label,
         initial.relative,
         &settings,
@@ -835,7 +882,7 @@ fn diffdrive_simulate(a: &DiffSimulateArgs, out: &mut dyn Write) -> Result<(), F
     if let Some(path) = &a.svg {
         let title = format!(
             "{} — u1* = {}, u2* = {}, θ_w − φ = {}°: {}",
-            scenario.name,
+            problem.name,
             plot::fmt_short(limits.u1_max),
             plot::fmt_short(limits.u2_max),
             plot::fmt_short(a.relative_deg),
@@ -846,7 +893,7 @@ fn diffdrive_simulate(a: &DiffSimulateArgs, out: &mut dyn Write) -> Result<(), F
         );
         write_file(
             path,
-            plot::diffdrive_run_chart(&scenario.scene, &run, &title)?.as_bytes(),
+            plot::diffdrive_run_chart(env, &run, &title)?.as_bytes(),
         )?;
     }
     nr::write_simulation(out, &report, &run, a.format)?;

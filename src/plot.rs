@@ -773,7 +773,7 @@ pub fn corner_chart(angles: &crate::nonholonomic::CornerAngles, title: &str) -> 
 /// # Errors
 /// [`Error::Verification`] if plotters fails.
 pub fn diffdrive_run_chart(
-    scene: &crate::nonholonomic::Scene,
+    env: &crate::geometry::Environment,
     run: &crate::nonholonomic::Run,
     title: &str,
 ) -> Result<String> {
@@ -783,23 +783,25 @@ pub fn diffdrive_run_chart(
     let pts = samples
         .iter()
         .flat_map(|s| [(s.target.x, s.target.y), (s.observer.x, s.observer.y)])
-        .chain(scene.obstacles().iter().flatten().map(|v| (v.x, v.y)))
-        .chain(scene.boundary().into_iter().flatten().map(|v| (v.x, v.y)));
+        .chain(
+            env.polygons()
+                .flat_map(|(_, p)| p.vertices().iter().map(|v| (v.x, v.y))),
+        );
     let ranges = equal_aspect(pts, PLANE_ASPECT);
     let span = (ranges.0 .1 - ranges.0 .0).max(ranges.1 .1 - ranges.1 .0);
     render_svg(|root| {
         let mut chart = plane_chart(root, title, ranges)?;
-        if let Some(b) = scene.boundary() {
-            let mut ring: Vec<(f64, f64)> = b.iter().map(|v| (v.x, v.y)).collect();
+        if let Some(b) = env.boundary() {
+            let mut ring: Vec<(f64, f64)> = b.vertices().iter().map(|v| (v.x, v.y)).collect();
             ring.push(ring[0]);
             chart
                 .draw_series(LineSeries::new(ring, KEY_BLACK.stroke_width(LINE_WIDTH)))
                 .map_err(draw_err)?;
         }
-        for (i, o) in scene.obstacles().iter().enumerate() {
+        for (i, o) in env.obstacles().iter().enumerate() {
             let s = chart
                 .draw_series(std::iter::once(Polygon::new(
-                    o.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>(),
+                    o.vertices().iter().map(|v| (v.x, v.y)).collect::<Vec<_>>(),
                     OBSTACLE_GREY.filled(),
                 )))
                 .map_err(draw_err)?;

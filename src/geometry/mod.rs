@@ -1,8 +1,8 @@
 //! The workspace and the rod's free angles: polygons, point location, the exact free arcs
-//! A(p) of DESIGN.md §4, rod freedom at a configuration and along a small motion, reflex
-//! vertices and the candidate critical curves. This is the one module that uses parry
-//! (segment intersections and point-in-polygon for validation); parry's glam types stay in
-//! here, the public API speaks [`Vec2`].
+//! A(p) of DESIGN.md §4, rod freedom at a configuration and along a small motion, the rod's
+//! clearance, reflex vertices and the candidate critical curves. This is the one module that
+//! uses parry (segment intersections and point-in-polygon for validation, segment distances
+//! for the clearance); parry's glam types stay in here, the public API speaks [`Vec2`].
 //!
 //! # Free arcs
 //!
@@ -44,6 +44,7 @@
 //! # Ok::<(), vigil::Error>(())
 //! ```
 
+mod clearance;
 mod curves;
 mod sweep;
 mod validate;

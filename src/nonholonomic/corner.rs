@@ -35,13 +35,13 @@
 //! condition failed. Equalities count as failures (the inequalities are strict), with
 //! [`crate::angle::ANGLE_EPS`] slack.
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use serde::Serialize;
 
-use super::scenario::Scene;
-use crate::angle::{ccw_delta, wrap_pi, ANGLE_EPS};
+use crate::angle::{wrap_pi, ANGLE_EPS};
 use crate::error::{require_finite, Error, Result};
+use crate::geometry::{Contact, Environment, ReflexVertex};
 use crate::path::Vec2;
 
 /// The four angles of the seed's corner condition (radians).
@@ -192,73 +192,86 @@ pub fn gamma(heading: f64, rod: f64) -> f64 {
     wrap_pi(rod + PI - heading).abs()
 }
 
-/// A corner found in a scene: the obstacle vertex a straight approach runs into.
+/// A corner found in an environment: a reflex vertex of the free space (a convex obstacle
+/// corner, or a reflex corner of the boundary) approached in a straight line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Corner {
     /// The vertex.
     pub vertex: Vec2,
-    /// Index of the obstacle (in scene order).
-    pub obstacle: usize,
-    /// Internal angle p of the obstacle there.
+    /// Which vertex it is (polygon and index, as in [`Environment::reflex_vertices`]).
+    pub contact: Contact,
+    /// Internal angle p of the obstacle there: 2π minus the free space's angle.
     pub p: f64,
-    /// Angle q between the approach and the edge it runs along.
+    /// Angle q between the approach and the edge it runs along (the *near* edge: the one
+    /// whose direction toward the vertex is closest to the approach's).
     pub q: f64,
     /// Heading of the approach.
     pub heading: f64,
+    /// The other end of the *far* edge, the one a target rounding the corner runs along.
+    pub far_end: Vec2,
 }
 
 impl Corner {
-    /// The convex obstacle vertex nearest to `to`, the end of a straight approach from
-    /// `from`, with p its internal angle and q the angle between the approach and the
-    /// vertex's edge whose direction (toward the vertex) is closest to the approach's.
-    /// `None` when the scene has no convex obstacle vertex or the approach has no length.
-    pub fn locate(scene: &Scene, from: Vec2, to: Vec2) -> Option<Corner> {
+    /// The reflex vertex nearest to `to`, the end of a straight approach from `from` (a
+    /// scripted path's first leg), with its angles. `None` when the environment has no
+    /// reflex vertex or the approach has no length.
+    pub fn locate(env: &Environment, from: Vec2, to: Vec2) -> Option<Corner> {
         let dir = to - from;
         if dir.norm() == 0.0 {
             return None;
         }
         let heading = dir.y.atan2(dir.x);
-        let angle = |v: Vec2| v.y.atan2(v.x);
-        let mut best: Option<(f64, Corner)> = None;
-        for (k, poly) in scene.obstacles().iter().enumerate() {
-            let n = poly.len();
-            let area2: f64 = (0..n)
-                .map(|i| {
-                    let (a, b) = (poly[i], poly[(i + 1) % n]);
-                    a.x * b.y - a.y * b.x
-                })
-                .sum();
-            for i in 0..n {
-                let (prev, v, next) = (poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]);
-                // Interior angle: counter-clockwise from the next edge to the previous one for
-                // a counter-clockwise polygon, the other way for a clockwise one.
-                let (a_next, a_prev) = (angle(next - v), angle(prev - v));
-                let p = if area2 > 0.0 {
-                    ccw_delta(a_next, a_prev)
-                } else {
-                    ccw_delta(a_prev, a_next)
-                };
-                if !(p > 0.0 && p < PI) {
-                    continue;
-                }
-                let toward = |w: Vec2| wrap_pi(angle(v - w) - heading).abs();
-                let q = toward(prev).min(toward(next));
-                let dist = (v - to).norm();
-                if best.as_ref().is_none_or(|(d, _)| dist < *d) {
-                    best = Some((
-                        dist,
-                        Corner {
-                            vertex: v,
-                            obstacle: k,
-                            p,
-                            q,
-                            heading,
-                        },
-                    ));
+        env.reflex_vertices()
+            .iter()
+            .filter_map(|v| Corner::approached(env, v, heading))
+            .min_by(|a, b| (a.vertex - to).norm().total_cmp(&(b.vertex - to).norm()))
+    }
+
+    /// The corner the corner adversary picks from `from`: among the reflex vertices it can
+    /// run to in a straight line through the free space, the one with the least p + q (the
+    /// most favourable to the target under the seed's rule; the first in polygon order on
+    /// ties). `None` when no reflex vertex is in sight.
+    pub fn sharpest_in_sight(env: &Environment, from: Vec2) -> Option<Corner> {
+        let mut best: Option<Corner> = None;
+        for v in env.reflex_vertices() {
+            let dir = v.position - from;
+            if dir.norm() == 0.0 || !env.segment_is_free(from, v.position) {
+                continue;
+            }
+            if let Some(c) = Corner::approached(env, &v, dir.y.atan2(dir.x)) {
+                if best.is_none_or(|b| c.p + c.q < b.p + b.q) {
+                    best = Some(c);
                 }
             }
         }
-        best.map(|(_, c)| c)
+        best
+    }
+
+    /// The corner at reflex vertex `v` approached with `heading`.
+    fn approached(env: &Environment, v: &ReflexVertex, heading: f64) -> Option<Corner> {
+        let Contact::Vertex { polygon, index } = v.contact else {
+            return None;
+        };
+        let poly = env.polygon(polygon)?.vertices();
+        let n = poly.len();
+        let (prev, next) = (poly[(index + n - 1) % n], poly[(index + 1) % n]);
+        let toward = |w: Vec2| {
+            let d = v.position - w;
+            wrap_pi(d.y.atan2(d.x) - heading).abs()
+        };
+        let (q, far_end) = if toward(prev) <= toward(next) {
+            (toward(prev), next)
+        } else {
+            (toward(next), prev)
+        };
+        Some(Corner {
+            vertex: v.position,
+            contact: v.contact,
+            p: TAU - v.free_angle,
+            q,
+            heading,
+            far_end,
+        })
     }
 
     /// The seed's angles for this corner, with γ_i from the initial rod angle and γ_f the
@@ -409,6 +422,7 @@ mod tests {
         let drive = DiffDrive::new(1.0, 1.0).unwrap();
         let limits = Limits::new(4.0, 3.0).unwrap();
         let path = TargetPath::straight(Vec2::zeros(), 0.0, 1.0).unwrap();
+        let plane = Environment::new(1.0, None, vec![]).unwrap();
         let (mut kept, mut crossings, mut worst_cos): (usize, usize, f64) = (0, 0, 0.0);
         for gamma_i in [5.0, 40.0, 80.0] {
             for relative in [-60.0, -20.0, 0.0, 30.0, 70.0, 150.0] {
@@ -435,7 +449,7 @@ mod tests {
                     let run = simulate(
                         &drive,
                         &limits,
-                        &Scene::free_plane(),
+                        &plane,
                         &start,
                         &TargetMotion::Path(path.clone()),
                         policy,
@@ -493,7 +507,7 @@ mod tests {
             ]
         };
         let run_corner = |p: f64, q: f64, relative: f64, limits: Limits| {
-            let scene = Scene::new(None, vec![wedge(p)]).unwrap();
+            let env = Environment::new(1.0, None, vec![wedge(p)]).unwrap();
             let vertices = route(p, q);
             let path = TargetPath::polyline(&vertices, 1.0).unwrap();
             let heading = (vertices[1] - vertices[0])
@@ -501,7 +515,7 @@ mod tests {
                 .atan2((vertices[1] - vertices[0]).x);
             // Trail on the free side at the equilibrium γ = |δ| of u2 = u3.
             let rod = heading + PI - deg(relative);
-            let corner = Corner::locate(&scene, vertices[0], vertices[1]).unwrap();
+            let corner = Corner::locate(&env, vertices[0], vertices[1]).unwrap();
             let angles = corner.angles(rod).unwrap();
             let start = InitialState {
                 target: vertices[0],
@@ -515,7 +529,7 @@ mod tests {
             let run = simulate(
                 &drive,
                 &limits,
-                &scene,
+                &env,
                 &start,
                 &TargetMotion::Path(path),
                 WheelPolicy::FollowRod,

@@ -69,7 +69,6 @@
 mod corner;
 mod ellipse;
 pub mod report;
-mod scenario;
 mod simulate;
 
 use std::f64::consts::PI;
@@ -85,7 +84,6 @@ pub use corner::{
     decide, gamma, least_final_gamma, Corner, CornerAngles, CornerDecision, UndecidedReason,
 };
 pub use ellipse::{ControlEllipse, EllipseAxis};
-pub use scenario::{NamedPath, RodStatus, Scenario, Scene};
 pub use simulate::{
     simulate, EscapeReason, InitialState, PropositionI, Run, RunOutcome, Sample, SimSettings,
     TargetMotion, WheelPolicy,

@@ -434,7 +434,13 @@ pub struct SimulationReport {
     pub proposition_i: super::PropositionI,
     /// Steps taken.
     pub steps: usize,
-    /// Largest relative distance error before the end.
+    /// Least clearance of the rod over the run (distance to the nearest edge, checked at
+    /// the start and at the end of every step before the end); `null` without obstacles
+    /// or boundary.
+    pub min_clearance: Option<f64>,
+    /// Largest observer speed |u1| (at most u1*).
+    pub max_observer_speed: f64,
+    /// Largest relative distance error | |O − T| − l | / l before the end.
     pub max_distance_error: f64,
     /// Largest |u1| equation 15 asked for.
     pub max_required_u1: f64,
@@ -498,6 +504,8 @@ impl SimulationReport {
             escape,
             proposition_i: run.proposition_i,
             steps: run.steps,
+            min_clearance: run.min_clearance.is_finite().then_some(run.min_clearance),
+            max_observer_speed: run.max_observer_speed,
             max_distance_error: run.max_distance_error,
             max_required_u1: run.max_required_u1,
             max_required_u2: run.max_required_u2,
@@ -578,6 +586,12 @@ pub fn write_simulation(
                     ),
                 ),
                 ("steps", r.steps.to_string()),
+                (
+                    "min clearance of the rod",
+                    r.min_clearance
+                        .map_or("∞ (no obstacles)".to_string(), human),
+                ),
+                ("max observer speed |u1|", human(r.max_observer_speed)),
                 ("max distance error / l", human(r.max_distance_error)),
                 ("max |u1| required", human(r.max_required_u1)),
                 ("max |u2| required", human(r.max_required_u2)),

@@ -19,11 +19,15 @@
 //! relative angle are invariants of the ODE that the integrator keeps to ~1e-12. The run
 //! stops when the distance error exceeds [`SimSettings::distance_tolerance`]·l (the target
 //! got away: reason `distance`), when the rod is cut (`occluded`) or when the observer is in
-//! an obstacle (`collision`).
+//! an obstacle (`collision`). The rod is checked *along* every step, not only at its ends:
+//! [`Environment::sweep`] from the configuration at the start of the step to the one at its
+//! end (target on its straight piece, rod angle interpolated linearly; over a step of
+//! 1e-3 the interpolated rod is within O(φ̈·Δt²) of the integrated one). The escape time of
+//! an occlusion is the instant inside the step at which the sweep first finds the rod cut.
 //!
 //! # Targets
 //!
-//! * [`TargetMotion::Path`]: a polyline at constant speed.
+//! * [`TargetMotion::Path`]: a polyline at constant speed (it must stay in the free space).
 //! * [`TargetMotion::Random`]: heading uniform in [0, 2π) and speed uniform in [0, Vt],
 //!   redrawn every `hold` time units (ChaCha8 stream from `seed`).
 //! * [`TargetMotion::Antagonistic`]: with full knowledge of the observer's state, the
@@ -32,6 +36,15 @@
 //!   |u3| = β with the sign that, once u2 saturates, turns δ towards the perpendicular.
 //!   When (8) and (9) hold it achieves one of the bounds exactly and still loses; when
 //!   either fails it wins.
+//! * [`TargetMotion::Corner`]: the corner adversary of seed 002 §V ([`Corner`]). It runs at
+//!   full speed straight into the corner's vertex and then along the far edge, touching
+//!   the obstacle, and stops at the edge's end. Whenever the observer's wheels make
+//!   α = Vt/|cos δ| exceed u1* (a wheel policy other than u2 = u3 can turn them there) it
+//!   punishes instead: it runs along the rod toward the observer, which needs |u1| = α, and
+//!   resumes its route from where it is once α ≤ u1* again.
+//!
+//! Random and antagonistic targets never leave the free space: a step that would take them
+//! out is replaced by standing still.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -39,13 +52,13 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::scenario::{RodStatus, Scene};
 use super::{
-    check_not_perpendicular, linear_speed, require_positive, rod_rate, BoundSettings, DiffDrive,
-    Limits,
+    check_not_perpendicular, linear_speed, require_positive, rod_rate, BoundSettings, Corner,
+    DiffDrive, Limits,
 };
 use crate::angle::wrap_pi;
 use crate::error::{require_finite, Error, Result};
+use crate::geometry::{Environment, PointLocation, RodConfig, SweepOutcome};
 use crate::path::{unit, unit_perp, TargetPath, Vec2};
 
 /// How the observer turns its wheels.
@@ -73,6 +86,9 @@ pub enum TargetMotion {
     },
     /// The worst velocity for the observer at each instant (see the module docs).
     Antagonistic,
+    /// Straight into the corner's vertex, then along its far edge; punishes wheels that
+    /// make α exceed u1* (see the module docs).
+    Corner(Corner),
 }
 
 /// The state at t = 0.
@@ -226,10 +242,15 @@ pub struct Run {
     pub max_required_u1: f64,
     /// Largest |u2| the wheel policy asked for (before clamping).
     pub max_required_u2: f64,
-    /// Largest applied |u1| (≤ u1*).
-    pub max_u1: f64,
-    /// Largest applied |u2| (≤ u2*).
+    /// Largest observer speed |Ȯ| = |u1| at any evaluation of the closed loop (every
+    /// Runge–Kutta stage of every step): at most u1*, since the controls are clamped.
+    pub max_observer_speed: f64,
+    /// Largest applied |u2| at any evaluation of the closed loop (≤ u2*).
     pub max_u2: f64,
+    /// Least clearance of the rod ([`Environment::clearance`]) over the configurations
+    /// at the start of the run and at the end of every step before the end: +∞ without
+    /// obstacles or boundary.
+    pub min_clearance: f64,
     /// Largest |δ(t) − δ(0)|: zero up to rounding under u2 = u3 while nothing saturates.
     pub max_relative_drift: f64,
     /// First time a control had to be clamped, if ever.
@@ -239,6 +260,7 @@ pub struct Run {
 }
 
 /// What the closed loop does at one state.
+#[derive(Debug, Clone, Copy)]
 struct Loop {
     u1: f64,
     u2: f64,
@@ -272,12 +294,6 @@ impl Observer<'_> {
             u2_req,
         }
     }
-
-    /// Right-hand side for (O, θ_w).
-    fn rate(&self, o: Vec2, wheel: f64, t: Vec2, v: Vec2) -> (Vec2, f64) {
-        let l = self.controls(o, wheel, t, v);
-        (unit(wheel) * l.u1, l.u2)
-    }
 }
 
 /// The antagonistic target's velocity at a state (module docs).
@@ -300,31 +316,46 @@ fn antagonist(drive: &DiffDrive, limits: &Limits, o: Vec2, wheel: f64, t: Vec2) 
     (unit(phi) * psi.cos() + unit_perp(phi) * psi.sin()) * drive.vt()
 }
 
-/// Runs the observer with `policy` from `initial` against `motion` in `scene`.
+/// The corner adversary's progress along its route.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Leg {
+    /// Running straight into the vertex.
+    ToVertex,
+    /// Running along the far edge.
+    AlongFarEdge,
+    /// Standing at the far edge's end.
+    Arrived,
+}
+
+/// Runs the observer with `policy` from `initial` against `motion` in `env`.
 ///
 /// ```
+/// use vigil::geometry::Environment;
 /// use vigil::nonholonomic::*;
 /// use vigil::path::Vec2;
 /// let drive = DiffDrive::new(1.0, 1.0)?;
 /// let limits = Limits::new(1.5, 1.5)?;          // α = β = 1/cos 30° ≈ 1.155 at δ = 30°
+/// let plane = Environment::new(drive.lss(), None, vec![])?;
 /// let start = InitialState { target: Vec2::zeros(), rod: 0.0, relative: 30f64.to_radians() };
 /// let settings = SimSettings { duration: 5.0, ..SimSettings::default() };
-/// let run = simulate(&drive, &limits, &Scene::free_plane(), &start,
+/// let run = simulate(&drive, &limits, &plane, &start,
 ///                    &TargetMotion::Antagonistic, WheelPolicy::FollowRod, &settings)?;
 /// assert!(run.proposition_i.holds);
 /// assert_eq!(run.outcome, RunOutcome::Maintained);
 /// assert!(run.max_distance_error < 1e-9);
+/// assert!(run.max_observer_speed <= limits.u1_max);
 /// # Ok::<(), vigil::Error>(())
 /// ```
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for bad settings, an initial relative angle at the
-/// perpendicular (`relative-deg`), a non-finite initial state, a path faster than Vt, a
-/// random `hold` ≤ 0, or a bias that is not finite.
+/// [`Error::InvalidParameter`] for bad settings, an environment whose rod length is not the
+/// model's (`lss`), an initial relative angle at the perpendicular (`relative-deg`), a
+/// non-finite initial state, a path faster than Vt or leaving the free space
+/// (`target-path`), a random `hold` ≤ 0, or a bias that is not finite.
 pub fn simulate(
     drive: &DiffDrive,
     limits: &Limits,
-    scene: &Scene,
+    env: &Environment,
     initial: &InitialState,
     motion: &TargetMotion,
     policy: WheelPolicy,
@@ -336,6 +367,14 @@ pub fn simulate(
     require_finite("rod-angle-deg", initial.rod)?;
     require_finite("relative-deg", initial.relative)?;
     check_not_perpendicular(initial.relative, &BoundSettings::default())?;
+    let l = drive.lss();
+    if (env.lss() - l).abs() > 1e-12 * l {
+        return Err(Error::invalid(
+            "lss",
+            format!("must equal the environment's rod length {}", env.lss()),
+            l,
+        ));
+    }
     if let WheelPolicy::Bias(b) = policy {
         require_finite("bias", b)?;
     }
@@ -354,6 +393,19 @@ pub fn simulate(
                 p.speed(),
             ));
         }
+        for seg in p.segments() {
+            let end = seg.position(seg.t_end.min(settings.duration));
+            if seg.t_start < settings.duration && !env.segment_is_free(seg.start, end) {
+                return Err(Error::invalid(
+                    "target-path",
+                    "must stay in the free space",
+                    format!(
+                        "a leg from ({}, {}) to ({}, {})",
+                        seg.start.x, seg.start.y, end.x, end.y
+                    ),
+                ));
+            }
+        }
     }
     let bounds = drive.bounds(initial.relative)?;
     let proposition_i = PropositionI {
@@ -366,18 +418,19 @@ pub fn simulate(
             && bounds.beta <= limits.u2_max * (1.0 + 1e-12),
     };
     let observer = Observer { limits, policy };
-    let l = drive.lss();
-    let start_target = match motion {
+    let vt = drive.vt();
+    let obstacles = env.edge_count() > 0;
+    let mut target = match motion {
         TargetMotion::Path(p) => p.position(0.0),
         _ => initial.target,
     };
-    let mut target = start_target;
     let mut o = target + unit(initial.rod) * l;
     let mut wheel = initial.rod + initial.relative;
     let delta0 = initial.relative;
     let mut t = 0.0;
     let mut held = Vec2::zeros();
     let mut next_draw = 0.0;
+    let mut leg = Leg::ToVertex;
 
     let mut run = Run {
         outcome: RunOutcome::Maintained,
@@ -386,19 +439,22 @@ pub fn simulate(
         max_distance_error: 0.0,
         max_required_u1: 0.0,
         max_required_u2: 0.0,
-        max_u1: 0.0,
+        max_observer_speed: 0.0,
         max_u2: 0.0,
+        min_clearance: f64::INFINITY,
         max_relative_drift: 0.0,
         first_saturation: None,
         samples: Vec::new(),
     };
-    if let status @ (RodStatus::Occluded | RodStatus::Collision) = scene.rod_status(target, o) {
+    if !env.is_free(target, initial.rod) {
+        run.min_clearance = 0.0;
         run.outcome = RunOutcome::Escaped {
             time: 0.0,
-            reason: reason_of(status),
+            reason: blocked_reason(env, o),
         };
         return Ok(run);
     }
+    run.min_clearance = env.clearance(RodConfig::new(target, initial.rod));
     let eps = 1e-12;
     let record = |run: &mut Run, t: f64, target, o: Vec2, wheel: f64, v, c: &Loop| {
         let d: Vec2 = o - target;
@@ -423,6 +479,10 @@ pub fn simulate(
         if settings.duration - t < h + eps_t {
             h = settings.duration - t;
         }
+        let d = o - target;
+        let rod = d.y.atan2(d.x);
+        // Where the corner adversary lands exactly at the end of this step, if it does.
+        let mut lands: Option<Vec2> = None;
         let v = match motion {
             TargetMotion::Path(p) => {
                 let segments = p.segments();
@@ -440,7 +500,7 @@ pub fn simulate(
                 if t >= next_draw - eps_t {
                     if let Some(rng) = rng.as_mut() {
                         let heading = rng.gen_range(0.0..std::f64::consts::TAU);
-                        let speed = rng.gen_range(0.0..=drive.vt());
+                        let speed = rng.gen_range(0.0..=vt);
                         held = unit(heading) * speed;
                     }
                     next_draw += hold;
@@ -448,15 +508,55 @@ pub fn simulate(
                 if next_draw - t < h + eps_t {
                     h = next_draw - t;
                 }
-                held
+                stay_free(env, obstacles, target, held, h)
             }
-            TargetMotion::Antagonistic => antagonist(drive, limits, o, wheel, target),
+            TargetMotion::Antagonistic => stay_free(
+                env,
+                obstacles,
+                target,
+                antagonist(drive, limits, o, wheel, target),
+                h,
+            ),
+            TargetMotion::Corner(c) => {
+                if vt > limits.u1_max * (wheel - rod).cos().abs() * (1.0 + 1e-9) {
+                    // α(δ) > u1*: along the rod toward the observer, inside the free rod.
+                    unit(rod) * vt
+                } else {
+                    let mut v = Vec2::zeros();
+                    while leg != Leg::Arrived {
+                        let goal = if leg == Leg::ToVertex {
+                            c.vertex
+                        } else {
+                            c.far_end
+                        };
+                        let dist = (goal - target).norm();
+                        if dist <= vt * eps_t {
+                            target = goal;
+                            leg = if leg == Leg::ToVertex {
+                                Leg::AlongFarEdge
+                            } else {
+                                Leg::Arrived
+                            };
+                            continue;
+                        }
+                        if dist / vt < h + eps_t {
+                            h = dist / vt;
+                            lands = Some(goal);
+                        }
+                        if !obstacles || env.segment_is_free(target, goal) {
+                            v = (goal - target) * (vt / dist);
+                        } else {
+                            lands = None;
+                        }
+                        break;
+                    }
+                    v
+                }
+            }
         };
         let c = observer.controls(o, wheel, target, v);
         run.max_required_u1 = run.max_required_u1.max(c.u1_req.abs());
         run.max_required_u2 = run.max_required_u2.max(c.u2_req.abs());
-        run.max_u1 = run.max_u1.max(c.u1.abs());
-        run.max_u2 = run.max_u2.max(c.u2.abs());
         if run.first_saturation.is_none()
             && (c.u1_req.abs() > limits.u1_max * (1.0 + eps)
                 || c.u2_req.abs() > limits.u2_max * (1.0 + eps))
@@ -466,17 +566,42 @@ pub fn simulate(
         if run.steps.is_multiple_of(settings.record_every) {
             record(&mut run, t, target, o, wheel, v, &c);
         }
-        // RK4 on (O, θ_w) with T(s) = target + v·(s − t).
-        let f = |dt: f64, o: Vec2, w: f64| observer.rate(o, w, target + v * dt, v);
-        let (k1o, k1w) = (unit(wheel) * c.u1, c.u2);
-        let (k2o, k2w) = f(0.5 * h, o + k1o * (0.5 * h), wheel + k1w * (0.5 * h));
-        let (k3o, k3w) = f(0.5 * h, o + k2o * (0.5 * h), wheel + k2w * (0.5 * h));
-        let (k4o, k4w) = f(h, o + k3o * h, wheel + k3w * h);
-        o += (k1o + (k2o + k3o) * 2.0 + k4o) * (h / 6.0);
-        wheel += (k1w + 2.0 * (k2w + k3w) + k4w) * (h / 6.0);
+        // RK4 on (O, θ_w) with T(s) = target + v·(s − t); each stage is the closed loop's
+        // controls at a trial state, with the trial state's wheel heading.
+        let stage = |dt: f64, o: Vec2, w: f64| (observer.controls(o, w, target + v * dt, v), w);
+        let velocity = |k: &(Loop, f64)| unit(k.1) * k.0.u1;
+        let k1 = (c, wheel);
+        let k2 = stage(
+            0.5 * h,
+            o + velocity(&k1) * (0.5 * h),
+            wheel + k1.0.u2 * (0.5 * h),
+        );
+        let k3 = stage(
+            0.5 * h,
+            o + velocity(&k2) * (0.5 * h),
+            wheel + k2.0.u2 * (0.5 * h),
+        );
+        let k4 = stage(h, o + velocity(&k3) * h, wheel + k3.0.u2 * h);
+        for k in [&k1, &k2, &k3, &k4] {
+            run.max_observer_speed = run.max_observer_speed.max(k.0.u1.abs());
+            run.max_u2 = run.max_u2.max(k.0.u2.abs());
+        }
+        let d = o - target;
+        let start = RodConfig::new(target, d.y.atan2(d.x));
+        o += (velocity(&k1) + (velocity(&k2) + velocity(&k3)) * 2.0 + velocity(&k4)) * (h / 6.0);
+        wheel += (k1.0.u2 + 2.0 * (k2.0.u2 + k3.0.u2) + k4.0.u2) * (h / 6.0);
+        let t0 = t;
         t += h;
-        target = match motion {
-            TargetMotion::Path(p) => p.position(t),
+        target = match (motion, lands) {
+            (TargetMotion::Path(p), _) => p.position(t),
+            (_, Some(goal)) => {
+                leg = if leg == Leg::ToVertex {
+                    Leg::AlongFarEdge
+                } else {
+                    Leg::Arrived
+                };
+                goal
+            }
             _ => target + v * h,
         };
         run.steps += 1;
@@ -484,10 +609,10 @@ pub fn simulate(
 
         let d = o - target;
         let err = (d.norm() - l).abs() / l;
-        let rod = d.y.atan2(d.x);
+        let rod_end = d.y.atan2(d.x);
         run.max_relative_drift = run
             .max_relative_drift
-            .max(wrap_pi(wheel - rod - delta0).abs());
+            .max(wrap_pi(wheel - rod_end - delta0).abs());
         if err > settings.distance_tolerance {
             run.outcome = RunOutcome::Escaped {
                 time: t,
@@ -496,13 +621,15 @@ pub fn simulate(
             break;
         }
         run.max_distance_error = run.max_distance_error.max(err);
-        if let status @ (RodStatus::Occluded | RodStatus::Collision) = scene.rod_status(target, o) {
+        let end = RodConfig::new(target, start.phi + wrap_pi(rod_end - start.phi));
+        if let SweepOutcome::Blocked { at } = env.sweep(start, end) {
             run.outcome = RunOutcome::Escaped {
-                time: t,
-                reason: reason_of(status),
+                time: t0 + at * h,
+                reason: blocked_reason(env, o),
             };
             break;
         }
+        run.min_clearance = run.min_clearance.min(env.clearance(end));
     }
     if let Some(v) = last_velocity {
         let c = observer.controls(o, wheel, target, v);
@@ -511,10 +638,22 @@ pub fn simulate(
     Ok(run)
 }
 
-fn reason_of(status: RodStatus) -> EscapeReason {
-    match status {
-        RodStatus::Collision => EscapeReason::Collision,
-        _ => EscapeReason::Occluded,
+/// `v` unless the step of length `h` from `target` would leave the free space, else rest.
+fn stay_free(env: &Environment, obstacles: bool, target: Vec2, v: Vec2, h: f64) -> Vec2 {
+    if obstacles && !env.segment_is_free(target, target + v * h) {
+        Vec2::zeros()
+    } else {
+        v
+    }
+}
+
+/// Why a rod that is not free ends the run: a collision when the observer itself is in
+/// forbidden space, otherwise an occlusion.
+fn blocked_reason(env: &Environment, observer: Vec2) -> EscapeReason {
+    if env.locate(observer) == PointLocation::Forbidden {
+        EscapeReason::Collision
+    } else {
+        EscapeReason::Occluded
     }
 }
 
@@ -539,10 +678,11 @@ mod tests {
             record_every: 100,
             ..SimSettings::default()
         };
+        let plane = Environment::new(drive.lss(), None, vec![]).unwrap();
         simulate(
             drive,
             limits,
-            &Scene::free_plane(),
+            &plane,
             &start,
             motion,
             WheelPolicy::FollowRod,
@@ -579,8 +719,16 @@ mod tests {
                     assert!(run.max_required_u1 <= b.alpha * (1.0 + 1e-9), "{tag}");
                     assert!(run.max_required_u2 <= b.beta * (1.0 + 1e-9), "{tag}");
                     assert!(run.max_relative_drift <= 1e-9, "{tag}");
+                    // The observer's speed is |u1|, within α; the recorded trajectory
+                    // (every 100th step) never moves faster than that.
+                    assert!(run.max_observer_speed <= b.alpha * (1.0 + 1e-9), "{tag}");
+                    assert_eq!(run.min_clearance, f64::INFINITY, "{tag}");
                     for s in &run.samples {
                         assert!((s.observer - s.target).norm() - lss <= 1e-9 * lss);
+                    }
+                    for w in run.samples.windows(2) {
+                        let chord = (w[1].observer - w[0].observer).norm() / (w[1].t - w[0].t);
+                        assert!(chord <= run.max_observer_speed * (1.0 + 1e-9), "{tag}");
                     }
                 }
                 // The antagonist attains the larger of the two ratios exactly: the bounds
@@ -634,7 +782,7 @@ mod tests {
                 }
                 assert!(run.first_saturation.is_some());
                 // The applied controls never exceed the limits, even while losing.
-                assert!(run.max_u1 <= limits.u1_max && run.max_u2 <= limits.u2_max);
+                assert!(run.max_observer_speed <= limits.u1_max && run.max_u2 <= limits.u2_max);
             }
         }
     }
@@ -643,11 +791,12 @@ mod tests {
     fn rejects_bad_input() {
         let drive = DiffDrive::new(1.0, 1.0).unwrap();
         let limits = Limits::new(2.0, 2.0).unwrap();
+        let plane = Environment::new(1.0, None, vec![]).unwrap();
         let run = |relative: f64, settings: SimSettings, motion: TargetMotion| {
             simulate(
                 &drive,
                 &limits,
-                &Scene::free_plane(),
+                &plane,
                 &InitialState {
                     target: Vec2::zeros(),
                     rod: 0.0,
