@@ -566,6 +566,7 @@ const FLAGS: &[&str] = &[
     "gamma-f-deg",
     "rod-angle-deg",
     "target-path",
+    "adversary",
     "hold",
     "dt",
     "duration",

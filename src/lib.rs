@@ -16,7 +16,8 @@
 //! * [`table`] — sweeps of the escape distance over angles and speeds (`vigil table`).
 //! * [`path`] — target paths known in advance (straight runs, polylines).
 //! * [`nonholonomic`] — the differential-drive observer: speed bounds α and β, admissible
-//!   wheel–rod angles, the strategy u2 = u3 and the corner rule (`vigil diffdrive`).
+//!   wheel–rod angles, the strategy u2 = u3, the corner rule and the corner adversary
+//!   (`vigil diffdrive`).
 //! * [`problem`] — problem files (`problems/*.toml`): workspace, speeds, rod length, known
 //!   paths, declared escape points, initial configuration; validated with file, line, field.
 //! * [`geometry`] — the workspace and the rod's free angles: exact free arcs with contact

@@ -226,6 +226,14 @@ fn corner_problem_shows_the_target_winning() {
         assert!(v["proposition_i"]["holds"].as_bool().unwrap());
         assert!(num(&v, "max_distance_error") < 1e-9);
         assert!(v["first_saturation"].is_null());
+        // The invariant fields shared with `vigil simulate`: the rod stayed clear of the
+        // obstacle until it was cut, and the observer never outran u1* (the file's vo = 2).
+        let clearance = num(&v, "min_clearance");
+        assert!(
+            clearance > 0.0 && clearance < 0.1,
+            "{relative}: {clearance}"
+        );
+        assert!(num(&v, "max_observer_speed") <= 2.0);
         let c = &v["corner"];
         assert_eq!(c["rule"]["winner"], "target");
         assert!((num(&c["rule"], "p_deg") - 35.0).abs() < 0.01);
@@ -234,6 +242,52 @@ fn corner_problem_shows_the_target_winning() {
         let t = num(&v["escape"], "time");
         assert!(t > 5.0 && t < 5.5, "{t}");
     }
+}
+
+/// The caveat of the first version, settled. With generous limits and wheels 85° off the
+/// rod the observer survives the file's scripted turn, which rounds the corner 0.02 from the
+/// vertex: its rod swings clear of the far edge in time, by a clearance of 1e-4 (the rod
+/// is swept along every step, so this is not a gap between checks). The corner adversary,
+/// rounding the corner through the vertex and along the far edge, cuts the rod one step
+/// after reaching the vertex (5 units from the start at speed 1), as the rule says.
+#[test]
+fn corner_adversary_beats_the_observer_that_survives_the_scripted_turn() {
+    let run = |target: &[&str]| {
+        let mut args = vec![
+            "diffdrive",
+            "simulate",
+            "problems/diffdrive-corner.toml",
+            "--u1max",
+            "20",
+            "--u2max",
+            "20",
+            "--relative-deg",
+            "85",
+            "--rod-angle-deg",
+            "75.1391",
+            "--format",
+            "json",
+        ];
+        args.extend_from_slice(target);
+        json(&args)
+    };
+    let scripted = run(&["--target-path", "round-the-corner"]);
+    assert_eq!(scripted["outcome"], "maintained", "{scripted}");
+    assert_eq!(scripted["corner"]["rule"]["winner"], "target");
+    let clearance = num(&scripted, "min_clearance");
+    assert!(clearance > 0.0 && clearance < 1e-3, "{clearance}");
+    assert!(num(&scripted, "max_observer_speed") <= 20.0);
+
+    let adversary = run(&["--adversary", "corner"]);
+    assert_eq!(adversary["outcome"], "escaped", "{adversary}");
+    assert_eq!(adversary["escape"]["reason"], "occluded");
+    let t = num(&adversary["escape"], "time");
+    assert!((5.0..=5.0 + 2e-3).contains(&t), "{t}");
+    assert_eq!(adversary["target"], "corner at (0, 0)");
+    let rule = &adversary["corner"]["rule"];
+    assert_eq!(rule["winner"], "target");
+    assert!((num(rule, "q_deg") - 20.0).abs() < 0.01 && (num(rule, "p_deg") - 35.0).abs() < 0.01);
+    assert!(num(&adversary["corner"], "max_gamma_approach_deg") < 90.0);
 }
 
 /// Free space: the antagonist loses when Proposition I holds and wins when (9) fails.
@@ -258,8 +312,13 @@ fn open_problem_proposition_i() {
     };
     let held = run("1.2");
     assert_eq!(held["outcome"], "maintained");
+    assert!(held["escape"].is_null());
     assert!(num(&held, "max_distance_error") < 1e-9);
     assert!(num(&held, "max_required_u1") <= 1.2);
+    // α = 1/cos 30°, within the file's vo = u1* = 1.2; nothing to hit in the open plane.
+    let alpha = 1.0 / 30f64.to_radians().cos();
+    assert!((num(&held, "max_observer_speed") - alpha).abs() < 1e-6);
+    assert!(held["min_clearance"].is_null());
     let lost = run("1.1");
     assert_eq!(lost["outcome"], "escaped");
     assert_eq!(lost["escape"]["reason"], "distance");
@@ -434,7 +493,39 @@ fn bad_input() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle) && err.lines().count() == 1, "{err}");
     }
-    // Neither a path nor an adversary; an unknown path; a zero limit.
+    // Every malformed problem file of the shared loader's collection: its file:line: field
+    // message, on one line, exit status 2.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(files.len() > 20);
+    for path in &files {
+        let file = format!(
+            "tests/data/bad/{}",
+            path.file_name().unwrap().to_str().unwrap()
+        );
+        let out = vigil(&[
+            "diffdrive",
+            "simulate",
+            &file,
+            "--adversary",
+            "random",
+            "--u2max",
+            "1",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{file}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with(&format!("vigil: {file}:")) && err.lines().count() == 1,
+            "{file}: {err}"
+        );
+        assert!(out.stdout.is_empty());
+    }
+    // Neither a path nor an adversary; an unknown path; a zero limit; no corner to attack;
+    // a file that does not exist.
     for args in [
         vec![
             "diffdrive",
@@ -470,6 +561,24 @@ fn bad_input() {
             "1",
             "--u1max",
             "nan",
+            "--u2max",
+            "1",
+        ],
+        vec![
+            "diffdrive",
+            "simulate",
+            "problems/diffdrive-open.toml",
+            "--adversary",
+            "corner",
+            "--u2max",
+            "1",
+        ],
+        vec![
+            "diffdrive",
+            "simulate",
+            "problems/no-such-file.toml",
+            "--adversary",
+            "random",
             "--u2max",
             "1",
         ],

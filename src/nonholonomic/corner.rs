@@ -34,6 +34,22 @@
 //! The seed gives no converse: in every other case vigil answers "undecided" and says which
 //! condition failed. Equalities count as failures (the inequalities are strict), with
 //! [`crate::angle::ANGLE_EPS`] slack.
+//!
+//! # Scope: the target rounds the corner through its vertex
+//!
+//! The argument needs the target to round the corner *tightly*. Once it runs along the far
+//! side, every direction ψ it can take away from the vertex swings a trailing rod toward
+//! the far side's free half-plane, at l·|φ̇| = Vt·|sin(θ_w − ψ)|/|cos δ| (trailing at the
+//! u2 = u3 equilibrium the wheels are parallel to the approach, and for a sharp corner all
+//! those ψ lie on one side of that line, so the target cannot stop the swing): wheels nearly
+//! perpendicular to the rod swing it arbitrarily fast. A target that keeps a distance ε
+//! from the vertex therefore loses to observers with |cos δ| small enough for the swing to
+//! finish before the rod is cut (ε must stay below a threshold that shrinks to 0 with
+//! cos δ; docs/nonholonomic.md has measured values). A target that runs *through* the
+//! vertex and along the far edge cuts the rod at once: the **corner adversary**
+//! ([`TargetMotion::Corner`](super::TargetMotion::Corner), [`Corner::sharpest_in_sight`])
+//! wins whenever the rule says so, against u2 = u3 with any admissible δ and, because it
+//! also punishes wheels that make α exceed u1*, against wheel policies that steer δ.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -127,8 +143,9 @@ impl UndecidedReason {
 #[serde(tag = "winner", rename_all = "lowercase")]
 pub enum CornerDecision {
     /// p + q < π/2 and γ_i < π/2 < γ_f: the rod would have to pass perpendicular to the
-    /// target's velocity with the wheels perpendicular to the rod; no observer strategy
-    /// survives an antagonistic target.
+    /// target's velocity with the wheels perpendicular to the rod; no observer survives the
+    /// corner adversary ([`TargetMotion::Corner`](super::TargetMotion::Corner)), which rounds
+    /// the corner through its vertex.
     Target,
     /// The seed's sufficient condition does not apply; `reasons` lists what fails.
     Undecided {
@@ -141,9 +158,13 @@ impl CornerDecision {
     /// One sentence for people.
     pub fn reason(&self) -> String {
         match self {
-            CornerDecision::Target => "p + q < 90° and γ_i < 90° < γ_f: the rod must pass \
-                perpendicular to the target's velocity, which needs the wheels perpendicular \
-                to the rod (seed 002, eq. 19); the target wins"
+            CornerDecision::Target => "p + q < 90° and γ_i < 90° < γ_f: while the target runs \
+                straight at the corner the rod cannot swing past the perpendicular to its \
+                velocity (only with the wheels perpendicular to the rod, seed 002 eq. 19, where \
+                α is unbounded), so a target that rounds the corner through its vertex and runs \
+                along the far edge hides behind it; the target wins (simulate it with \
+                --adversary corner; a target that rounds the corner at a distance from the \
+                vertex can lose to wheels nearly perpendicular to the rod)"
                 .to_string(),
             CornerDecision::Undecided { reasons } => {
                 let parts: Vec<&str> = reasons.iter().map(|r| r.describe()).collect();
@@ -570,5 +591,192 @@ mod tests {
         let (angles, run) = run_corner(80.0, 30.0, 55.0, Limits::new(2.0, 2.0).unwrap());
         assert!(matches!(decide(&angles), CornerDecision::Undecided { .. }));
         assert_eq!(run.outcome, RunOutcome::Maintained, "{:?}", run.outcome);
+    }
+
+    /// The corner adversary against the hand-worked table of `hand_worked_table`, each row
+    /// realised as a wedge obstacle of internal angle p approached at q from 3 units away,
+    /// with the rod starting at γ_i on either side of the approach. The simulation's γ_f is
+    /// whatever the geometry demands, 180° − p − q, so the table's rows whose γ_f was chosen
+    /// off the geometry (γ_f = 80° or 90° with p = 30°, q = 20°) are the first row here.
+    ///
+    /// * Where the rule says "target", the adversary wins every run — every admissible
+    ///   wheel angle (u1* = u2* = 20, so up to 5° from the perpendicular), u2 = u3 and wheel
+    ///   biases of ±5 rad/s — by the step after it reaches the vertex at t = 3.
+    /// * Against u2 = u3, an observer survives exactly when its rod is in the vertex's safe
+    ///   arc (geometry's `vertex_safe_arcs`: free on both sides of the corner) as the target
+    ///   reaches the vertex, an independent geometric prediction of the outcome.
+    /// * The rule's conditions are not vacuous: at the wide corners (p + q > 90°) some
+    ///   observers survive; at p + q = 90° exactly (γ_f = 90°, which only wheels
+    ///   perpendicular to the rod reach) none does, although the strict rule says
+    ///   "undecided".
+    #[test]
+    fn corner_adversary_agrees_with_the_hand_worked_table() {
+        let drive = DiffDrive::new(1.0, 1.0).unwrap();
+        let limits = Limits::new(20.0, 20.0).unwrap();
+        let settings = SimSettings {
+            duration: 5.0,
+            ..SimSettings::default()
+        };
+        let policies = [
+            WheelPolicy::FollowRod,
+            WheelPolicy::Bias(5.0),
+            WheelPolicy::Bias(-5.0),
+        ];
+        let relatives = [-170.0, -120.0, -95.0, -60.0, 0.0, 45.0, 85.0, 95.0, 150.0];
+        // (p, q, γ_i) of the hand-worked table, without repeats.
+        let rows = [
+            (30.0, 20.0, 10.0),
+            (45.0, 30.0, 0.0),
+            (10.0, 5.0, 89.0),
+            (60.0, 40.0, 10.0),
+            (30.0, 60.0, 10.0),
+            (30.0, 20.0, 100.0),
+            (30.0, 20.0, 90.0),
+            (80.0, 30.0, 100.0),
+        ];
+        let (mut runs, mut target_rows) = (0, 0);
+        for (p, q, gamma_i) in rows {
+            let wedge = vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0];
+            let env = Environment::new(1.0, None, vec![wedge]).unwrap();
+            let start = unit(PI - deg(q)) * 3.0;
+            let corner = Corner::locate(&env, start, Vec2::zeros()).unwrap();
+            assert!((corner.p - deg(p)).abs() < 1e-9 && (corner.q - deg(q)).abs() < 1e-9);
+            let vertex = env
+                .reflex_vertices()
+                .into_iter()
+                .find(|v| v.contact == corner.contact)
+                .unwrap();
+            let safe = env.vertex_safe_arcs(&vertex);
+            let target_wins = decide(&corner.angles(corner.heading + PI - deg(gamma_i)).unwrap())
+                == CornerDecision::Target;
+            target_rows += usize::from(target_wins);
+            let mut survivors = 0;
+            for side in [1.0, -1.0] {
+                let rod = corner.heading + PI - side * deg(gamma_i);
+                if !env.is_free(start, rod) {
+                    continue;
+                }
+                // The rule reads γ_i off the rod on either side.
+                assert!((gamma(corner.heading, rod) - deg(gamma_i)).abs() < 1e-9);
+                for relative in relatives {
+                    for policy in policies {
+                        let initial = InitialState {
+                            target: start,
+                            rod,
+                            relative: deg(relative),
+                        };
+                        let motion = TargetMotion::Corner(corner);
+                        let run =
+                            simulate(&drive, &limits, &env, &initial, &motion, policy, &settings)
+                                .unwrap();
+                        runs += 1;
+                        let tag = format!(
+                            "p {p} q {q} γ_i {gamma_i} side {side} δ {relative} {policy:?}"
+                        );
+                        if target_wins {
+                            match run.outcome {
+                                RunOutcome::Escaped { time, .. } => {
+                                    assert!(time <= 3.0 + 2.0 * settings.dt, "{tag}: {time}")
+                                }
+                                RunOutcome::Maintained => panic!("{tag}: maintained"),
+                            }
+                        }
+                        if policy != WheelPolicy::FollowRod {
+                            continue;
+                        }
+                        // The rod as the target reaches the vertex (if the run got there).
+                        if let Some(at) = run.samples.iter().find(|s| s.t >= 3.0 - 1e-9) {
+                            let in_safe_arc = safe.iter().any(|a| a.contains(at.rod));
+                            let kept = run.outcome == RunOutcome::Maintained;
+                            assert_eq!(kept, in_safe_arc, "{tag}");
+                            survivors += usize::from(kept);
+                        }
+                    }
+                }
+            }
+            if p + q > 90.0 {
+                assert!(
+                    survivors > 0,
+                    "p {p} q {q}: no observer survives a wide corner"
+                );
+            } else {
+                assert_eq!(survivors, 0, "p {p} q {q}");
+            }
+        }
+        assert_eq!(target_rows, 3);
+        assert!(runs > 300, "{runs}");
+        eprintln!("{runs} corner-adversary runs agree with the rule and the safe arcs");
+    }
+
+    /// The rule's scope, measured: a scripted target that rounds the sharp corner (p = 35°,
+    /// q = 20°) at a distance ε from the vertex beats the u2 = u3 observer trailing at its
+    /// equilibrium γ = δ only while ε is below a threshold ε*(δ), found here by bisection.
+    /// ε* shrinks to 0 as the wheels turn perpendicular to the rod (cos δ → 0, where the rod
+    /// swings after the turn at up to Vt/(l cos δ)); at δ = 85° it lies just below the 0.02
+    /// of `problems/diffdrive-corner.toml`, which is why that file's turn is survived there.
+    #[test]
+    fn corner_clearance_threshold_shrinks_with_cos_delta() {
+        let (p, q) = (35.0, 20.0);
+        let drive = DiffDrive::new(1.0, 1.0).unwrap();
+        // Limits far above α = 1/cos δ: nothing saturates, only the geometry decides.
+        let limits = Limits::new(1e3, 1e3).unwrap();
+        let wedge = vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0];
+        let env = Environment::new(1.0, None, vec![wedge]).unwrap();
+        let escapes = |relative: f64, eps: f64| {
+            let v = vec![
+                unit(PI - deg(q)) * 5.0,
+                unit(deg(p) / 2.0) * eps,
+                unit(PI + deg(p)) * 4.0 + unit(PI + deg(p) + FRAC_PI_2) * eps,
+            ];
+            let heading = (v[1] - v[0]).y.atan2((v[1] - v[0]).x);
+            let start = InitialState {
+                target: v[0],
+                rod: heading + PI - deg(relative),
+                relative: deg(relative),
+            };
+            let motion = TargetMotion::Path(TargetPath::polyline(&v, 1.0).unwrap());
+            let settings = SimSettings {
+                duration: 10.0,
+                ..SimSettings::default()
+            };
+            let run = simulate(
+                &drive,
+                &limits,
+                &env,
+                &start,
+                &motion,
+                WheelPolicy::FollowRod,
+                &settings,
+            )
+            .unwrap();
+            run.outcome != RunOutcome::Maintained
+        };
+        let mut last = f64::INFINITY;
+        for relative in [60.0, 80.0, 85.0, 89.0] {
+            let (mut lo, mut hi) = (1e-4, 0.5);
+            assert!(
+                escapes(relative, lo) && !escapes(relative, hi),
+                "δ {relative}"
+            );
+            for _ in 0..14 {
+                let mid = (lo * hi).sqrt();
+                if escapes(relative, mid) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let cos = deg(relative).cos();
+            eprintln!(
+                "δ = {relative}°: ε* = {lo:.4e} (l·cos δ = {cos:.4e}, ratio {:.3})",
+                lo / cos
+            );
+            assert!(lo < last, "δ {relative}: {lo} ≥ {last}");
+            last = lo;
+            if relative == 85.0 {
+                assert!(lo < 0.02 && lo > 0.015, "{lo}");
+            }
+        }
+        assert!(last < 0.01, "{last}");
     }
 }

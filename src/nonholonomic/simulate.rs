@@ -621,6 +621,10 @@ pub fn simulate(
             break;
         }
         run.max_distance_error = run.max_distance_error.max(err);
+        if !obstacles {
+            // Nothing to hit: every rod is free and the clearance is +∞.
+            continue;
+        }
         let end = RodConfig::new(target, start.phi + wrap_pi(rod_end - start.phi));
         if let SweepOutcome::Blocked { at } = env.sweep(start, end) {
             run.outcome = RunOutcome::Escaped {
@@ -659,6 +663,8 @@ fn blocked_reason(env: &Environment, observer: Vec2) -> EscapeReason {
 
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::PI;
+
     use super::*;
 
     fn free_run(
@@ -818,6 +824,183 @@ mod tests {
         assert!(run(0.0, s, TargetMotion::Random { seed: 1, hold: 0.0 }).is_err());
         let fast = TargetPath::straight(Vec2::zeros(), 0.0, 2.0).unwrap();
         assert!(run(0.0, s, TargetMotion::Path(fast)).is_err());
+        // An environment built for another rod length; a path through an obstacle.
+        let start = InitialState {
+            target: Vec2::zeros(),
+            rod: 0.0,
+            relative: 0.0,
+        };
+        let other = Environment::new(2.0, None, vec![]).unwrap();
+        let m = TargetMotion::Antagonistic;
+        let e = simulate(
+            &drive,
+            &limits,
+            &other,
+            &start,
+            &m,
+            WheelPolicy::FollowRod,
+            &s,
+        );
+        assert!(e.unwrap_err().to_string().starts_with("lss must equal"));
+        let block = vec![
+            Vec2::new(2.0, -1.0),
+            Vec2::new(3.0, -1.0),
+            Vec2::new(3.0, 1.0),
+            Vec2::new(2.0, 1.0),
+        ];
+        let env = Environment::new(1.0, None, vec![block]).unwrap();
+        let through = TargetMotion::Path(TargetPath::straight(Vec2::zeros(), 0.0, 1.0).unwrap());
+        let s5 = SimSettings { duration: 5.0, ..s };
+        let e = simulate(
+            &drive,
+            &limits,
+            &env,
+            &start,
+            &through,
+            WheelPolicy::FollowRod,
+            &s5,
+        );
+        assert!(e
+            .unwrap_err()
+            .to_string()
+            .starts_with("target-path must stay in the free space"));
+    }
+
+    /// Random and antagonistic targets stay in the free space, and the run's invariants
+    /// hold among obstacles: the rod's clearance never goes below the recorded minimum.
+    #[test]
+    fn adversaries_respect_obstacles() {
+        let drive = DiffDrive::new(1.0, 1.0).unwrap();
+        let limits = Limits::new(3.0, 3.0).unwrap();
+        let room = vec![
+            Vec2::new(-4.0, -4.0),
+            Vec2::new(4.0, -4.0),
+            Vec2::new(4.0, 4.0),
+            Vec2::new(-4.0, 4.0),
+        ];
+        let pillar = vec![
+            Vec2::new(1.5, -0.5),
+            Vec2::new(2.5, -0.5),
+            Vec2::new(2.5, 0.5),
+            Vec2::new(1.5, 0.5),
+        ];
+        let env = Environment::new(1.0, Some(room), vec![pillar]).unwrap();
+        let start = InitialState {
+            target: Vec2::new(0.0, 0.0),
+            rod: PI,
+            relative: 20f64.to_radians(),
+        };
+        let settings = SimSettings {
+            duration: 8.0,
+            ..SimSettings::default()
+        };
+        let motions = [
+            TargetMotion::Antagonistic,
+            TargetMotion::Random { seed: 3, hold: 0.5 },
+            TargetMotion::Random { seed: 4, hold: 0.5 },
+        ];
+        for m in &motions {
+            let run = simulate(
+                &drive,
+                &limits,
+                &env,
+                &start,
+                m,
+                WheelPolicy::FollowRod,
+                &settings,
+            )
+            .unwrap();
+            for s in &run.samples {
+                assert_ne!(env.locate(s.target), PointLocation::Forbidden, "{m:?}");
+            }
+            let kept = if run.outcome == RunOutcome::Maintained {
+                &run.samples[..]
+            } else {
+                &run.samples[..run.samples.len() - 1]
+            };
+            for s in kept {
+                let c = env.clearance(RodConfig::new(s.target, s.rod));
+                assert!(
+                    c >= run.min_clearance - 1e-9,
+                    "{m:?}: {c} < {}",
+                    run.min_clearance
+                );
+            }
+            assert!(run.min_clearance.is_finite() && run.max_observer_speed <= limits.u1_max);
+            if *m == TargetMotion::Antagonistic {
+                // Running away along the rod, it meets the pillar and is held there.
+                let held = run
+                    .samples
+                    .iter()
+                    .filter(|s| s.target_velocity == Vec2::zeros());
+                assert!(held.count() > 100, "{m:?}");
+            }
+        }
+    }
+
+    /// The rod is swept along each step: a small triangle that the rod passes over in the
+    /// middle of a single long step (free at both of its ends) still ends the run, at the
+    /// instant a fine run (dt = 1e-4) finds, to within the step's interpolation error.
+    #[test]
+    fn the_rod_is_checked_along_each_step() {
+        let drive = DiffDrive::new(1.0, 1.0).unwrap();
+        let limits = Limits::new(5.0, 5.0).unwrap();
+        let speck = vec![
+            Vec2::new(0.19, 0.49),
+            Vec2::new(0.21, 0.49),
+            Vec2::new(0.2, 0.51),
+        ];
+        let env = Environment::new(1.0, None, vec![speck]).unwrap();
+        // The target runs along +x under an observer straight above it: the rod swings
+        // clockwise over the speck at t ≈ 0.38.
+        let path = TargetPath::straight(Vec2::zeros(), 0.0, 1.0).unwrap();
+        let start = InitialState {
+            target: Vec2::zeros(),
+            rod: FRAC_PI_2,
+            relative: 0.0,
+        };
+        let run = |dt: f64| {
+            let settings = SimSettings {
+                duration: 0.5,
+                dt,
+                // One step of 0.5 keeps the distance to 7e-5 only.
+                distance_tolerance: 1e-3,
+                ..SimSettings::default()
+            };
+            let motion = TargetMotion::Path(path.clone());
+            simulate(
+                &drive,
+                &limits,
+                &env,
+                &start,
+                &motion,
+                WheelPolicy::FollowRod,
+                &settings,
+            )
+            .unwrap()
+        };
+        let escape_time = |r: &Run| match r.outcome {
+            RunOutcome::Escaped {
+                time,
+                reason: EscapeReason::Occluded,
+            } => time,
+            other => panic!("{other:?}"),
+        };
+        let (coarse, fine) = (run(0.5), run(1e-4));
+        assert_eq!(coarse.steps, 1);
+        let (a, b) = (&coarse.samples[0], &coarse.samples[1]);
+        assert!(env.is_free(a.target, a.rod) && env.is_free(b.target, b.rod));
+        let (tc, tf) = (escape_time(&coarse), escape_time(&fine));
+        assert!(
+            tc > 0.0 && tc < 0.5 && (tc - tf).abs() < 0.02,
+            "{tc} vs {tf}"
+        );
+        // The fine run's clearance shrank to (almost) nothing before the rod was cut.
+        assert!(
+            fine.min_clearance > 0.0 && fine.min_clearance < 1e-3,
+            "{}",
+            fine.min_clearance
+        );
     }
 
     /// Same input, same run (the random stream is seeded).
