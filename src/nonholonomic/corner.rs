@@ -323,6 +323,22 @@ mod tests {
         x.to_radians()
     }
 
+    /// A wedge obstacle with its corner at the origin: internal angle `p` (degrees) between
+    /// the edge along 180° and the edge along 180° + p, both 6 long.
+    fn wedge(p: f64) -> Vec<Vec2> {
+        vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0]
+    }
+
+    /// A scripted turn around `wedge(p)`: from 5 away at q to the upper edge, past the
+    /// corner `eps` out on its bisector, then 4 along the far edge, `eps` off it.
+    fn route(p: f64, q: f64, eps: f64) -> Vec<Vec2> {
+        vec![
+            unit(PI - deg(q)) * 5.0,
+            unit(deg(p) / 2.0) * eps,
+            unit(PI + deg(p)) * 4.0 + unit(PI + deg(p) + FRAC_PI_2) * eps,
+        ]
+    }
+
     /// The rule on cases worked by hand.
     ///
     /// | p   | q   | γ_i | γ_f | p+q | γ_i<90 | γ_f>90 | winner                         |
@@ -518,18 +534,9 @@ mod tests {
     #[test]
     fn corner_simulations_agree_with_the_rule() {
         let drive = DiffDrive::new(1.0, 1.0).unwrap();
-        let wedge = |p: f64| vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0];
-        let route = |p: f64, q: f64| {
-            let out = unit(deg(p) / 2.0); // outward bisector of the corner
-            vec![
-                unit(PI - deg(q)) * 5.0,
-                out * 0.02,
-                unit(PI + deg(p)) * 4.0 + unit(PI + deg(p) + FRAC_PI_2) * 0.02,
-            ]
-        };
         let run_corner = |p: f64, q: f64, relative: f64, limits: Limits| {
             let env = Environment::new(1.0, None, vec![wedge(p)]).unwrap();
-            let vertices = route(p, q);
+            let vertices = route(p, q, 0.02);
             let path = TargetPath::polyline(&vertices, 1.0).unwrap();
             let heading = (vertices[1] - vertices[0])
                 .y
@@ -636,8 +643,7 @@ mod tests {
         ];
         let (mut runs, mut target_rows) = (0, 0);
         for (p, q, gamma_i) in rows {
-            let wedge = vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0];
-            let env = Environment::new(1.0, None, vec![wedge]).unwrap();
+            let env = Environment::new(1.0, None, vec![wedge(p)]).unwrap();
             let start = unit(PI - deg(q)) * 3.0;
             let corner = Corner::locate(&env, start, Vec2::zeros()).unwrap();
             assert!((corner.p - deg(p)).abs() < 1e-9 && (corner.q - deg(q)).abs() < 1e-9);
@@ -720,14 +726,9 @@ mod tests {
         let drive = DiffDrive::new(1.0, 1.0).unwrap();
         // Limits far above α = 1/cos δ: nothing saturates, only the geometry decides.
         let limits = Limits::new(1e3, 1e3).unwrap();
-        let wedge = vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0];
-        let env = Environment::new(1.0, None, vec![wedge]).unwrap();
+        let env = Environment::new(1.0, None, vec![wedge(p)]).unwrap();
         let escapes = |relative: f64, eps: f64| {
-            let v = vec![
-                unit(PI - deg(q)) * 5.0,
-                unit(deg(p) / 2.0) * eps,
-                unit(PI + deg(p)) * 4.0 + unit(PI + deg(p) + FRAC_PI_2) * eps,
-            ];
+            let v = route(p, q, eps);
             let heading = (v[1] - v[0]).y.atan2((v[1] - v[0]).x);
             let start = InitialState {
                 target: v[0],
