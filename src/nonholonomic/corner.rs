@@ -34,14 +34,30 @@
 //! The seed gives no converse: in every other case vigil answers "undecided" and says which
 //! condition failed. Equalities count as failures (the inequalities are strict), with
 //! [`crate::angle::ANGLE_EPS`] slack.
+//!
+//! # Scope: the target rounds the corner through its vertex
+//!
+//! The argument needs the target to round the corner *tightly*. Once it runs along the far
+//! side, every direction ψ it can take away from the vertex swings a trailing rod toward
+//! the far side's free half-plane, at l·|φ̇| = Vt·|sin(θ_w − ψ)|/|cos δ| (trailing at the
+//! u2 = u3 equilibrium the wheels are parallel to the approach, and for a sharp corner all
+//! those ψ lie on one side of that line, so the target cannot stop the swing): wheels nearly
+//! perpendicular to the rod swing it arbitrarily fast. A target that keeps a distance ε
+//! from the vertex therefore loses to observers with |cos δ| small enough for the swing to
+//! finish before the rod is cut (ε must stay below a threshold that shrinks to 0 with
+//! cos δ; docs/nonholonomic.md has measured values). A target that runs *through* the
+//! vertex and along the far edge cuts the rod at once: the **corner adversary**
+//! ([`TargetMotion::Corner`](super::TargetMotion::Corner), [`Corner::sharpest_in_sight`])
+//! wins whenever the rule says so, against u2 = u3 with any admissible δ and, because it
+//! also punishes wheels that make α exceed u1*, against wheel policies that steer δ.
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use serde::Serialize;
 
-use super::scenario::Scene;
-use crate::angle::{ccw_delta, wrap_pi, ANGLE_EPS};
+use crate::angle::{wrap_pi, ANGLE_EPS};
 use crate::error::{require_finite, Error, Result};
+use crate::geometry::{Contact, Environment, ReflexVertex};
 use crate::path::Vec2;
 
 /// The four angles of the seed's corner condition (radians).
@@ -127,8 +143,9 @@ impl UndecidedReason {
 #[serde(tag = "winner", rename_all = "lowercase")]
 pub enum CornerDecision {
     /// p + q < π/2 and γ_i < π/2 < γ_f: the rod would have to pass perpendicular to the
-    /// target's velocity with the wheels perpendicular to the rod; no observer strategy
-    /// survives an antagonistic target.
+    /// target's velocity with the wheels perpendicular to the rod; no observer survives the
+    /// corner adversary ([`TargetMotion::Corner`](super::TargetMotion::Corner)), which rounds
+    /// the corner through its vertex.
     Target,
     /// The seed's sufficient condition does not apply; `reasons` lists what fails.
     Undecided {
@@ -141,9 +158,13 @@ impl CornerDecision {
     /// One sentence for people.
     pub fn reason(&self) -> String {
         match self {
-            CornerDecision::Target => "p + q < 90° and γ_i < 90° < γ_f: the rod must pass \
-                perpendicular to the target's velocity, which needs the wheels perpendicular \
-                to the rod (seed 002, eq. 19); the target wins"
+            CornerDecision::Target => "p + q < 90° and γ_i < 90° < γ_f: while the target runs \
+                straight at the corner the rod cannot swing past the perpendicular to its \
+                velocity (only with the wheels perpendicular to the rod, seed 002 eq. 19, where \
+                α is unbounded), so a target that rounds the corner through its vertex and runs \
+                along the far edge hides behind it; the target wins (simulate it with \
+                --adversary corner; a target that rounds the corner at a distance from the \
+                vertex can lose to wheels nearly perpendicular to the rod)"
                 .to_string(),
             CornerDecision::Undecided { reasons } => {
                 let parts: Vec<&str> = reasons.iter().map(|r| r.describe()).collect();
@@ -192,73 +213,86 @@ pub fn gamma(heading: f64, rod: f64) -> f64 {
     wrap_pi(rod + PI - heading).abs()
 }
 
-/// A corner found in a scene: the obstacle vertex a straight approach runs into.
+/// A corner found in an environment: a reflex vertex of the free space (a convex obstacle
+/// corner, or a reflex corner of the boundary) approached in a straight line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Corner {
     /// The vertex.
     pub vertex: Vec2,
-    /// Index of the obstacle (in scene order).
-    pub obstacle: usize,
-    /// Internal angle p of the obstacle there.
+    /// Which vertex it is (polygon and index, as in [`Environment::reflex_vertices`]).
+    pub contact: Contact,
+    /// Internal angle p of the obstacle there: 2π minus the free space's angle.
     pub p: f64,
-    /// Angle q between the approach and the edge it runs along.
+    /// Angle q between the approach and the edge it runs along (the *near* edge: the one
+    /// whose direction toward the vertex is closest to the approach's).
     pub q: f64,
     /// Heading of the approach.
     pub heading: f64,
+    /// The other end of the *far* edge, the one a target rounding the corner runs along.
+    pub far_end: Vec2,
 }
 
 impl Corner {
-    /// The convex obstacle vertex nearest to `to`, the end of a straight approach from
-    /// `from`, with p its internal angle and q the angle between the approach and the
-    /// vertex's edge whose direction (toward the vertex) is closest to the approach's.
-    /// `None` when the scene has no convex obstacle vertex or the approach has no length.
-    pub fn locate(scene: &Scene, from: Vec2, to: Vec2) -> Option<Corner> {
+    /// The reflex vertex nearest to `to`, the end of a straight approach from `from` (a
+    /// scripted path's first leg), with its angles. `None` when the environment has no
+    /// reflex vertex or the approach has no length.
+    pub fn locate(env: &Environment, from: Vec2, to: Vec2) -> Option<Corner> {
         let dir = to - from;
         if dir.norm() == 0.0 {
             return None;
         }
         let heading = dir.y.atan2(dir.x);
-        let angle = |v: Vec2| v.y.atan2(v.x);
-        let mut best: Option<(f64, Corner)> = None;
-        for (k, poly) in scene.obstacles().iter().enumerate() {
-            let n = poly.len();
-            let area2: f64 = (0..n)
-                .map(|i| {
-                    let (a, b) = (poly[i], poly[(i + 1) % n]);
-                    a.x * b.y - a.y * b.x
-                })
-                .sum();
-            for i in 0..n {
-                let (prev, v, next) = (poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]);
-                // Interior angle: counter-clockwise from the next edge to the previous one for
-                // a counter-clockwise polygon, the other way for a clockwise one.
-                let (a_next, a_prev) = (angle(next - v), angle(prev - v));
-                let p = if area2 > 0.0 {
-                    ccw_delta(a_next, a_prev)
-                } else {
-                    ccw_delta(a_prev, a_next)
-                };
-                if !(p > 0.0 && p < PI) {
-                    continue;
-                }
-                let toward = |w: Vec2| wrap_pi(angle(v - w) - heading).abs();
-                let q = toward(prev).min(toward(next));
-                let dist = (v - to).norm();
-                if best.as_ref().is_none_or(|(d, _)| dist < *d) {
-                    best = Some((
-                        dist,
-                        Corner {
-                            vertex: v,
-                            obstacle: k,
-                            p,
-                            q,
-                            heading,
-                        },
-                    ));
+        env.reflex_vertices()
+            .iter()
+            .filter_map(|v| Corner::approached(env, v, heading))
+            .min_by(|a, b| (a.vertex - to).norm().total_cmp(&(b.vertex - to).norm()))
+    }
+
+    /// The corner the corner adversary picks from `from`: among the reflex vertices it can
+    /// run to in a straight line through the free space, the one with the least p + q (the
+    /// most favourable to the target under the seed's rule; the first in polygon order on
+    /// ties). `None` when no reflex vertex is in sight.
+    pub fn sharpest_in_sight(env: &Environment, from: Vec2) -> Option<Corner> {
+        let mut best: Option<Corner> = None;
+        for v in env.reflex_vertices() {
+            let dir = v.position - from;
+            if dir.norm() == 0.0 || !env.segment_is_free(from, v.position) {
+                continue;
+            }
+            if let Some(c) = Corner::approached(env, &v, dir.y.atan2(dir.x)) {
+                if best.is_none_or(|b| c.p + c.q < b.p + b.q) {
+                    best = Some(c);
                 }
             }
         }
-        best.map(|(_, c)| c)
+        best
+    }
+
+    /// The corner at reflex vertex `v` approached with `heading`.
+    fn approached(env: &Environment, v: &ReflexVertex, heading: f64) -> Option<Corner> {
+        let Contact::Vertex { polygon, index } = v.contact else {
+            return None;
+        };
+        let poly = env.polygon(polygon)?.vertices();
+        let n = poly.len();
+        let (prev, next) = (poly[(index + n - 1) % n], poly[(index + 1) % n]);
+        let toward = |w: Vec2| {
+            let d = v.position - w;
+            wrap_pi(d.y.atan2(d.x) - heading).abs()
+        };
+        let (q, far_end) = if toward(prev) <= toward(next) {
+            (toward(prev), next)
+        } else {
+            (toward(next), prev)
+        };
+        Some(Corner {
+            vertex: v.position,
+            contact: v.contact,
+            p: TAU - v.free_angle,
+            q,
+            heading,
+            far_end,
+        })
     }
 
     /// The seed's angles for this corner, with γ_i from the initial rod angle and γ_f the
@@ -287,6 +321,22 @@ mod tests {
 
     fn deg(x: f64) -> f64 {
         x.to_radians()
+    }
+
+    /// A wedge obstacle with its corner at the origin: internal angle `p` (degrees) between
+    /// the edge along 180° and the edge along 180° + p, both 6 long.
+    fn wedge(p: f64) -> Vec<Vec2> {
+        vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0]
+    }
+
+    /// A scripted turn around `wedge(p)`: from 5 away at q to the upper edge, past the
+    /// corner `eps` out on its bisector, then 4 along the far edge, `eps` off it.
+    fn route(p: f64, q: f64, eps: f64) -> Vec<Vec2> {
+        vec![
+            unit(PI - deg(q)) * 5.0,
+            unit(deg(p) / 2.0) * eps,
+            unit(PI + deg(p)) * 4.0 + unit(PI + deg(p) + FRAC_PI_2) * eps,
+        ]
     }
 
     /// The rule on cases worked by hand.
@@ -409,6 +459,7 @@ mod tests {
         let drive = DiffDrive::new(1.0, 1.0).unwrap();
         let limits = Limits::new(4.0, 3.0).unwrap();
         let path = TargetPath::straight(Vec2::zeros(), 0.0, 1.0).unwrap();
+        let plane = Environment::new(1.0, None, vec![]).unwrap();
         let (mut kept, mut crossings, mut worst_cos): (usize, usize, f64) = (0, 0, 0.0);
         for gamma_i in [5.0, 40.0, 80.0] {
             for relative in [-60.0, -20.0, 0.0, 30.0, 70.0, 150.0] {
@@ -435,7 +486,7 @@ mod tests {
                     let run = simulate(
                         &drive,
                         &limits,
-                        &Scene::free_plane(),
+                        &plane,
                         &start,
                         &TargetMotion::Path(path.clone()),
                         policy,
@@ -483,25 +534,16 @@ mod tests {
     #[test]
     fn corner_simulations_agree_with_the_rule() {
         let drive = DiffDrive::new(1.0, 1.0).unwrap();
-        let wedge = |p: f64| vec![Vec2::zeros(), Vec2::new(-6.0, 0.0), unit(PI + deg(p)) * 6.0];
-        let route = |p: f64, q: f64| {
-            let out = unit(deg(p) / 2.0); // outward bisector of the corner
-            vec![
-                unit(PI - deg(q)) * 5.0,
-                out * 0.02,
-                unit(PI + deg(p)) * 4.0 + unit(PI + deg(p) + FRAC_PI_2) * 0.02,
-            ]
-        };
         let run_corner = |p: f64, q: f64, relative: f64, limits: Limits| {
-            let scene = Scene::new(None, vec![wedge(p)]).unwrap();
-            let vertices = route(p, q);
+            let env = Environment::new(1.0, None, vec![wedge(p)]).unwrap();
+            let vertices = route(p, q, 0.02);
             let path = TargetPath::polyline(&vertices, 1.0).unwrap();
             let heading = (vertices[1] - vertices[0])
                 .y
                 .atan2((vertices[1] - vertices[0]).x);
             // Trail on the free side at the equilibrium γ = |δ| of u2 = u3.
             let rod = heading + PI - deg(relative);
-            let corner = Corner::locate(&scene, vertices[0], vertices[1]).unwrap();
+            let corner = Corner::locate(&env, vertices[0], vertices[1]).unwrap();
             let angles = corner.angles(rod).unwrap();
             let start = InitialState {
                 target: vertices[0],
@@ -515,7 +557,7 @@ mod tests {
             let run = simulate(
                 &drive,
                 &limits,
-                &scene,
+                &env,
                 &start,
                 &TargetMotion::Path(path),
                 WheelPolicy::FollowRod,
@@ -556,5 +598,186 @@ mod tests {
         let (angles, run) = run_corner(80.0, 30.0, 55.0, Limits::new(2.0, 2.0).unwrap());
         assert!(matches!(decide(&angles), CornerDecision::Undecided { .. }));
         assert_eq!(run.outcome, RunOutcome::Maintained, "{:?}", run.outcome);
+    }
+
+    /// The corner adversary against the hand-worked table of `hand_worked_table`, each row
+    /// realised as a wedge obstacle of internal angle p approached at q from 3 units away,
+    /// with the rod starting at γ_i on either side of the approach. The simulation's γ_f is
+    /// whatever the geometry demands, 180° − p − q, so the table's rows whose γ_f was chosen
+    /// off the geometry (γ_f = 80° or 90° with p = 30°, q = 20°) are the first row here.
+    ///
+    /// * Where the rule says "target", the adversary wins every run — every admissible
+    ///   wheel angle (u1* = u2* = 20, so up to 5° from the perpendicular), u2 = u3 and wheel
+    ///   biases of ±5 rad/s — by the step after it reaches the vertex at t = 3.
+    /// * Against u2 = u3, an observer survives exactly when its rod is in the vertex's safe
+    ///   arc (geometry's `vertex_safe_arcs`: free on both sides of the corner) as the target
+    ///   reaches the vertex, an independent geometric prediction of the outcome.
+    /// * The rule's conditions are not vacuous: at the wide corners (p + q > 90°) some
+    ///   observers survive; at p + q = 90° exactly (γ_f = 90°, which only wheels
+    ///   perpendicular to the rod reach) none does, although the strict rule says
+    ///   "undecided".
+    #[test]
+    fn corner_adversary_agrees_with_the_hand_worked_table() {
+        let drive = DiffDrive::new(1.0, 1.0).unwrap();
+        let limits = Limits::new(20.0, 20.0).unwrap();
+        let settings = SimSettings {
+            duration: 5.0,
+            ..SimSettings::default()
+        };
+        let policies = [
+            WheelPolicy::FollowRod,
+            WheelPolicy::Bias(5.0),
+            WheelPolicy::Bias(-5.0),
+        ];
+        let relatives = [-170.0, -120.0, -95.0, -60.0, 0.0, 45.0, 85.0, 95.0, 150.0];
+        // (p, q, γ_i) of the hand-worked table, without repeats.
+        let rows = [
+            (30.0, 20.0, 10.0),
+            (45.0, 30.0, 0.0),
+            (10.0, 5.0, 89.0),
+            (60.0, 40.0, 10.0),
+            (30.0, 60.0, 10.0),
+            (30.0, 20.0, 100.0),
+            (30.0, 20.0, 90.0),
+            (80.0, 30.0, 100.0),
+        ];
+        let (mut runs, mut target_rows) = (0, 0);
+        for (p, q, gamma_i) in rows {
+            let env = Environment::new(1.0, None, vec![wedge(p)]).unwrap();
+            let start = unit(PI - deg(q)) * 3.0;
+            let corner = Corner::locate(&env, start, Vec2::zeros()).unwrap();
+            assert!((corner.p - deg(p)).abs() < 1e-9 && (corner.q - deg(q)).abs() < 1e-9);
+            let vertex = env
+                .reflex_vertices()
+                .into_iter()
+                .find(|v| v.contact == corner.contact)
+                .unwrap();
+            let safe = env.vertex_safe_arcs(&vertex);
+            let target_wins = decide(&corner.angles(corner.heading + PI - deg(gamma_i)).unwrap())
+                == CornerDecision::Target;
+            target_rows += usize::from(target_wins);
+            let mut survivors = 0;
+            for side in [1.0, -1.0] {
+                let rod = corner.heading + PI - side * deg(gamma_i);
+                if !env.is_free(start, rod) {
+                    continue;
+                }
+                // The rule reads γ_i off the rod on either side.
+                assert!((gamma(corner.heading, rod) - deg(gamma_i)).abs() < 1e-9);
+                for relative in relatives {
+                    for policy in policies {
+                        let initial = InitialState {
+                            target: start,
+                            rod,
+                            relative: deg(relative),
+                        };
+                        let motion = TargetMotion::Corner(corner);
+                        let run =
+                            simulate(&drive, &limits, &env, &initial, &motion, policy, &settings)
+                                .unwrap();
+                        runs += 1;
+                        let tag = format!(
+                            "p {p} q {q} γ_i {gamma_i} side {side} δ {relative} {policy:?}"
+                        );
+                        if target_wins {
+                            match run.outcome {
+                                RunOutcome::Escaped { time, .. } => {
+                                    assert!(time <= 3.0 + 2.0 * settings.dt, "{tag}: {time}")
+                                }
+                                RunOutcome::Maintained => panic!("{tag}: maintained"),
+                            }
+                        }
+                        if policy != WheelPolicy::FollowRod {
+                            continue;
+                        }
+                        // The rod as the target reaches the vertex (if the run got there).
+                        if let Some(at) = run.samples.iter().find(|s| s.t >= 3.0 - 1e-9) {
+                            let in_safe_arc = safe.iter().any(|a| a.contains(at.rod));
+                            let kept = run.outcome == RunOutcome::Maintained;
+                            assert_eq!(kept, in_safe_arc, "{tag}");
+                            survivors += usize::from(kept);
+                        }
+                    }
+                }
+            }
+            if p + q > 90.0 {
+                assert!(
+                    survivors > 0,
+                    "p {p} q {q}: no observer survives a wide corner"
+                );
+            } else {
+                assert_eq!(survivors, 0, "p {p} q {q}");
+            }
+        }
+        assert_eq!(target_rows, 3);
+        assert!(runs > 300, "{runs}");
+        eprintln!("{runs} corner-adversary runs agree with the rule and the safe arcs");
+    }
+
+    /// The rule's scope, measured: a scripted target that rounds the sharp corner (p = 35°,
+    /// q = 20°) at a distance ε from the vertex beats the u2 = u3 observer trailing at its
+    /// equilibrium γ = δ only while ε is below a threshold ε*(δ), found here by bisection.
+    /// ε* shrinks to 0 as the wheels turn perpendicular to the rod (cos δ → 0, where the rod
+    /// swings after the turn at up to Vt/(l cos δ)); at δ = 85° it lies just below the 0.02
+    /// of `problems/diffdrive-corner.toml`, which is why that file's turn is survived there.
+    #[test]
+    fn corner_clearance_threshold_shrinks_with_cos_delta() {
+        let (p, q) = (35.0, 20.0);
+        let drive = DiffDrive::new(1.0, 1.0).unwrap();
+        // Limits far above α = 1/cos δ: nothing saturates, only the geometry decides.
+        let limits = Limits::new(1e3, 1e3).unwrap();
+        let env = Environment::new(1.0, None, vec![wedge(p)]).unwrap();
+        let escapes = |relative: f64, eps: f64| {
+            let v = route(p, q, eps);
+            let heading = (v[1] - v[0]).y.atan2((v[1] - v[0]).x);
+            let start = InitialState {
+                target: v[0],
+                rod: heading + PI - deg(relative),
+                relative: deg(relative),
+            };
+            let motion = TargetMotion::Path(TargetPath::polyline(&v, 1.0).unwrap());
+            let settings = SimSettings {
+                duration: 10.0,
+                ..SimSettings::default()
+            };
+            let run = simulate(
+                &drive,
+                &limits,
+                &env,
+                &start,
+                &motion,
+                WheelPolicy::FollowRod,
+                &settings,
+            )
+            .unwrap();
+            run.outcome != RunOutcome::Maintained
+        };
+        let mut last = f64::INFINITY;
+        for relative in [60.0, 80.0, 85.0, 89.0] {
+            let (mut lo, mut hi) = (1e-4, 0.5);
+            assert!(
+                escapes(relative, lo) && !escapes(relative, hi),
+                "δ {relative}"
+            );
+            for _ in 0..14 {
+                let mid = (lo * hi).sqrt();
+                if escapes(relative, mid) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let cos = deg(relative).cos();
+            eprintln!(
+                "δ = {relative}°: ε* = {lo:.4e} (l·cos δ = {cos:.4e}, ratio {:.3})",
+                lo / cos
+            );
+            assert!(lo < last, "δ {relative}: {lo} ≥ {last}");
+            last = lo;
+            if relative == 85.0 {
+                assert!(lo < 0.02 && lo > 0.015, "{lo}");
+            }
+        }
+        assert!(last < 0.01, "{last}");
     }
 }
