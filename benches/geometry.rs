@@ -2,11 +2,11 @@
 //! environment (target: at least a million per core) and `decompose` of every problem file
 //! at the default resolution (target: under 2 s each).
 //!
-//! Run with `cargo bench --bench geometry`.
+//! Run with `cargo bench --bench geometry` (`VIGIL_BENCH_QUICK=1` for a short smoke run).
 
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use vigil::decomposition::decompose;
 use vigil::geometry::{Environment, FreeArcs};
 use vigil::path::Vec2;
@@ -48,7 +48,26 @@ fn twenty_edges() -> Environment {
     env
 }
 
-fn free_arc_queries(c: &mut Criterion) {
+fn quick() -> bool {
+    std::env::var_os("VIGIL_BENCH_QUICK").is_some()
+}
+
+/// Runs `f` repeatedly for at least `budget`, returning seconds per call (best of 3 runs).
+fn time_per_call(budget: Duration, mut f: impl FnMut()) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let start = Instant::now();
+        let mut calls = 0u64;
+        while start.elapsed() < budget || calls == 0 {
+            f();
+            calls += 1;
+        }
+        best = best.min(start.elapsed().as_secs_f64() / calls as f64);
+    }
+    best
+}
+
+fn free_arc_queries() {
     let env = twenty_edges();
     let mut seed = 1u64;
     let mut unit = move || {
@@ -60,23 +79,25 @@ fn free_arc_queries(c: &mut Criterion) {
     let points: Vec<Vec2> = (0..4096)
         .map(|_| Vec2::new(10.0 * unit(), 8.0 * unit()))
         .collect();
-    let mut group = c.benchmark_group("free_arcs");
-    group.throughput(Throughput::Elements(points.len() as u64));
-    group.bench_function("20 edges, 4096 random targets, one thread", |b| {
-        let mut out = FreeArcs::default();
-        b.iter(|| {
-            let mut arcs = 0;
-            for p in &points {
-                env.free_arcs_into(black_box(*p), &mut out);
-                arcs += out.arcs().len();
-            }
-            black_box(arcs)
-        })
+    let mut out = FreeArcs::default();
+    let budget = Duration::from_millis(if quick() { 50 } else { 1000 });
+    let per_batch = time_per_call(budget, || {
+        let mut arcs = 0;
+        for p in &points {
+            env.free_arcs_into(black_box(*p), &mut out);
+            arcs += out.arcs().len();
+        }
+        black_box(arcs);
     });
-    group.finish();
+    let per_query = per_batch / points.len() as f64;
+    println!(
+        "free arcs, 20 edges, random targets, one thread: {:.0} ns/query, {:.2} M queries/s (target >= 1 M/s)",
+        per_query * 1e9,
+        1e-6 / per_query
+    );
 }
 
-fn decompose_problem_files(c: &mut Criterion) {
+fn decompose_problem_files() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/problems");
     let mut files: Vec<_> = std::fs::read_dir(dir)
         .expect("problems/")
@@ -84,18 +105,21 @@ fn decompose_problem_files(c: &mut Criterion) {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
-    let mut group = c.benchmark_group("decompose");
-    group.sample_size(10);
+    let budget = Duration::from_millis(if quick() { 1 } else { 500 });
     for file in files {
         let problem = Problem::load(&file).expect("valid problem file");
-        group.bench_with_input(
-            BenchmarkId::from_parameter(&problem.name),
-            &problem,
-            |b, p| b.iter(|| decompose(&p.environment).expect("decomposes")),
+        let secs = time_per_call(budget, || {
+            black_box(decompose(&problem.environment).expect("decomposes"));
+        });
+        println!(
+            "decompose {:<18} {:>9.1} ms (target < 2000 ms)",
+            problem.name,
+            secs * 1e3
         );
     }
-    group.finish();
 }
 
-criterion_group!(benches, free_arc_queries, decompose_problem_files);
-criterion_main!(benches);
+fn main() {
+    free_arc_queries();
+    decompose_problem_files();
+}

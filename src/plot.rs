@@ -11,8 +11,10 @@ mod map;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-pub use map::{motion_colour, trajectory_chart, MAX_TRAJECTORY_POINTS, OBSTACLE_FILL, OUTLINE, ROD_SNAPSHOTS};
 pub use engine::{convergence_chart, heat_map_chart, viridis, COLOUR_BAR_STEPS, COLOUR_BAR_WIDTH};
+pub use map::{
+    motion_colour, trajectory_chart, MAX_TRAJECTORY_POINTS, OBSTACLE_FILL, OUTLINE, ROD_SNAPSHOTS,
+};
 use plotters::coord::types::RangedCoordf64;
 
 use crate::error::{Error, Result};

@@ -37,7 +37,10 @@ use std::f64::consts::{PI, TAU};
 use serde::Serialize;
 
 use crate::bounds::Sense;
-use crate::decomposition::{assess_with, ConditionSettings, EscapePoint, Motion as Assessed};
+use crate::decomposition::{
+    assess_with, fastest_rotation, ConditionSettings, Decomposition, EscapePoint,
+    Motion as Assessed,
+};
 use crate::error::{Error, Result};
 use crate::geometry::{Contact, Environment, FreeArc, PointLocation, RodConfig, SweepOutcome};
 use crate::path::{unit, unit_perp, Vec2};
@@ -52,6 +55,10 @@ pub struct StrategySettings {
     /// Two rod angles closer than this (radians) are the same (default 1e-9): the rod is at a
     /// free arc's end, in contact.
     pub contact_tolerance: f64,
+    /// Compliance: rotations (radians) by which an angle on a free arc's end is moved into
+    /// the arc when the sweep to the end itself is not free, in the order tried (default
+    /// 1e-6, 1e-5, 1e-4, 1e-3; always clipped to what the step can reach).
+    pub compliance_backoff: Vec<f64>,
 }
 
 impl Default for StrategySettings {
@@ -59,6 +66,7 @@ impl Default for StrategySettings {
         StrategySettings {
             speed_margin: 1e-12,
             contact_tolerance: 1e-9,
+            compliance_backoff: vec![1e-6, 1e-5, 1e-4, 1e-3],
         }
     }
 }
@@ -147,26 +155,76 @@ pub struct Decision {
     pub next: std::result::Result<RodConfig, EscapeReason>,
 }
 
+/// What the observer wants at a rod configuration (from the second and third conditions).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Plan {
+    /// No escape point within its escape distance.
+    Reactive,
+    /// Turn toward an escape point's safe arc.
+    Rotate {
+        /// The escape point served.
+        escape_point: usize,
+        /// Sense of rotation.
+        sense: Sense,
+        /// The safe arc to reach (absolute rod angles).
+        goal: FreeArc,
+        /// Already closer than the escape distance: a straight run wins.
+        late: bool,
+    },
+    /// Proposition 3: incompatible rotations; the nearest point is served if it can be.
+    NoDeterminable {
+        /// The threatened escape points.
+        escape_points: Vec<usize>,
+        /// Why they are incompatible.
+        reason: String,
+        /// The nearest of them.
+        nearest: usize,
+        /// Its rotation (sense and goal), if it has a safe arc.
+        serve: Option<(Sense, FreeArc)>,
+    },
+}
+
 /// The observer's policy for one problem.
 #[derive(Debug, Clone)]
 pub struct Policy<'a> {
     problem: &'a Problem,
+    decomposition: Decomposition,
     points: Vec<EscapePoint>,
     settings: StrategySettings,
     conditions: ConditionSettings,
 }
 
 impl<'a> Policy<'a> {
-    /// The policy for `problem` with its escape points (from
-    /// [`crate::decomposition::escape_points`]) and default settings.
-    pub fn new(problem: &'a Problem, points: Vec<EscapePoint>) -> Self {
-        Self::with_settings(problem, points, StrategySettings::default())
+    /// The policy for `problem` with default settings: decomposes its workspace (default
+    /// [`crate::decomposition::DecompositionSettings`]) and watches every escape point
+    /// ([`crate::decomposition::escape_points`]: reflex vertices, escapable-cell boundaries,
+    /// declared points).
+    ///
+    /// # Errors
+    /// As [`crate::decomposition::decompose`].
+    pub fn new(problem: &'a Problem) -> Result<Self> {
+        let d = crate::decomposition::decompose(&problem.environment)?;
+        Ok(Self::with_decomposition(
+            problem,
+            d,
+            StrategySettings::default(),
+        ))
     }
 
-    /// The policy with explicit settings.
-    pub fn with_settings(problem: &'a Problem, points: Vec<EscapePoint>, settings: StrategySettings) -> Self {
+    /// The policy over an existing decomposition of `problem`'s workspace.
+    pub fn with_decomposition(
+        problem: &'a Problem,
+        decomposition: Decomposition,
+        settings: StrategySettings,
+    ) -> Self {
+        let points = crate::decomposition::escape_points(
+            &problem.environment,
+            &decomposition,
+            &problem.escape_points,
+        );
         Policy {
             problem,
+            decomposition,
             points,
             settings,
             conditions: ConditionSettings {
@@ -174,6 +232,11 @@ impl<'a> Policy<'a> {
                 ..ConditionSettings::default()
             },
         }
+    }
+
+    /// The decomposition the policy's escape points come from.
+    pub fn decomposition(&self) -> &Decomposition {
+        &self.decomposition
     }
 
     /// The escape points the policy watches.
@@ -191,17 +254,108 @@ impl<'a> Policy<'a> {
     }
 
     /// The observer's margin at a configuration: min over escape points with a safe arc of
-    /// (distance to the point − exact escape distance); +∞ without any.
-    /// Negative means the observer is late for some point.
+    /// (distance to the point − exact straight-line escape distance); +∞ without any.
+    /// Negative means the observer is late for some point. Points farther than the largest
+    /// possible escape distance, Vt·Lss·π/(Vo − Vt) (a rotation of at most π at the rate
+    /// (Vo − Vt)/Lss that is always available), beyond the best margin so far are skipped.
+    pub fn margin(&self, config: RodConfig) -> f64 {
+        let kin = &self.problem.kinematics;
+        let l_max = kin.vt() * kin.lss() * PI / (kin.vo() - kin.vt());
+        let p = config.target;
+        let mut best = f64::INFINITY;
+        for e in &self.points {
+            if e.safe_arcs.is_empty() {
+                continue;
+            }
+            let Some(q) = e
+                .extent
+                .iter()
+                .copied()
+                .min_by(|a, b| (a - p).norm().total_cmp(&(b - p).norm()))
+            else {
+                continue;
+            };
+            let to = q - p;
+            let d = to.norm();
+            if d - l_max >= best {
+                continue;
+            }
+            let heading = if d > 0.0 {
+                to.y.atan2(to.x)
+            } else {
+                config.phi + std::f64::consts::FRAC_PI_2
+            };
+            if let Some((_, r)) = fastest_rotation(kin, config.phi, heading, &e.safe_arcs) {
+                best = best.min(d - r.distance);
+            }
+        }
+        best
+    }
+
+    /// What the observer wants to do at `config` (it depends on the rod configuration only,
+    /// not on the target's velocity): the second and third conditions.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a non-finite configuration.
-    pub fn margin(&self, config: RodConfig) -> Result<f64> {
-        let a = assess_with(&self.problem.kinematics, &self.points, config, &self.conditions)?;
-        Ok(a.statuses
-            .iter()
-            .filter_map(|s| s.escape.as_ref().map(|e| s.distance - e.exact.distance))
-            .fold(f64::INFINITY, f64::min))
+    pub fn plan(&self, config: RodConfig) -> Result<Plan> {
+        let a = assess_with(
+            &self.problem.kinematics,
+            &self.points,
+            config,
+            &self.conditions,
+        )?;
+        Ok(match a.motion {
+            Assessed::Reactive => Plan::Reactive,
+            Assessed::Rotate {
+                escape_points,
+                sense,
+                goal,
+                late,
+            } => Plan::Rotate {
+                escape_point: escape_points[0],
+                sense,
+                goal,
+                late,
+            },
+            Assessed::NoDeterminableMotion {
+                escape_points,
+                reason,
+            } => {
+                let nearest = escape_points
+                    .iter()
+                    .copied()
+                    .min_by(|&x, &y| a.statuses[x].distance.total_cmp(&a.statuses[y].distance))
+                    .unwrap_or(escape_points[0]);
+                let serve = a.statuses[nearest]
+                    .escape
+                    .as_ref()
+                    .map(|e| (e.exact.sense, e.goal));
+                Plan::NoDeterminable {
+                    escape_points,
+                    reason: format!("{reason:?}"),
+                    nearest,
+                    serve,
+                }
+            }
+        })
+    }
+
+    /// True when the rod at `config` certainly stays free for any motion of the target by at
+    /// most `reach` and of the rod's far end by at most `reach + Lss·|Δφ|`: its clearance
+    /// exceeds that bound.
+    pub fn clear_for(&self, config: RodConfig, reach: f64) -> bool {
+        self.env().clearance(config) > reach * (1.0 + 1e-9)
+    }
+
+    /// The rod rate the plan wants for target velocity `v` over `dt` (before any compliance).
+    pub fn wanted_rate(&self, plan: &Plan, config: RodConfig, v: Vec2, dt: f64) -> f64 {
+        match plan {
+            Plan::Reactive => 0.0,
+            Plan::Rotate { sense, goal, .. } => self.rotation_rate(config, v, dt, *sense, goal),
+            Plan::NoDeterminable { serve, .. } => serve.map_or(0.0, |(sense, goal)| {
+                self.rotation_rate(config, v, dt, sense, &goal)
+            }),
+        }
     }
 
     /// Decides the step from rod configuration `config` with target velocity `v` over `dt`.
@@ -209,6 +363,16 @@ impl<'a> Policy<'a> {
     /// # Errors
     /// [`Error::InvalidParameter`] for non-finite input or dt ≤ 0.
     pub fn decide(&self, config: RodConfig, v: Vec2, dt: f64) -> Result<Decision> {
+        let plan = self.plan(config)?;
+        self.step(&plan, config, v, dt)
+    }
+
+    /// Carries out `plan` (from [`Policy::plan`] at `config`) for one step: the wanted rate,
+    /// compliance if the rod would collide, and the speed check.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for non-finite input or dt ≤ 0.
+    pub fn step(&self, plan: &Plan, config: RodConfig, v: Vec2, dt: f64) -> Result<Decision> {
         crate::error::require_finite("dt", dt)?;
         if dt <= 0.0 {
             return Err(Error::invalid("dt", "must be positive", dt));
@@ -218,56 +382,37 @@ impl<'a> Policy<'a> {
         let kin = &self.problem.kinematics;
         let (vo, lss) = (kin.vo(), kin.lss());
         let phi = config.phi;
-        let assessment = assess_with(kin, &self.points, config, &self.conditions)?;
-        // The wanted motion: reactive, or a rotation toward a safe arc.
-        let (mut motion, mut why, wanted, escape_point) = match &assessment.motion {
-            Assessed::Reactive => (
+        let wanted = self.wanted_rate(plan, config, v, dt);
+        let (mut motion, mut why, escape_point) = match plan {
+            Plan::Reactive => (
                 MotionKind::Reactive,
                 "no escape point within its escape distance".to_string(),
-                0.0,
                 None,
             ),
-            Assessed::Rotate {
-                escape_points,
-                sense,
-                goal,
-                late,
-            } => {
-                let w = self.rotation_rate(config, v, dt, *sense, goal);
-                let why = format!(
-                    "within the escape distance of escape point {}: turning {} toward {:.2}°–{:.2}°{}",
-                    escape_points[0],
-                    sense,
+            Plan::Rotate { escape_point, sense, goal, late } => (
+                if wanted == 0.0 { MotionKind::Reactive } else { MotionKind::Rotational },
+                format!(
+                    "within the escape distance of escape point {escape_point}: turning {sense} toward {:.2}°–{:.2}°{}",
                     goal.start().to_degrees(),
                     goal.end().to_degrees(),
                     if *late { " (late: a straight run wins)" } else { "" }
-                );
-                let kind = if w == 0.0 { MotionKind::Reactive } else { MotionKind::Rotational };
-                (kind, why, w, Some(escape_points[0]))
-            }
-            Assessed::NoDeterminableMotion { escape_points, reason } => {
-                // Serve the nearest threatened point.
-                let nearest = escape_points
-                    .iter()
-                    .copied()
-                    .min_by(|&a, &b| assessment.statuses[a].distance.total_cmp(&assessment.statuses[b].distance))
-                    .unwrap_or(escape_points[0]);
-                let s = &assessment.statuses[nearest];
-                let w = s
-                    .escape
-                    .as_ref()
-                    .map_or(0.0, |e| self.rotation_rate(config, v, dt, e.exact.sense, &e.goal));
-                (
-                    MotionKind::NoDeterminable,
-                    format!("escape points {escape_points:?} need incompatible rotations ({reason:?}); serving {nearest}"),
-                    w,
-                    Some(nearest),
-                )
-            }
+                ),
+                Some(*escape_point),
+            ),
+            Plan::NoDeterminable { escape_points, reason, nearest, .. } => (
+                MotionKind::NoDeterminable,
+                format!("escape points {escape_points:?} need incompatible rotations ({reason}); serving {nearest}"),
+                Some(*nearest),
+            ),
         };
         let target_next = config.target + v * dt;
         let env = self.env();
         let free_step = |w: f64| -> bool {
+            // Every point of the rod moves at most (|v| + Lss·|ω|)·dt: with more clearance than
+            // that the rod cannot reach an edge during the step.
+            if env.clearance(config) > (v.norm() + lss * w.abs()) * dt * (1.0 + 1e-9) {
+                return true;
+            }
             let to = RodConfig::new(target_next, phi + w * dt);
             env.is_free(to.target, to.phi) && env.sweep(config, to) == SweepOutcome::Free
         };
@@ -276,7 +421,10 @@ impl<'a> Policy<'a> {
         if !free_step(wanted) {
             match self.comply(config, v, dt, target_next, wanted) {
                 Ok((w, kind)) => {
-                    why = format!("{why}; the wanted motion would make the rod collide: compliant {}", kind.name());
+                    why = format!(
+                        "{why}; the wanted motion would make the rod collide: compliant {}",
+                        kind.name()
+                    );
                     if motion != MotionKind::NoDeterminable {
                         motion = kind;
                     }
@@ -308,13 +456,28 @@ impl<'a> Policy<'a> {
 
     /// The rate toward `goal` in `sense`: maximal within the speed bound over the step,
     /// without overshooting the arc; 0 once the rod is on it.
-    fn rotation_rate(&self, config: RodConfig, v: Vec2, dt: f64, sense: Sense, goal: &FreeArc) -> f64 {
+    fn rotation_rate(
+        &self,
+        config: RodConfig,
+        v: Vec2,
+        dt: f64,
+        sense: Sense,
+        goal: &FreeArc,
+    ) -> f64 {
         if goal.contains(config.phi) {
             return 0.0;
         }
         let kin = &self.problem.kinematics;
         let remaining = goal.as_safe_arc().delta_from(config.phi, sense);
-        let w = step_rate(v, config.phi, sense, dt, kin.vo(), kin.lss(), self.settings.speed_margin);
+        let w = step_rate(
+            v,
+            config.phi,
+            sense,
+            dt,
+            kin.vo(),
+            kin.lss(),
+            self.settings.speed_margin,
+        );
         sense.sign() * w.min(remaining / dt)
     }
 
@@ -341,7 +504,7 @@ impl<'a> Policy<'a> {
         let hi = phi + step_rate(v, phi, Sense::Positive, dt, vo, lss, m) * dt;
         let want = phi + wanted * dt;
         // Candidates: the wanted angle clamped into each arc (unwrapped near φ) ∩ [lo, hi].
-        let mut candidates: Vec<(f64, Option<Contact>)> = Vec::new();
+        let mut candidates: Vec<(f64, Option<Contact>, f64, f64)> = Vec::new();
         let mut reachable_any = false;
         for a in arcs.arcs() {
             for k in [-1.0, 0.0, 1.0] {
@@ -361,18 +524,31 @@ impl<'a> Policy<'a> {
                 } else {
                     None
                 };
-                candidates.push((c, contact));
+                candidates.push((c, contact, s2, e2));
             }
         }
         candidates.sort_by(|x, y| (x.0 - want).abs().total_cmp(&(y.0 - want).abs()));
-        for (c, contact) in &candidates {
-            let to = RodConfig::new(target_next, *c);
-            if env.sweep(config, to) == SweepOutcome::Free {
-                let kind = match contact {
-                    Some(Contact::Edge { .. }) => MotionKind::SlideEdge,
-                    _ => MotionKind::PivotVertex,
-                };
-                return Ok(((c - phi) / dt, kind));
+        for (c, contact, s2, e2) in &candidates {
+            // The sweep is checked along the real motion; where the rod is about to slide off
+            // a contact onto the next (a vertex contact handing over to an edge), the angle
+            // on the arc's end can cut the corner between steps by a hair, so angles a little
+            // inside the arc are tried too, still within reach.
+            let inside =
+                std::iter::once(0.0).chain(self.settings.compliance_backoff.iter().copied());
+            for delta in inside {
+                for cand in [(*c - delta).max(*s2), (*c + delta).min(*e2)] {
+                    let to = RodConfig::new(target_next, cand);
+                    if env.sweep(config, to) == SweepOutcome::Free {
+                        let kind = match contact {
+                            Some(Contact::Edge { .. }) => MotionKind::SlideEdge,
+                            _ => MotionKind::PivotVertex,
+                        };
+                        return Ok(((cand - phi) / dt, kind));
+                    }
+                    if delta == 0.0 {
+                        break;
+                    }
+                }
             }
         }
         if !reachable_any {
@@ -427,10 +603,14 @@ pub fn max_speed_over_step(v: Vec2, phi: f64, omega: f64, dt: f64, lss: f64) -> 
 
 /// The largest rate |ω| in `sense` that keeps the observer's speed ≤ Vo·(1 − margin) for the
 /// whole step: the fixed point of |ω| = (√(b² + Vo² − |v|²) − b)/Lss, b the maximum of
-/// s·v·u⊥ over the step's angles.
+/// s·v·u⊥ over the step's angles. 0 when the target alone is at least that fast (|v| < Vo
+/// always holds in a valid problem, Vt < Vo).
 pub fn step_rate(v: Vec2, phi: f64, sense: Sense, dt: f64, vo: f64, lss: f64, margin: f64) -> f64 {
     let vmax = vo * (1.0 - margin);
     let sv = v.norm();
+    if sv >= vmax {
+        return 0.0;
+    }
     let c2 = (vmax * vmax - sv * sv).max(0.0);
     let s = sense.sign();
     let rate = |b: f64| ((b * b + c2).sqrt() - b) / lss;
@@ -445,11 +625,32 @@ pub fn step_rate(v: Vec2, phi: f64, sense: Sense, dt: f64, vo: f64, lss: f64, ma
         }
         w = next;
     }
-    // Guard the last rounding: shrink until the exact maximum is within the bound.
-    while w > 0.0 && max_speed_over_step(v, phi, s * w, dt, lss) > vmax {
-        w *= 1.0 - 1e-12;
+    // The speed over the step grows with w; the fixed point may end a little above the
+    // largest admissible rate. Then bisect between it and rate(|v|), admissible whatever the
+    // interval swept (the bound b ≤ |v|), guarding that end against rounding too.
+    let admissible = |w: f64| max_speed_over_step(v, phi, s * w, dt, lss) <= vmax;
+    if admissible(w) {
+        return w;
     }
-    w
+    let mut lo = rate(sv);
+    let mut shrink = 1e-15;
+    while lo > 0.0 && !admissible(lo) {
+        lo *= 1.0 - shrink;
+        shrink = (2.0 * shrink).min(1.0);
+    }
+    let mut hi = w;
+    while lo < hi {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if admissible(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 #[cfg(test)]
@@ -461,7 +662,8 @@ mod tests {
         // Dense sampling of the speed within the step (independent of the closed form).
         let (vo, lss) = (2.0, 1.3);
         for k in 0..50 {
-            let v = Vec2::new((k as f64 * 0.7).cos(), (k as f64 * 1.3).sin()) * 1.5;
+            // Target speeds 0.15 … 1.95 < Vo in every direction.
+            let v = unit(k as f64 * 0.7) * (0.15 + 1.8 * (k as f64 * 0.61).fract());
             let phi = k as f64 * 0.37;
             for sense in [Sense::Positive, Sense::Negative] {
                 for dt in [1e-3, 0.05, 0.4] {
@@ -472,7 +674,10 @@ mod tests {
                         let psi = phi + omega * dt * i as f64 / 2000.0;
                         worst = worst.max((v + unit_perp(psi) * (lss * omega)).norm());
                     }
-                    assert!(worst <= vo * (1.0 + 1e-12), "k {k} {sense} dt {dt}: {worst}");
+                    assert!(
+                        worst <= vo * (1.0 + 1e-12),
+                        "k {k} {sense} dt {dt}: {worst}"
+                    );
                     assert!((max_speed_over_step(v, phi, omega, dt, lss) - worst).abs() < 1e-6);
                     // Nearly saturated for small steps.
                     if dt == 1e-3 {
@@ -494,7 +699,10 @@ mod tests {
             for sense in [Sense::Positive, Sense::Negative] {
                 let w = step_rate(v, theta, sense, 1e-12, 1.0, 2.0, 0.0);
                 let exact = k.max_rate(theta, sense);
-                assert!((w - exact).abs() < 1e-9 * exact, "{i} {sense}: {w} vs {exact}");
+                assert!(
+                    (w - exact).abs() < 1e-9 * exact,
+                    "{i} {sense}: {w} vs {exact}"
+                );
             }
         }
     }

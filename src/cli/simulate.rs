@@ -6,9 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use super::{parse_finite, parse_point, stdout_writer, write_file, Failure};
-use crate::decomposition;
 use crate::error::Error;
-use crate::geometry::RodConfig;
 use crate::path::Vec2;
 use crate::problem::Problem;
 use crate::report::Format;
@@ -68,63 +66,52 @@ pub struct SimulateArgs {
 pub(super) fn simulate(a: SimulateArgs) -> Result<(), Failure> {
     let problem = Problem::load(&a.file)?;
     let env = &problem.environment;
-    let d = decomposition::decompose(env)?;
-    let points = decomposition::escape_points(env, &d, &problem.escape_points);
-    let policy = Policy::new(&problem, points);
+    let policy = Policy::new(&problem)?;
     let (model, path_start) = match (&a.target_path, a.adversary) {
         (Some(name), _) => {
             let Some(p) = problem.target_paths.iter().find(|p| &p.name == name) else {
-                let names: Vec<&str> = problem.target_paths.iter().map(|p| p.name.as_str()).collect();
+                let names: Vec<&str> = problem
+                    .target_paths
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect();
                 return Err(Error::invalid(
                     "target-path",
-                    format!("must name a target path of {} (it has: {})", a.file.display(), if names.is_empty() { "none".to_string() } else { names.join(", ") }),
+                    format!(
+                        "must name a target path of {} (it has: {})",
+                        a.file.display(),
+                        if names.is_empty() {
+                            "none".to_string()
+                        } else {
+                            names.join(", ")
+                        }
+                    ),
                     name,
                 )
                 .into());
             };
-            (TargetModel::Path(p.path.clone()), p.vertices.first().copied())
+            (
+                TargetModel::Path(p.path.clone()),
+                p.vertices.first().copied(),
+            )
         }
         (None, Some(Adversary::Greedy)) => (TargetModel::Greedy, None),
         (None, Some(Adversary::Random)) => (TargetModel::Random { seed: a.seed }, None),
         (None, Some(Adversary::Straight) | None) => (TargetModel::Straight, None),
     };
-    let target = match (path_start, a.start, problem.initial) {
-        (Some(p), Some(s), _) if (p - s).norm() > 1e-12 => {
-            return Err(Error::invalid(
-                "start",
-                "must be the target path's first vertex (or be left out)",
-                format!("{},{}", s.x, s.y),
-            )
-            .into())
-        }
-        (Some(p), _, _) => p,
-        (None, Some(s), _) => s,
-        (None, None, Some(init)) => init.target,
-        (None, None, None) => {
-            return Err(Failure::Usage(format!(
-                "{}: no start: give --start X,Y (the file has no [initial])",
-                a.file.display()
-            )))
-        }
-    };
-    let phi = match (a.rod_angle_deg, problem.initial.and_then(|i| i.rod_angle)) {
-        (Some(deg), _) => deg.to_radians(),
-        (None, Some(phi)) if problem.initial.is_some_and(|i| (i.target - target).norm() <= 1e-12) => phi,
-        _ => {
-            let arcs = env.free_arcs(target);
-            let Some(widest) = arcs.arcs().iter().max_by(|x, y| x.len().total_cmp(&y.len())) else {
-                return Err(Error::invalid("start", "must be a target position where a rod fits", format!("{},{}", target.x, target.y)).into());
-            };
-            0.5 * (widest.start() + widest.end())
-        }
-    };
+    let start = simulation::resolve_start(
+        &problem,
+        path_start,
+        a.start,
+        a.rod_angle_deg.map(f64::to_radians),
+    )?;
     let settings = SimulationSettings {
         dt: a.dt,
         duration: a.duration,
         headings: a.headings,
         ..SimulationSettings::default()
     };
-    let run = simulation::simulate(&policy, &model, RodConfig::new(target, phi), &settings)?;
+    let run = simulation::simulate(&policy, &model, start, &settings)?;
     if let Some(svg) = &a.svg {
         let title = format!(
             "{} — {} target, Vt = {}, Vo = {}, Lss = {}: {}",
@@ -135,14 +122,21 @@ pub(super) fn simulate(a: SimulateArgs) -> Result<(), Failure> {
             crate::plot::fmt_short(problem.kinematics.lss()),
             match run.outcome {
                 simulation::Outcome::Maintained => "maintained".to_string(),
-                simulation::Outcome::Escaped { time, reason } => format!("escaped at t = {} ({})", crate::plot::fmt_short(time), reason.name()),
+                simulation::Outcome::Escaped { time, reason } => format!(
+                    "escaped at t = {} ({})",
+                    crate::plot::fmt_short(time),
+                    reason.name()
+                ),
             }
         );
         let chart = crate::plot::trajectory_chart(env, policy.escape_points(), &run, &title)?;
         write_file(svg, chart.as_bytes())?;
     }
     let mut out = stdout_writer();
-    let label = a.target_path.clone().unwrap_or_else(|| model.name().to_string());
+    let label = a
+        .target_path
+        .clone()
+        .unwrap_or_else(|| model.name().to_string());
     simulation::report::write_run(&mut out, &problem, &label, &settings, &run, a.format)?;
     out.flush()?;
     Ok(())

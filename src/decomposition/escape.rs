@@ -337,9 +337,10 @@ fn relative(phi: f64, heading: f64, goal: &FreeArc) -> (f64, SafeArc) {
     (phi + shift, g)
 }
 
-/// The exact escape distance approaching at `heading` with the rod at `phi`: the fastest of
-/// the safe arcs.
-fn fastest(
+/// The exact straight-line escape distance for a target approaching at `heading` with the
+/// rod at absolute angle `phi`: the fastest rotation (either sense) onto any of the absolute
+/// `safe` arcs, with the arc it reaches; `None` without safe arcs.
+pub fn fastest_rotation(
     kin: &Kinematics,
     phi: f64,
     heading: f64,
@@ -386,7 +387,7 @@ fn escape_distance(
     safe: &[FreeArc],
     settings: &ConditionSettings,
 ) -> Result<Option<EscapeDistance>> {
-    let Some((goal, exact)) = fastest(kin, phi, heading, safe) else {
+    let Some((goal, exact)) = fastest_rotation(kin, phi, heading, safe) else {
         return Ok(None);
     };
     let (socp_lower, socp_upper) = bracket(kin, phi, heading, &goal, settings)?;

@@ -70,8 +70,9 @@ use crate::geometry::{Contact, Environment, FreeArc};
 use crate::path::Vec2;
 
 pub use escape::{
-    assess, assess_with, escape_locus, escape_points, ConditionSettings, EscapeDistance,
-    EscapeKind, EscapePoint, EscapeStatus, Incompatibility, Locus, Motion, StateAssessment,
+    assess, assess_with, escape_locus, escape_points, fastest_rotation, ConditionSettings,
+    EscapeDistance, EscapeKind, EscapePoint, EscapeStatus, Incompatibility, Locus, Motion,
+    StateAssessment,
 };
 pub use sample::SampleGrid;
 
@@ -517,6 +518,28 @@ impl Decomposition {
     /// same for every order, and equal to [`Cell::alive`].
     pub fn eliminate_in_order(&self, order: &[usize]) -> Vec<bool> {
         eliminate_ordered(&self.routes, order)
+    }
+
+    /// The escape routes of an eliminated cell that lead strictly toward a loss: boundary
+    /// stretches across which the cell continues only into cells eliminated in earlier
+    /// rounds (or into none). A cell removed in round r has one (that is why it was
+    /// removed), so following them from cell to cell reaches, within r crossings, a region
+    /// where the rod has no continuation at all: the target's escape plan of Proposition 1.
+    pub fn descending_escape_routes(&self, cell: usize) -> Vec<usize> {
+        let Some(round) = self.cells.get(cell).and_then(|c| c.eliminated_in_round) else {
+            return Vec::new();
+        };
+        self.routes[cell]
+            .iter()
+            .filter(|r| {
+                r.to.iter().all(|&k| {
+                    self.cells[k]
+                        .eliminated_in_round
+                        .is_some_and(|rk| rk < round)
+                })
+            })
+            .map(|r| r.boundary)
+            .collect()
     }
 
     /// The boundary stretches through which eliminated cell `cell` escapes: those where it

@@ -63,11 +63,50 @@ impl Environment {
         }
         best
     }
+
+    /// The distance from point `p` to the nearest edge of the boundary or an obstacle (0 on
+    /// an edge, within the on-boundary tolerance, or in forbidden space; +∞ without edges).
+    /// A target step shorter than this from a free `p` stays in the free space.
+    pub fn point_clearance(&self, p: Vec2) -> f64 {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return 0.0;
+        }
+        let mut best = f64::INFINITY;
+        for e in &self.edges {
+            let t = (p - e.a).dot(&e.t).clamp(0.0, e.len);
+            let d = (e.a + e.t * t - p).norm();
+            if d <= self.tol {
+                return 0.0;
+            }
+            best = best.min(d);
+        }
+        if best.is_finite() && self.locate(p) == PointLocation::Forbidden {
+            return 0.0;
+        }
+        best
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn point_clearance_by_hand() {
+        let sq = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(2.0, 2.0),
+            Vec2::new(0.0, 2.0),
+        ];
+        let env = Environment::new(1.0, None, vec![sq]).unwrap();
+        assert!((env.point_clearance(Vec2::new(3.0, 1.0)) - 1.0).abs() < 1e-15);
+        assert!((env.point_clearance(Vec2::new(3.0, 3.0)) - 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(env.point_clearance(Vec2::new(1.0, 1.0)), 0.0);
+        assert_eq!(env.point_clearance(Vec2::new(2.0, 1.0)), 0.0);
+        let open = Environment::new(1.0, None, vec![]).unwrap();
+        assert_eq!(open.point_clearance(Vec2::new(1.0, 1.0)), f64::INFINITY);
+    }
 
     /// Distance from point `p` to segment [a, b], by projection.
     fn point_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {

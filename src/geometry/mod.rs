@@ -679,7 +679,39 @@ impl Environment {
     /// Where `p` lies: free, on the boundary of an obstacle or of the workspace, or forbidden
     /// (the location the free-arc query reports).
     pub fn locate(&self, p: Vec2) -> PointLocation {
-        self.free_arcs(p).location()
+        // The same tests as the location part of `free_arcs_into` (crossing number and the
+        // on-boundary tolerance), without the arcs.
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return PointLocation::Forbidden;
+        }
+        let tol = self.tol;
+        let mut location = PointLocation::Free;
+        for poly in &self.polys {
+            if !in_box(p, poly.lo, poly.hi) {
+                if poly.boundary {
+                    return PointLocation::Forbidden;
+                }
+                continue;
+            }
+            let mut inside = false;
+            let mut touching = false;
+            for e in &self.edges[poly.first..poly.end] {
+                inside ^= crosses_ray(e, p);
+                let d = p - e.a;
+                if d.dot(&e.nl).abs() <= tol {
+                    let s_a = -d.dot(&e.t);
+                    if s_a <= tol && s_a + e.len >= -tol {
+                        touching = true;
+                    }
+                }
+            }
+            if touching {
+                location = PointLocation::OnBoundary;
+            } else if inside != poly.boundary {
+                return PointLocation::Forbidden;
+            }
+        }
+        location
     }
 
     /// The free arcs A(p) (allocating). See [`Environment::free_arcs_into`].

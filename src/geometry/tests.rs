@@ -474,3 +474,43 @@ fn critical_curves_of_a_square() {
     assert!(close(bottom.points[0].y, -1.0));
     assert!(close(bottom.residual(&env, v(1.5, -1.0)), 0.0));
 }
+
+#[test]
+fn fast_location_agrees_with_the_free_arcs() {
+    // `locate` mirrors the location part of the free-arc query; check them against each other
+    // on points scattered over a room with two obstacles, many of them on edges and vertices.
+    let tri = vec![v(5.0, 1.0), v(7.0, 1.5), v(5.5, 3.0)];
+    let env = Environment::new(
+        1.0,
+        Some(rect(0.0, 0.0, 8.0, 5.0)),
+        vec![rect(1.0, 1.0, 3.0, 2.0), tri.clone()],
+    )
+    .unwrap();
+    let mut seed = 7u64;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let corners: Vec<Vec2> = rect(0.0, 0.0, 8.0, 5.0)
+        .into_iter()
+        .chain(rect(1.0, 1.0, 3.0, 2.0))
+        .chain(tri)
+        .collect();
+    let mut kinds = [0usize; 3];
+    for k in 0..20_000 {
+        let p = match k % 4 {
+            0 => corners[(rnd() * corners.len() as f64) as usize % corners.len()],
+            1 => {
+                // On an edge of the rectangle obstacle.
+                v(1.0 + 2.0 * rnd(), 2.0)
+            }
+            _ => v(-0.5 + 9.0 * rnd(), -0.5 + 6.0 * rnd()),
+        };
+        let fast = env.locate(p);
+        assert_eq!(fast, env.free_arcs(p).location(), "{p:?}");
+        kinds[fast as usize] += 1;
+    }
+    assert!(kinds.iter().all(|&n| n > 100), "{kinds:?}");
+}

@@ -32,7 +32,8 @@ pub fn motion_colour(k: MotionKind) -> RGBColor {
     }
 }
 
-type MapChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+type MapChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Starts a map: caption, equal-aspect axes with units, the workspace drawn.
 pub(crate) fn draw_map<'a, 'b>(
@@ -42,14 +43,20 @@ pub(crate) fn draw_map<'a, 'b>(
     hi: Vec2,
     title: &str,
 ) -> Result<MapChart<'a, 'b>> {
-    let ranges = super::equal_aspect([(lo.x, lo.y), (hi.x, hi.y)].into_iter(), super::PLANE_ASPECT);
+    let ranges = super::equal_aspect(
+        [(lo.x, lo.y), (hi.x, hi.y)].into_iter(),
+        super::PLANE_ASPECT,
+    );
     let mut chart = super::plane_chart(root, title, ranges)?;
     if let Some(b) = env.boundary() {
         let v: Vec<(f64, f64)> = b.vertices().iter().map(|p| (p.x, p.y)).collect();
         let mut closed = v.clone();
         closed.push(v[0]);
         chart
-            .draw_series(std::iter::once(PathElement::new(closed, OUTLINE.stroke_width(2))))
+            .draw_series(std::iter::once(PathElement::new(
+                closed,
+                OUTLINE.stroke_width(2),
+            )))
             .map_err(draw_err)?;
     }
     for o in env.obstacles() {
@@ -60,7 +67,10 @@ pub(crate) fn draw_map<'a, 'b>(
             .draw_series(std::iter::once(Polygon::new(v, OBSTACLE_FILL.filled())))
             .map_err(draw_err)?;
         chart
-            .draw_series(std::iter::once(PathElement::new(closed, OUTLINE.stroke_width(1))))
+            .draw_series(std::iter::once(PathElement::new(
+                closed,
+                OUTLINE.stroke_width(1),
+            )))
             .map_err(draw_err)?;
     }
     Ok(chart)
@@ -78,7 +88,12 @@ pub(crate) fn draw_escape_points(chart: &mut MapChart, points: &[EscapePoint]) -
         }))
         .map_err(draw_err)?
         .label("escape point")
-        .legend(move |(x, y)| Polygon::new(vec![(x + 12, y - 5), (x + 17, y), (x + 12, y + 5), (x + 7, y)], black.filled()));
+        .legend(move |(x, y)| {
+            Polygon::new(
+                vec![(x + 12, y - 5), (x + 17, y), (x + 12, y + 5), (x + 7, y)],
+                black.filled(),
+            )
+        });
     Ok(())
 }
 
@@ -87,7 +102,12 @@ pub(crate) fn draw_escape_points(chart: &mut MapChart, points: &[EscapePoint]) -
 ///
 /// # Errors
 /// [`crate::Error::Verification`] if plotters fails.
-pub fn trajectory_chart(env: &Environment, points: &[EscapePoint], run: &Run, title: &str) -> Result<String> {
+pub fn trajectory_chart(
+    env: &Environment,
+    points: &[EscapePoint],
+    run: &Run,
+    title: &str,
+) -> Result<String> {
     let step = run.trajectory.len().div_ceil(MAX_TRAJECTORY_POINTS).max(1);
     let samples: Vec<_> = run
         .trajectory
@@ -129,11 +149,16 @@ pub fn trajectory_chart(env: &Environment, points: &[EscapePoint], run: &Run, ti
         let every = (samples.len() / ROD_SNAPSHOTS).max(1);
         chart
             .draw_series(samples.iter().step_by(every).map(|s| {
-                PathElement::new(vec![(s.target.x, s.target.y), (s.observer.x, s.observer.y)], grey.stroke_width(1))
+                PathElement::new(
+                    vec![(s.target.x, s.target.y), (s.observer.x, s.observer.y)],
+                    grey.stroke_width(1),
+                )
             }))
             .map_err(draw_err)?
             .label("rod snapshots")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1))
+            });
         // Observer path, dashed grey-black.
         let dark = RGBColor(0x55, 0x55, 0x55);
         chart
@@ -145,7 +170,9 @@ pub fn trajectory_chart(env: &Environment, points: &[EscapePoint], run: &Run, ti
             ))
             .map_err(draw_err)?
             .label("observer")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], dark.stroke_width(1)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], dark.stroke_width(1))
+            });
         // Target path, one polyline per run of the same motion.
         let mut used: Vec<MotionKind> = Vec::new();
         let mut i = 0;
@@ -158,7 +185,10 @@ pub fn trajectory_chart(env: &Environment, points: &[EscapePoint], run: &Run, ti
             let c = motion_colour(k);
             let series = chart
                 .draw_series(std::iter::once(PathElement::new(
-                    samples[i..=j].iter().map(|s| (s.target.x, s.target.y)).collect::<Vec<_>>(),
+                    samples[i..=j]
+                        .iter()
+                        .map(|s| (s.target.x, s.target.y))
+                        .collect::<Vec<_>>(),
                     c.stroke_width(3),
                 )))
                 .map_err(draw_err)?;
@@ -166,7 +196,9 @@ pub fn trajectory_chart(env: &Environment, points: &[EscapePoint], run: &Run, ti
                 used.push(k);
                 series
                     .label(format!("target: {} motion", k.name()))
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3))
+                    });
             }
             i = j;
         }

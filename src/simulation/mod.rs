@@ -73,7 +73,11 @@ impl SimulationSettings {
             return Err(Error::invalid("dt", "must be positive", self.dt));
         }
         if self.duration < 0.0 {
-            return Err(Error::invalid("duration", "must not be negative", self.duration));
+            return Err(Error::invalid(
+                "duration",
+                "must not be negative",
+                self.duration,
+            ));
         }
         if self.duration / self.dt > 1e8 {
             return Err(Error::invalid(
@@ -83,10 +87,18 @@ impl SimulationSettings {
             ));
         }
         if !(self.random_turn.is_finite() && self.random_turn >= 0.0) {
-            return Err(Error::invalid("random-turn", "must be a non-negative number", self.random_turn));
+            return Err(Error::invalid(
+                "random-turn",
+                "must be a non-negative number",
+                self.random_turn,
+            ));
         }
         if self.headings < 4 || self.headings > 4096 {
-            return Err(Error::invalid("headings", "must be between 4 and 4096", self.headings));
+            return Err(Error::invalid(
+                "headings",
+                "must be between 4 and 4096",
+                self.headings,
+            ));
         }
         if self.record_every == 0 {
             return Err(Error::invalid("record-every", "must be at least 1", 0));
@@ -151,7 +163,12 @@ pub struct Run {
 /// # Errors
 /// [`Error::InvalidParameter`] for bad settings, a start outside the free space
 /// (`target` position) or a rod that is not free at the start (`rod-angle-deg`).
-pub fn simulate(policy: &Policy, target: &TargetModel, start: RodConfig, settings: &SimulationSettings) -> Result<Run> {
+pub fn simulate(
+    policy: &Policy,
+    target: &TargetModel,
+    start: RodConfig,
+    settings: &SimulationSettings,
+) -> Result<Run> {
     settings.validate()?;
     let env = &policy.problem().environment;
     let kin = &policy.problem().kinematics;
@@ -187,8 +204,9 @@ pub fn simulate(policy: &Policy, target: &TargetModel, start: RodConfig, setting
     };
     for k in 0..steps {
         let t = k as f64 * dt;
-        let v = target.velocity(&mut state, policy, config, t, settings)?;
-        let d = policy.decide(config, v, dt)?;
+        let plan = policy.plan(config)?;
+        let v = target.velocity(&mut state, policy, &plan, config, t, settings)?;
+        let d = policy.step(&plan, config, v, dt)?;
         if k % settings.record_every == 0 {
             run.trajectory.push(Sample {
                 t,
@@ -224,16 +242,127 @@ pub fn simulate(policy: &Policy, target: &TargetModel, start: RodConfig, setting
             target: config.target,
             observer,
             phi: config.phi,
-            motion: run.trajectory.last().map_or(MotionKind::Reactive, |s| s.motion),
+            motion: run
+                .trajectory
+                .last()
+                .map_or(MotionKind::Reactive, |s| s.motion),
         });
     }
     Ok(run)
 }
 
+/// The start of a run: the target at `path_start` (a scripted path's first vertex), else at
+/// `start`, else at the file's `[initial]` target, else at [`default_start`]; the rod at
+/// `rod_angle` (radians), else at the file's `[initial]` angle when the target starts there,
+/// else in the middle of the widest free arc at the target.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] (`start`) when `start` contradicts `path_start`, when no rod
+/// fits at the target's position, or when nothing gives a start and no rod fits anywhere.
+pub fn resolve_start(
+    problem: &crate::problem::Problem,
+    path_start: Option<Vec2>,
+    start: Option<Vec2>,
+    rod_angle: Option<f64>,
+) -> Result<RodConfig> {
+    let env = &problem.environment;
+    let target = match (path_start, start, problem.initial) {
+        (Some(p), Some(s), _) if (p - s).norm() > 1e-12 => {
+            return Err(Error::invalid(
+                "start",
+                "must be the target path's first vertex (or be left out)",
+                format!("{},{}", s.x, s.y),
+            ))
+        }
+        (Some(p), _, _) => p,
+        (None, Some(s), _) => s,
+        (None, None, Some(init)) => init.target,
+        (None, None, None) => match default_start(env) {
+            Some(c) => c.target,
+            None => {
+                return Err(Error::invalid(
+                    "start",
+                    "must be given: the problem has no [initial] and no rod fits anywhere",
+                    "none",
+                ))
+            }
+        },
+    };
+    let phi = match (rod_angle, problem.initial.and_then(|i| i.rod_angle)) {
+        (Some(phi), _) => phi,
+        (None, Some(phi))
+            if problem
+                .initial
+                .is_some_and(|i| (i.target - target).norm() <= 1e-12) =>
+        {
+            phi
+        }
+        _ => {
+            let arcs = env.free_arcs(target);
+            let Some(widest) = arcs
+                .arcs()
+                .iter()
+                .max_by(|x, y| x.len().total_cmp(&y.len()))
+            else {
+                return Err(Error::invalid(
+                    "start",
+                    "must be a target position where a rod fits",
+                    format!("{},{}", target.x, target.y),
+                ));
+            };
+            0.5 * (widest.start() + widest.end())
+        }
+    };
+    Ok(RodConfig::new(target, phi))
+}
+
+/// A start for problems that give none: on a 41 × 41 grid over the workspace's bounding box
+/// (obstacles grown by Lss in the open plane), the target position with the most free rod
+/// angles (ties: nearest the box's centre, then grid order), the rod in the middle of the
+/// widest free arc there. `None` when no grid point has a free rod.
+pub fn default_start(env: &crate::geometry::Environment) -> Option<RodConfig> {
+    const N: usize = 41;
+    let (lo, hi) = env.bounding_box(env.lss());
+    let centre = (lo + hi) * 0.5;
+    let mut best: Option<(f64, f64, RodConfig)> = None;
+    for i in 0..N {
+        for j in 0..N {
+            let p = Vec2::new(
+                lo.x + (hi.x - lo.x) * (i as f64 + 0.5) / N as f64,
+                lo.y + (hi.y - lo.y) * (j as f64 + 0.5) / N as f64,
+            );
+            let arcs = env.free_arcs(p);
+            let Some(widest) = arcs
+                .arcs()
+                .iter()
+                .max_by(|a, b| a.len().total_cmp(&b.len()))
+            else {
+                continue;
+            };
+            let total: f64 = arcs.arcs().iter().map(|a| a.len()).sum();
+            let dist = (p - centre).norm();
+            let better = best.as_ref().is_none_or(|(t, d, _)| {
+                total > t + 1e-12 || ((total - t).abs() <= 1e-12 && dist < d - 1e-12)
+            });
+            if better {
+                best = Some((
+                    total,
+                    dist,
+                    RodConfig::new(p, 0.5 * (widest.start() + widest.end())),
+                ));
+            }
+        }
+    }
+    best.map(|b| b.2)
+}
+
 impl Run {
     /// Steps that used `kind`.
     pub fn count(&self, kind: MotionKind) -> usize {
-        self.motion_counts.iter().find(|c| c.0 == kind).map_or(0, |c| c.1)
+        self.motion_counts
+            .iter()
+            .find(|c| c.0 == kind)
+            .map_or(0, |c| c.1)
     }
 
     /// True when the target escaped.

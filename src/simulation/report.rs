@@ -58,7 +58,10 @@ pub fn write_run(
     };
     match format {
         Format::Csv => {
-            writeln!(out, "t,target_x,target_y,observer_x,observer_y,rod_angle_deg,motion")?;
+            writeln!(
+                out,
+                "t,target_x,target_y,observer_x,observer_y,rod_angle_deg,motion"
+            )?;
             for s in &run.trajectory {
                 writeln!(
                     out,
@@ -105,7 +108,12 @@ pub fn write_run(
             )?;
             match escape {
                 None => writeln!(out, "outcome: maintained for {} steps", run.steps)?,
-                Some(e) => writeln!(out, "outcome: escaped at t = {} ({})", human(e.time), e.reason)?,
+                Some(e) => writeln!(
+                    out,
+                    "outcome: escaped at t = {} ({})",
+                    human(e.time),
+                    e.reason
+                )?,
             }
             writeln!(
                 out,
