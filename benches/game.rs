@@ -9,7 +9,7 @@
 use std::process::Command;
 use std::time::Instant;
 
-use vigil::bounds::{Kinematics, SafeArc};
+use vigil::bounds::Kinematics;
 use vigil::game::{self, EscapeRequirement, FreeSpace, GridWindow, KernelProblem, KernelSettings};
 use vigil::path::Vec2;
 
@@ -35,10 +35,7 @@ fn main() {
     let problem = KernelProblem {
         kinematics: k,
         arena: &FreeSpace,
-        requirement: EscapeRequirement {
-            point: Vec2::zeros(),
-            safe_arc: SafeArc::new(goal, goal).expect("arc"),
-        },
+        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), goal).expect("arc")),
         window: GridWindow {
             center: [0.0, 0.0],
             half_width: half,

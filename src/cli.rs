@@ -458,6 +458,18 @@ pub struct DiffSimulateArgs {
     pub format: Format,
 }
 
+/// How `vigil game FILE --compare` sets up each escape point's approach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum ApproachArg {
+    /// Per escape point, the straight run with the largest straight-line escape distance
+    /// (free start, free run; 5° steps in heading and rod angle).
+    #[default]
+    Worst,
+    /// The file's `[initial]` target and rod angle, heading straight at each escape point
+    /// (as `vigil decompose`).
+    Initial,
+}
+
 /// Arguments of `vigil game`.
 #[derive(Debug, Args)]
 pub struct GameArgs {
@@ -481,15 +493,27 @@ pub struct GameArgs {
     /// Final relative angle θ₁ in degrees (the positive-sense rotation is θ₁ − θ₀ mod 360°).
     #[arg(long = "theta1-deg", value_parser = parse_finite, allow_hyphen_values = true)]
     pub theta1_deg: Option<f64>,
-    /// Kernel grid nodes per side in x and y.
-    #[arg(long, default_value_t = 101)]
-    pub grid: usize,
-    /// Kernel grid nodes in φ (raised so that the rotation spans at least 24 of them).
-    #[arg(long, default_value_t = 128)]
-    pub angles: usize,
+    /// Kernel grid nodes per side in x and y [default: 101; 61 with FILE --compare].
+    #[arg(long)]
+    pub grid: Option<usize>,
+    /// Kernel grid nodes in φ, raised so that the rotation spans at least 24 of them
+    /// [default: 128; 96 with FILE --compare].
+    #[arg(long)]
+    pub angles: Option<usize>,
+    /// With FILE --compare: the approach to each escape point.
+    #[arg(long, value_enum, default_value_t = ApproachArg::Worst, requires = "compare")]
+    pub approach: ApproachArg,
     /// With FILE --compare: draw a kernel slice and the L* loci to this SVG file.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// With --svg: the escape point whose kernel is sliced [default: the one whose
+    /// straight-line number falls farthest below L*].
+    #[arg(long, requires = "svg")]
+    pub point: Option<usize>,
+    /// With --svg: the rod angle of the slice and the loci, degrees [default: that point's
+    /// approach rod angle].
+    #[arg(long = "phi-deg", value_parser = parse_finite, allow_hyphen_values = true, requires = "svg")]
+    pub phi_deg: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -609,6 +633,8 @@ const FLAGS: &[&str] = &[
     "samples-per-lss",
     "grid",
     "angles",
+    "point",
+    "phi-deg",
 ];
 
 /// One-line message for an error.
@@ -900,10 +926,7 @@ fn diffdrive_simulate(a: &DiffSimulateArgs, out: &mut dyn Write) -> Result<(), F
 
 fn game(a: GameArgs) -> Result<(), Failure> {
     if let Some(file) = &a.file {
-        return Err(Failure::Vigil(Error::Unsupported(format!(
-            "{}: `vigil game FILE --compare` needs the problem-file loader and geometry (issue 3), which this build does not have yet",
-            file.display()
-        ))));
+        return game_compare(file, &a);
     }
     if a.svg.is_some() {
         return Err(Failure::Usage(
@@ -919,15 +942,22 @@ fn game(a: GameArgs) -> Result<(), Failure> {
         ));
     };
     let k = crate::bounds::Kinematics::new(vt, vo, lss)?;
+    let defaults = crate::game::GameSettings::default();
     let settings = crate::game::GameSettings {
         kernel: crate::game::KernelSettings {
-            nodes: a.grid,
-            angles: a.angles,
-            ..crate::game::KernelSettings::default()
+            nodes: a.grid.unwrap_or(defaults.kernel.nodes),
+            angles: a.angles.unwrap_or(defaults.kernel.angles),
+            ..defaults.kernel.clone()
         },
-        ..crate::game::GameSettings::default()
+        ..defaults
     };
-    let g = crate::game::evaluate(&k, t0.to_radians(), t1.to_radians(), &settings)?;
+    // A spinner while the kernel and the searches run (drawn only on a terminal).
+    let spinner = ProgressBar::new_spinner();
+    spinner.set_message("vigil game: fixed sense, antagonistic search, kernel");
+    spinner.enable_steady_tick(std::time::Duration::from_millis(120));
+    let g = crate::game::evaluate(&k, t0.to_radians(), t1.to_radians(), &settings);
+    spinner.finish_and_clear();
+    let g = g?;
     let input = report::GameInput {
         vt,
         vo,
@@ -937,6 +967,124 @@ fn game(a: GameArgs) -> Result<(), Failure> {
     };
     let mut out = stdout_writer();
     report::write_game(&mut out, input, &g, a.format)?;
+    out.flush()?;
+    Ok(())
+}
+
+/// Directions of the loci drawn by `vigil game FILE --compare --svg`.
+const LOCUS_DIRECTIONS: usize = 72;
+
+fn game_compare(file: &Path, a: &GameArgs) -> Result<(), Failure> {
+    use crate::game::{self, Approach, CompareSettings};
+    if !a.compare {
+        return Err(Failure::Usage(format!(
+            "{}: a problem file needs --compare (vigil game FILE --compare)",
+            file.display()
+        )));
+    }
+    if a.vt.is_some()
+        || a.vo.is_some()
+        || a.lss.is_some()
+        || a.theta0_deg.is_some()
+        || a.theta1_deg.is_some()
+    {
+        return Err(Failure::Usage(
+            "--vt, --vo, --lss, --theta0-deg and --theta1-deg set up the free-space game; FILE --compare takes them from the file"
+                .into(),
+        ));
+    }
+    let problem = Problem::load(file)?;
+    let approach = match a.approach {
+        ApproachArg::Worst => Approach::Worst,
+        ApproachArg::Initial => {
+            let initial = problem.initial.as_ref();
+            let phi = initial.and_then(|i| i.rod_angle).ok_or_else(|| {
+                Failure::Vigil(Error::Problem {
+                    location: crate::error::Location {
+                        file: problem.file.clone(),
+                        line: None,
+                        field: Some("initial.rod_angle_deg".into()),
+                    },
+                    message: "is missing; --approach initial needs `[initial] target` and `rod_angle_deg`".into(),
+                })
+            })?;
+            let target = initial.map_or(Vec2::zeros(), |i| i.target);
+            Approach::Given(RodConfig::new(target, phi))
+        }
+    };
+    let defaults = CompareSettings::default();
+    let settings = CompareSettings {
+        kernel: crate::game::KernelSettings {
+            nodes: a.grid.unwrap_or(defaults.kernel.nodes),
+            angles: a.angles.unwrap_or(defaults.kernel.angles),
+            ..defaults.kernel.clone()
+        },
+        ..defaults
+    };
+    // One tick per escape point (each is a kernel solve and an SOCP search); indicatif
+    // draws only when stderr is a terminal.
+    let bar = ProgressBar::new(0);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} escape points {pos}/{len} [{bar:40}] {elapsed_precise} (eta {eta})",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    let c = game::compare(&problem, approach, &settings, Some(&bar));
+    bar.finish_and_clear();
+    let c = c?;
+    if let Some(path) = &a.svg {
+        let point = match a.point {
+            Some(i) if c.kernel(i).is_some() => i,
+            Some(i) => {
+                return Err(Failure::Vigil(Error::invalid(
+                    "point",
+                    format!(
+                        "must be an escape point with a safe arc (the file has {}; see vigil decompose)",
+                        c.points.len()
+                    ),
+                    i,
+                )))
+            }
+            None => c.most_telling().ok_or_else(|| {
+                Failure::Usage(format!(
+                    "{}: no escape point has a safe arc, so there is no kernel to draw",
+                    file.display()
+                ))
+            })?,
+        };
+        let phi = match a.phi_deg {
+            Some(d) => d.to_radians(),
+            None => c.points[point].approach.map_or(0.0, |s| s.rod_angle),
+        };
+        let loci = c.loci(
+            &problem.environment,
+            &problem.kinematics,
+            phi,
+            LOCUS_DIRECTIONS,
+        )?;
+        let title = format!(
+            "{} — kernel of escape point {} at φ = {}°, L* and straight-line loci",
+            problem.name,
+            point,
+            plot::fmt_short(crate::angle::wrap_2pi(phi).to_degrees())
+        );
+        let svg = plot::game_compare_chart(&problem.environment, &c, point, phi, &loci, &title)?;
+        write_file(path, svg.as_bytes())?;
+    }
+    let input = report::CompareInput {
+        problem: problem.name.clone(),
+        file: problem.file.clone(),
+        vt: problem.kinematics.vt(),
+        vo: problem.kinematics.vo(),
+        lss: problem.kinematics.lss(),
+        approach: match a.approach {
+            ApproachArg::Worst => "worst",
+            ApproachArg::Initial => "initial",
+        }
+        .into(),
+    };
+    let mut out = stdout_writer();
+    report::write_comparison(&mut out, &input, &c.points, a.format)?;
     out.flush()?;
     Ok(())
 }

@@ -6,11 +6,13 @@
 //! Every chart renders to a string, so the same input gives the same bytes.
 
 mod engine;
+mod game;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use engine::{convergence_chart, heat_map_chart, viridis, COLOUR_BAR_STEPS, COLOUR_BAR_WIDTH};
+pub use game::game_compare_chart;
 use plotters::coord::types::RangedCoordf64;
 
 use crate::error::{Error, Result};

@@ -513,3 +513,250 @@ pub fn write_game(
         }
     }
 }
+
+/// What `vigil game FILE --compare` echoes about its input.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CompareInput {
+    /// The problem's name.
+    pub problem: String,
+    /// The file it came from.
+    pub file: String,
+    /// Target speed.
+    pub vt: f64,
+    /// Observer speed.
+    pub vo: f64,
+    /// Rod length.
+    pub lss: f64,
+    /// `worst` or `initial`.
+    pub approach: String,
+}
+
+#[derive(Serialize)]
+struct ApproachJson {
+    heading_deg: f64,
+    rod_angle_deg: f64,
+    theta0_deg: f64,
+    start: [f64; 2],
+    distance: f64,
+    ray: f64,
+}
+
+#[derive(Serialize)]
+struct LowerJson {
+    lower: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct DistanceJson {
+    distance: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct GuaranteedUpperJson {
+    upper: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct PointJson<'a> {
+    index: usize,
+    kind: &'a crate::decomposition::EscapeKind,
+    position: [f64; 2],
+    safe_arcs_deg: &'a [[f64; 2]],
+    approach: Option<ApproachJson>,
+    rotation_deg: Option<f64>,
+    straight: Option<RotationJson>,
+    paper: Option<RotationJson>,
+    antagonistic: LowerJson,
+    kernel: Option<&'a crate::game::KernelDistance>,
+    fixed_sense: DistanceJson,
+    guaranteed: GuaranteedUpperJson,
+    straight_below_kernel: bool,
+    paper_below_kernel: bool,
+}
+
+#[derive(Serialize)]
+struct CompareJson<'a> {
+    input: &'a CompareInput,
+    points: Vec<PointJson<'a>>,
+}
+
+/// The CSV header of `vigil game FILE --compare`, exactly.
+pub const COMPARE_CSV_HEADER: &str = "index,kind,x,y,heading_deg,rod_angle_deg,theta0_deg,start_x,start_y,start_distance,ray,rotation_deg,straight_distance,straight_sense,paper_distance,antagonistic_lower,kernel_distance,fixed_sense_distance,guaranteed_upper,straight_below_kernel,paper_below_kernel,kernel_nodes,kernel_angles,kernel_cell,kernel_angle_cell_deg,kernel_time_step,kernel_converged";
+
+/// Writes the comparison of `vigil game FILE --compare`: one row per escape point.
+///
+/// # Errors
+/// Any I/O error of `out`.
+pub fn write_comparison(
+    out: &mut dyn Write,
+    input: &CompareInput,
+    rows: &[crate::game::PointComparison],
+    format: Format,
+) -> io::Result<()> {
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    match format {
+        Format::Json => {
+            let points = rows
+                .iter()
+                .map(|r| PointJson {
+                    index: r.index,
+                    kind: &r.kind,
+                    position: r.position,
+                    safe_arcs_deg: &r.safe_arcs_deg,
+                    approach: r.approach.map(|a| ApproachJson {
+                        heading_deg: a.heading.to_degrees(),
+                        rod_angle_deg: a.rod_angle.to_degrees(),
+                        theta0_deg: a.theta0.to_degrees(),
+                        start: a.start,
+                        distance: a.distance,
+                        ray: a.ray,
+                    }),
+                    rotation_deg: r.rotation.map(f64::to_degrees),
+                    straight: r.straight.as_ref().map(Into::into),
+                    paper: r.paper.as_ref().map(Into::into),
+                    antagonistic: LowerJson {
+                        lower: r.antagonistic,
+                    },
+                    kernel: r.kernel.as_ref(),
+                    fixed_sense: DistanceJson {
+                        distance: r.fixed_sense,
+                    },
+                    guaranteed: GuaranteedUpperJson {
+                        upper: r.guaranteed,
+                    },
+                    straight_below_kernel: r.straight_below_kernel,
+                    paper_below_kernel: r.paper_below_kernel,
+                })
+                .collect();
+            let report = CompareJson { input, points };
+            serde_json::to_writer_pretty(&mut *out, &report).map_err(io::Error::other)?;
+            writeln!(out)
+        }
+        Format::Csv => {
+            writeln!(out, "{COMPARE_CSV_HEADER}")?;
+            for r in rows {
+                let a = r.approach;
+                let k = r.kernel.as_ref();
+                let res = k.map(|k| &k.resolution);
+                writeln!(
+                    out,
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                    r.index,
+                    r.kind.name(),
+                    r.position[0],
+                    r.position[1],
+                    opt(a.map(|a| a.heading.to_degrees())),
+                    opt(a.map(|a| a.rod_angle.to_degrees())),
+                    opt(a.map(|a| a.theta0.to_degrees())),
+                    opt(a.map(|a| a.start[0])),
+                    opt(a.map(|a| a.start[1])),
+                    opt(a.map(|a| a.distance)),
+                    opt(a.map(|a| a.ray)),
+                    opt(r.rotation.map(f64::to_degrees)),
+                    opt(r.straight.map(|s| s.distance)),
+                    r.straight.map_or("", |s| s.sense.name()),
+                    opt(r.paper.map(|s| s.distance)),
+                    opt(r.antagonistic),
+                    opt(k.and_then(|k| k.distance)),
+                    opt(r.fixed_sense),
+                    opt(r.guaranteed),
+                    r.straight_below_kernel,
+                    r.paper_below_kernel,
+                    res.map_or(String::new(), |x| x.nodes.to_string()),
+                    res.map_or(String::new(), |x| x.angles.to_string()),
+                    opt(res.map(|x| x.cell)),
+                    opt(res.map(|x| x.angle_cell_deg)),
+                    opt(res.map(|x| x.time_step)),
+                    res.map_or(String::new(), |x| x.converged.to_string()),
+                )?;
+            }
+            Ok(())
+        }
+        Format::Table => {
+            writeln!(
+                out,
+                "{} ({}): Vt = {}, Vo = {}, Lss = {}; approach: {}",
+                input.problem,
+                input.file,
+                input.vt,
+                input.vo,
+                input.lss,
+                if input.approach == "worst" {
+                    "per escape point, the straight run with the largest straight-line L"
+                } else {
+                    "the [initial] rod configuration, straight at each escape point"
+                }
+            )?;
+            let num = |x: Option<f64>| x.map_or("-".to_string(), human);
+            let deg = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{:.1}", v));
+            let table_rows: Vec<Vec<String>> = rows
+                .iter()
+                .map(|r| {
+                    let a = r.approach;
+                    let k = r.kernel.as_ref();
+                    let kernel = match k {
+                        None => "∞ (no safe arc)".to_string(),
+                        // No boundary on the ray: the target wins from every start on it.
+                        Some(k) => k.distance.map_or_else(
+                            || a.map_or("∞".to_string(), |a| format!("> {}", human(a.ray))),
+                            human,
+                        ),
+                    };
+                    let flags = match (r.straight_below_kernel, r.paper_below_kernel) {
+                        (true, true) => "straight, paper < L*",
+                        (true, false) => "straight < L*",
+                        (false, true) => "paper < L*",
+                        (false, false) => "",
+                    };
+                    vec![
+                        r.index.to_string(),
+                        r.kind.name().to_string(),
+                        human(r.position[0]),
+                        human(r.position[1]),
+                        deg(a.map(|a| crate::angle::wrap_2pi(a.heading).to_degrees())),
+                        deg(a.map(|a| crate::angle::wrap_2pi(a.rod_angle).to_degrees())),
+                        deg(r.rotation.map(f64::to_degrees)),
+                        num(r.straight.map(|s| s.distance)),
+                        num(r.paper.map(|s| s.distance)),
+                        num(r.antagonistic),
+                        kernel,
+                        num(r.fixed_sense),
+                        num(r.guaranteed),
+                        num(k.map(|k| k.resolution.cell)),
+                        flags.to_string(),
+                    ]
+                })
+                .collect();
+            write_text_table(
+                out,
+                &[
+                    "#",
+                    "kind",
+                    "x",
+                    "y",
+                    "h (°)",
+                    "φ (°)",
+                    "Δ₊ (°)",
+                    "straight",
+                    "paper",
+                    "antagonistic",
+                    "kernel L*",
+                    "fixed sense",
+                    "guaranteed",
+                    "cell",
+                    "below L*",
+                ],
+                &table_rows,
+            )?;
+            writeln!(
+                out,
+                "straight, paper: target running straight (as vigil decompose); kernel L*: any target path, with the file's obstacles;"
+            )?;
+            writeln!(
+                out,
+                "antagonistic, fixed sense, guaranteed: free space, same rotation. Flagged: more than one cell below L*;\n\
+                 kernel L* > r: the target wins from every free start on the approach ray, which ends at r."
+            )
+        }
+    }
+}

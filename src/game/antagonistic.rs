@@ -20,7 +20,7 @@ use std::f64::consts::FRAC_PI_2;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::bounds::{Goal, Kinematics};
+use crate::bounds::{Goal, Kinematics, SafeArc};
 use crate::error::{Error, Result};
 use crate::path::{unit, TargetPath, Vec2};
 use crate::socp::{self, RotationProblem, SenseChoice, SocpOutcome, SocpSettings};
@@ -85,6 +85,30 @@ pub fn antagonistic(
     fixed_path: &[PathPoint],
     settings: &AntagonisticSettings,
 ) -> Result<Antagonistic> {
+    antagonistic_to_arc(kinematics, theta0, delta, 0.0, fixed_path, settings)
+}
+
+/// [`antagonistic`] for a safe arc: the rod must reach the arc of relative angles
+/// [θ₀ + Δ, θ₀ + Δ + `width`] (`width` = 0: the single angle), either sense, so that the
+/// bound stays below L* for the arc.
+///
+/// # Errors
+/// As [`antagonistic`], and [`Error::InvalidParameter`] for a width outside [0, 2π].
+pub fn antagonistic_to_arc(
+    kinematics: &Kinematics,
+    theta0: f64,
+    delta: f64,
+    width: f64,
+    fixed_path: &[PathPoint],
+    settings: &AntagonisticSettings,
+) -> Result<Antagonistic> {
+    if !(0.0..=std::f64::consts::TAU).contains(&width) {
+        return Err(Error::invalid(
+            "arc width",
+            "must lie between 0 and 360 degrees",
+            width.to_degrees(),
+        ));
+    }
     if settings.stages == 0 || settings.stages > 64 {
         return Err(Error::invalid(
             "stages",
@@ -101,7 +125,9 @@ pub fn antagonistic(
             candidates: 0,
         });
     }
-    let eval = |shape: &[f64]| critical(kinematics, theta0, delta, shape, settings);
+    let eval = |shape: &[f64], floor: f64| {
+        critical(kinematics, theta0, delta, width, shape, floor, settings)
+    };
     let straight = vec![FRAC_PI_2; m];
     let mut seeds = vec![straight];
     if let Some(seed) = polyline_seed(fixed_path, m) {
@@ -109,7 +135,7 @@ pub fn antagonistic(
     }
     let scored: Vec<(f64, Vec<f64>)> = seeds
         .par_iter()
-        .map(|s| eval(s).map(|d| (d, s.clone())))
+        .map(|s| eval(s, 0.0).map(|d| (d, s.clone())))
         .collect::<Result<_>>()?;
     let mut candidates = scored.len();
     let (mut best, mut shape) =
@@ -135,7 +161,7 @@ pub fn antagonistic(
             .collect();
         let scored: Vec<(f64, Vec<f64>)> = trials
             .into_par_iter()
-            .map(|t| eval(&t).map(|d| (d, t)))
+            .map(|t| eval(&t, best).map(|d| (d, t)))
             .collect::<Result<_>>()?;
         candidates += scored.len();
         let mut improved = false;
@@ -210,11 +236,18 @@ fn polyline_seed(path: &[PathPoint], m: usize) -> Option<Vec<f64>> {
 }
 
 /// The largest verified distance for a shape, by bisection on the stage duration.
+///
+/// With `floor` > 0 (the best distance found so far) the shape is screened first: if the
+/// target does not win from `floor`, the shape cannot improve on it and `floor` itself is
+/// returned after one SOCP instead of a full bisection; otherwise the bisection starts from
+/// the verified `floor`. Either way the result is a verified distance or `floor`.
 fn critical(
     k: &Kinematics,
     theta0: f64,
     delta: f64,
+    width: f64,
     shape: &[f64],
+    floor: f64,
     settings: &AntagonisticSettings,
 ) -> Result<f64> {
     let m = shape.len() as f64;
@@ -225,9 +258,16 @@ fn critical(
     // Beyond the guaranteed rotation time the observer has surely finished.
     let guaranteed = k.lss() * delta / (k.vo() - k.vt());
     let (mut lo, mut hi) = (0.0, guaranteed / m);
+    let tau_floor = floor / (k.vt() * sum.norm());
+    if floor > 0.0 && tau_floor < hi {
+        if !target_wins(k, theta0, delta, width, shape, tau_floor, &settings.socp)? {
+            return Ok(floor);
+        }
+        lo = tau_floor;
+    }
     for _ in 0..settings.bisection {
         let tau = 0.5 * (lo + hi);
-        if target_wins(k, theta0, delta, shape, tau, &settings.socp)? {
+        if target_wins(k, theta0, delta, width, shape, tau, &settings.socp)? {
             lo = tau;
         } else {
             hi = tau;
@@ -242,6 +282,7 @@ fn target_wins(
     k: &Kinematics,
     theta0: f64,
     delta: f64,
+    width: f64,
     shape: &[f64],
     tau: f64,
     settings: &SocpSettings,
@@ -258,7 +299,11 @@ fn target_wins(
         kinematics: *k,
         path: TargetPath::polyline(&pts, k.vt())?,
         phi_start,
-        goal: Goal::Angle(phi_start + delta),
+        goal: if width > 0.0 {
+            Goal::Arc(SafeArc::new(phi_start + delta, phi_start + delta + width)?)
+        } else {
+            Goal::Angle(phi_start + delta)
+        },
         sense: SenseChoice::Fastest,
         windows: None,
     };

@@ -440,7 +440,7 @@ impl SupportTable {
             Sense::Negative => (phi - delta, phi),
         };
         let f = |psi: f64| unit(psi).dot(&y) - self.table.support(lo, hi, psi);
-        const SCAN: usize = 256;
+        const SCAN: usize = 64;
         let step = TAU / SCAN as f64;
         let (mut best_i, mut best) = (0, f64::NEG_INFINITY);
         for i in 0..SCAN {
@@ -455,7 +455,7 @@ impl SupportTable {
         let mut c = b - R * (b - a);
         let mut d = a + R * (b - a);
         let (mut fc, mut fd) = (f(c), f(d));
-        while b - a > 1e-9 {
+        while b - a > 1e-7 {
             if fc >= fd {
                 b = d;
                 d = c;

@@ -32,14 +32,20 @@
 //! ```
 
 mod antagonistic;
+mod arena;
+mod compare;
 mod fixed_sense;
 mod kernel;
 
-pub use antagonistic::{antagonistic, Antagonistic, AntagonisticSettings};
+pub use antagonistic::{antagonistic, antagonistic_to_arc, Antagonistic, AntagonisticSettings};
+pub use arena::{Arena, FreeSpace};
+pub use compare::{
+    compare, Approach, ApproachState, CompareSettings, Comparison, LocusPair, PointComparison,
+};
 pub use fixed_sense::{fixed_sense, fixed_sense_with, FixedSense, FixedSenseSettings, PathPoint};
 pub use kernel::{
-    kernel, Arena, EscapeRequirement, FreeSpace, GridWindow, Kernel, KernelProblem, KernelSettings,
-    Observer, Resolution,
+    kernel, EscapeRequirement, GridWindow, Kernel, KernelProblem, KernelSettings, Observer,
+    Resolution,
 };
 
 use std::f64::consts::TAU;
@@ -47,7 +53,7 @@ use std::f64::consts::TAU;
 use serde::Serialize;
 
 use crate::angle::ccw_delta;
-use crate::bounds::{Goal, Kinematics, Rotation, SafeArc};
+use crate::bounds::{Goal, Kinematics, Rotation};
 use crate::error::{require_finite, Result};
 use crate::path::Vec2;
 
@@ -137,26 +143,14 @@ pub fn evaluate(
 
     // The kernel, in coordinates with E at the origin and the target approaching along +y
     // (as fixed_sense: target at the origin, E at (0, D)).
-    let e = Vec2::new(0.0, fixed.distance);
-    let reach = fixed
-        .path
-        .iter()
-        .map(|p| (Vec2::new(p.position[0], p.position[1]) - e).norm())
-        .fold(fixed.distance, f64::max);
-    let half = settings.window_factor * reach.max(k.lss() * 1e-3);
+    let half = settings.window_factor * reach(&fixed).max(k.lss() * 1e-3);
     let mut ks = settings.kernel.clone();
-    if delta > 0.0 {
-        let want = (settings.min_rotation_cells as f64 * TAU / delta / 8.0).ceil() as usize * 8;
-        ks.angles = ks.angles.max(want.min(2048));
-    }
+    ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
     let goal = theta0 + delta;
     let problem = KernelProblem {
         kinematics: *k,
         arena: &FreeSpace,
-        requirement: EscapeRequirement {
-            point: Vec2::zeros(),
-            safe_arc: SafeArc::new(goal, goal)?,
-        },
+        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), goal)?),
         window: GridWindow {
             center: [0.0, 0.0],
             half_width: half,
@@ -182,28 +176,66 @@ pub fn evaluate(
     })
 }
 
+/// The farthest the fixed-sense optimal path gets from the escape point (at least the
+/// start distance D).
+fn reach(fixed: &FixedSense) -> f64 {
+    let e = Vec2::new(0.0, fixed.distance);
+    fixed
+        .path
+        .iter()
+        .map(|p| (Vec2::new(p.position[0], p.position[1]) - e).norm())
+        .fold(fixed.distance, f64::max)
+}
+
+/// φ nodes: at least `base`, and enough (a multiple of 8, at most 2048) for a rotation of
+/// `delta` to span `min_cells` of them.
+fn angles_for(base: usize, delta: f64, min_cells: usize) -> usize {
+    if delta > 0.0 {
+        let want = (min_cells as f64 * TAU / delta / 8.0).ceil() as usize * 8;
+        base.max(want.min(2048))
+    } else {
+        base
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    use std::sync::OnceLock;
+
     use super::*;
 
-    fn quick() -> GameSettings {
-        GameSettings {
-            kernel: KernelSettings {
-                nodes: 41,
-                headings: 32,
-                ..KernelSettings::default()
-            },
-            ..GameSettings::default()
-        }
+    /// The test cases (Vt/Vo, θ₀, θ₁ in degrees), each evaluated once and shared by the
+    /// tests below: a 41-node grid, whose error against the exact maximal-rate value is
+    /// within 3 % (the calibration test in `kernel`).
+    const CASES: [(f64, f64, f64); 3] =
+        [(0.5, 0.0, 90.0), (0.75, 90.0, 270.0), (0.25, -15.0, 15.0)];
+
+    fn reports() -> &'static [GameReport] {
+        static REPORTS: OnceLock<Vec<GameReport>> = OnceLock::new();
+        REPORTS.get_or_init(|| {
+            let settings = GameSettings {
+                kernel: KernelSettings {
+                    nodes: 41,
+                    headings: 32,
+                    ..KernelSettings::default()
+                },
+                ..GameSettings::default()
+            };
+            CASES
+                .iter()
+                .map(|&(ratio, t0, t1)| {
+                    let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+                    evaluate(&k, t0.to_radians(), t1.to_radians(), &settings).unwrap()
+                })
+                .collect()
+        })
     }
 
     /// straight ≤ antagonistic ≤ kernel L* ≤ fixed_sense ≤ guaranteed, within the kernel's
     /// grid error (3%, see the maximal-rate calibration test) and the SOCP's 1e-3.
     #[test]
     fn ordering_of_every_bound() {
-        for (ratio, t0, t1) in [(0.5, 0.0, 90.0), (0.75, 90.0, 270.0), (0.25, -15.0, 15.0)] {
-            let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
-            let g = evaluate(&k, f64::to_radians(t0), f64::to_radians(t1), &quick()).unwrap();
+        for (&(ratio, ..), g) in CASES.iter().zip(reports()) {
             let l = g.kernel.distance.unwrap();
             let grid = 0.03 * l;
             let s = g.straight.distance;
@@ -220,6 +252,7 @@ mod tests {
             );
             assert!(g.fixed_sense.distance <= g.guaranteed_upper * (1.0 + 1e-9));
             assert_eq!(g.paper_unsafe, g.paper.distance < g.fixed_sense.distance);
+            assert!(g.kernel.resolution.converged);
         }
     }
 
@@ -228,16 +261,14 @@ mod tests {
     /// exceeds it by far more than its grid error.
     #[test]
     fn kernel_reproduces_straight_where_straight_is_best_and_exceeds_it_elsewhere() {
-        let k = Kinematics::new(0.25, 1.0, 1.0).unwrap();
-        let g = evaluate(&k, f64::to_radians(-15.0), f64::to_radians(15.0), &quick()).unwrap();
+        let g = &reports()[2];
         let l = g.kernel.distance.unwrap();
         assert!(
             (l - g.straight.distance).abs() < 0.03 * l,
             "{l} vs {}",
             g.straight.distance
         );
-        let k = Kinematics::new(0.75, 1.0, 1.0).unwrap();
-        let g = evaluate(&k, f64::to_radians(90.0), f64::to_radians(270.0), &quick()).unwrap();
+        let g = &reports()[1];
         let l = g.kernel.distance.unwrap();
         assert!(
             l > 1.15 * g.straight.distance,

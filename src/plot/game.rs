@@ -1,0 +1,225 @@
+//! The figure of `vigil game FILE --compare --svg`: a slice of one escape point's kernel at
+//! a rod angle φ over the problem's workspace, with every escape point's L* locus (solid)
+//! beside its straight-line locus (dashed) for the same φ. Same canvas, fonts, palette and
+//! line conventions as the other figures.
+
+use plotters::prelude::*;
+
+use super::{
+    colour, draw_err, equal_aspect, legend_line, plane_chart, render_svg, series_labels, DASH,
+    FONT, KEY_BLACK, LINE_WIDTH, OBSTACLE_GREY, PLANE_ASPECT, TICK_SIZE,
+};
+use crate::error::{Error, Result};
+use crate::game::{Comparison, LocusPair};
+use crate::geometry::Environment;
+use crate::path::Vec2;
+
+/// Fill of kernel states (the observer keeps the target), and of lost states.
+const KEPT: RGBColor = RGBColor(0x56, 0xB4, 0xE9);
+const LOST: RGBColor = RGBColor(0xD5, 0x5E, 0x00);
+/// Opacity of the kernel slice's fills.
+const SLICE_OPACITY: f64 = 0.25;
+
+/// The comparison figure: the kernel of escape point `point` at rod angle `phi` (kept
+/// states shaded blue, lost ones vermillion, forbidden target positions left to the
+/// obstacles' grey), the workspace, the escape points labelled by index, and for every
+/// escape point with a kernel its L* locus solid and its straight-line locus dashed in the
+/// point's colour (gaps where a heading has no value).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] when `point` has no kernel; [`Error::Verification`] if
+/// plotters fails.
+pub fn game_compare_chart(
+    env: &Environment,
+    c: &Comparison,
+    point: usize,
+    phi: f64,
+    loci: &[LocusPair],
+    title: &str,
+) -> Result<String> {
+    let kern = c
+        .kernel(point)
+        .ok_or_else(|| Error::invalid("point", "has no kernel to draw", point))?;
+    let res = kern.resolution();
+    let (n, h) = (res.nodes, res.cell);
+    let w = res.window;
+    let x0 = w.center[0] - w.half_width;
+    let y0 = w.center[1] - w.half_width;
+    let values = kern.slice(phi);
+    let polygons: Vec<&[Vec2]> = env
+        .boundary()
+        .into_iter()
+        .chain(env.obstacles())
+        .map(|p| p.vertices())
+        .collect();
+    let corners = [(x0, y0), (x0 + 2.0 * w.half_width, y0 + 2.0 * w.half_width)];
+    let pts = corners
+        .into_iter()
+        .chain(polygons.iter().flat_map(|p| p.iter().map(|v| (v.x, v.y))))
+        .chain(
+            loci.iter()
+                .flat_map(|l| l.kernel.iter().chain(&l.straight))
+                .flatten()
+                .map(|v| (v.x, v.y)),
+        );
+    let ranges = equal_aspect(pts, PLANE_ASPECT);
+    let threshold = kern.threshold();
+    render_svg(|root| {
+        let mut chart = plane_chart(root, title, ranges)?;
+        // The slice: runs of equal state along each row of nodes, one rectangle per run.
+        let mut cells: Vec<(f64, f64, f64, bool)> = Vec::new();
+        for k in 0..n {
+            let y = y0 + k as f64 * h;
+            let mut i = 0;
+            while i < n {
+                let v = values[k * n + i];
+                if v.is_nan() {
+                    i += 1;
+                    continue;
+                }
+                let kept = v > threshold;
+                let start = i;
+                while i < n
+                    && !values[k * n + i].is_nan()
+                    && (values[k * n + i] > threshold) == kept
+                {
+                    i += 1;
+                }
+                let xa = x0 + (start as f64 - 0.5) * h;
+                let xb = x0 + (i as f64 - 0.5) * h;
+                cells.push((xa, xb, y, kept));
+            }
+        }
+        for (kept, label, fill) in [(true, "kept (kernel)", KEPT), (false, "lost", LOST)] {
+            let style = fill.mix(SLICE_OPACITY).filled();
+            chart
+                .draw_series(cells.iter().filter(|c| c.3 == kept).map(|&(xa, xb, y, _)| {
+                    Rectangle::new([(xa, y - 0.5 * h), (xb, y + 0.5 * h)], style)
+                }))
+                .map_err(draw_err)?
+                .label(format!("{label}, escape point {point}"))
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 24, y + 5)], style));
+        }
+        for (i, o) in env.obstacles().iter().enumerate() {
+            let s = chart
+                .draw_series(std::iter::once(Polygon::new(
+                    o.vertices().iter().map(|v| (v.x, v.y)).collect::<Vec<_>>(),
+                    OBSTACLE_GREY.filled(),
+                )))
+                .map_err(draw_err)?;
+            if i == 0 {
+                s.label("obstacle").legend(|(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 24, y + 5)], OBSTACLE_GREY.filled())
+                });
+            }
+        }
+        if let Some(b) = env.boundary() {
+            let mut ring: Vec<(f64, f64)> = b.vertices().iter().map(|v| (v.x, v.y)).collect();
+            ring.push(ring[0]);
+            chart
+                .draw_series(LineSeries::new(ring, KEY_BLACK.stroke_width(LINE_WIDTH)))
+                .map_err(draw_err)?;
+        }
+        // Loci: solid L*, dashed straight line, in the escape point's colour.
+        let mut keyed = false;
+        for l in loci {
+            let col = colour(l.point);
+            for (curve, dashed) in [(&l.kernel, false), (&l.straight, true)] {
+                for run in runs(curve) {
+                    if dashed {
+                        chart
+                            .draw_series(DashedLineSeries::new(
+                                run,
+                                DASH.0,
+                                DASH.1,
+                                col.stroke_width(LINE_WIDTH),
+                            ))
+                            .map_err(draw_err)?;
+                    } else {
+                        chart
+                            .draw_series(LineSeries::new(run, col.stroke_width(LINE_WIDTH)))
+                            .map_err(draw_err)?;
+                    }
+                }
+            }
+            if !keyed {
+                keyed = true;
+                chart
+                    .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                    .map_err(draw_err)?
+                    .label("L* locus (kernel), any target path")
+                    .legend(legend_line(KEY_BLACK));
+                chart
+                    .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                    .map_err(draw_err)?
+                    .label("straight-line locus (dashed)")
+                    .legend(|(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (9, 0)], KEY_BLACK.stroke_width(2))
+                            + PathElement::new(vec![(15, 0), (24, 0)], KEY_BLACK.stroke_width(2))
+                    });
+            }
+        }
+        for (i, e) in c.escape_points().iter().enumerate() {
+            let p = (e.position.x, e.position.y);
+            let col = colour(i);
+            chart
+                .draw_series([EmptyElement::at(p)
+                    + Circle::new((0, 0), 5, col.filled())
+                    + Text::new(format!("{i}"), (7, -16), (FONT, TICK_SIZE).into_font())])
+                .map_err(draw_err)?;
+        }
+        series_labels(&mut chart, SeriesLabelPosition::UpperRight)?;
+        Ok(())
+    })
+}
+
+/// Consecutive defined points of a closed curve (the last run joins the first when both
+/// ends are defined).
+fn runs(curve: &[Option<Vec2>]) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for p in curve {
+        match p {
+            Some(v) => cur.push((v.x, v.y)),
+            None if !cur.is_empty() => out.push(std::mem::take(&mut cur)),
+            None => {}
+        }
+    }
+    let closed =
+        curve.first().is_some_and(Option::is_some) && curve.last().is_some_and(Option::is_some);
+    if !cur.is_empty() {
+        if closed && !out.is_empty() {
+            let mut head = std::mem::take(&mut out[0]);
+            cur.append(&mut head);
+            out[0] = cur;
+        } else if closed {
+            let first = cur[0];
+            cur.push(first);
+            out.push(cur);
+        } else {
+            out.push(cur);
+        }
+    }
+    out.retain(|r| r.len() > 1);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_split_at_gaps_and_close_full_curves() {
+        let p = |x: f64| Some(Vec2::new(x, 0.0));
+        let full = runs(&[p(0.0), p(1.0), p(2.0)]);
+        assert_eq!(
+            full,
+            vec![vec![(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (0.0, 0.0)]]
+        );
+        let gap = runs(&[p(0.0), None, p(2.0), p(3.0)]);
+        assert_eq!(gap, vec![vec![(2.0, 0.0), (3.0, 0.0), (0.0, 0.0)]]);
+        let open = runs(&[None, p(1.0), p(2.0), None]);
+        assert_eq!(open, vec![vec![(1.0, 0.0), (2.0, 0.0)]]);
+    }
+}
