@@ -363,8 +363,11 @@ fn free_ray(
 /// share them.
 #[derive(Default)]
 struct References {
-    done: Vec<((i64, i64, Option<i64>), (FixedSense, Option<f64>))>,
+    done: Vec<(RotationKey, (FixedSense, Option<f64>))>,
 }
+
+/// θ₀, Δ₊ and the arc width in units of 1e-9 rad.
+type RotationKey = (i64, i64, Option<i64>);
 
 impl References {
     /// The fixed-sense result and the antagonistic lower bound (for a single safe arc of

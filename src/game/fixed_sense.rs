@@ -72,7 +72,7 @@ impl Default for FixedSenseSettings {
 
 impl FixedSenseSettings {
     fn validate(&self) -> Result<()> {
-        if self.table < 64 || self.table % 2 != 0 || self.table > 1 << 24 {
+        if self.table < 64 || !self.table.is_multiple_of(2) || self.table > 1 << 24 {
             return Err(Error::invalid(
                 "table",
                 "must be even and between 64 and 2^24",

@@ -597,7 +597,7 @@ fn arc_layout(
 ///     requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), goal)?),
 ///     window: GridWindow { center: [0.0, 0.0], half_width: 3.0 },
 /// };
-/// let settings = KernelSettings { nodes: 31, angles: 32, headings: 16, ..KernelSettings::default() };
+/// let settings = KernelSettings { nodes: 31, angles: 64, headings: 16, ..KernelSettings::default() };
 /// let kernel = game::kernel(&problem, &settings)?;
 /// // With the rod on the safe arc the observer keeps the target anywhere but at E itself.
 /// assert!(kernel.keeps(Vec2::new(0.5, 0.0), goal));

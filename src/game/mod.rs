@@ -13,6 +13,9 @@
 //! * [`evaluate`] — all of them, with the paper's bound, the exact straight-line distance
 //!   and the guaranteed bound Vt·Lss·Δ/(Vo − Vt), for the free-space requirement of
 //!   `vigil bound` (`vigil game`).
+//! * [`compare`] — every escape point of a problem file: the straight-line numbers beside
+//!   L* from the kernel with the file's obstacles, flagged where they fall below it
+//!   (`vigil game FILE --compare`).
 //!
 //! In every case straight ≤ antagonistic ≤ L* ≤ fixed_sense ≤ guaranteed, up to the
 //! kernel's grid error.

@@ -1,0 +1,213 @@
+//! `vigil game` end to end: the free-space game in JSON (fields and the ordering of the
+//! bounds), `vigil game FILE --compare` on a problem file (CSV, JSON, SVG), and bad input.
+//! Small grids keep each run to a few seconds; the tolerances come from the resolution each
+//! run reports.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn vigil(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vigil"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run vigil")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = vigil(args);
+    assert!(
+        out.status.success(),
+        "vigil {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// The fields the issue lists, the ordering straight ≤ antagonistic ≤ kernel ≤ fixed sense ≤
+/// guaranteed within the kernel's reported cell, `straight` equal to `vigil bound`'s exact
+/// distance, and `paper_unsafe` saying what the numbers say.
+#[test]
+fn free_space_game_json_has_the_fields_and_the_ordering() {
+    for (vt, t0, t1) in [("0.5", "0", "90"), ("0.75", "90", "270")] {
+        let common = [
+            "--vt",
+            vt,
+            "--vo",
+            "1",
+            "--lss",
+            "1",
+            "--theta0-deg",
+            t0,
+            "--theta1-deg",
+            t1,
+        ];
+        let mut args = vec!["game"];
+        args.extend(common);
+        args.extend(["--grid", "25", "--format", "json"]);
+        let g = json(&args);
+        let straight = num(&g["straight"]["distance"]);
+        let paper = num(&g["paper"]["distance"]);
+        let fixed = num(&g["fixed_sense"]["distance"]);
+        let anta = num(&g["antagonistic"]["lower"]);
+        let kernel = num(&g["kernel"]["distance"]);
+        let upper = num(&g["guaranteed"]["upper"]);
+        let res = &g["kernel"]["resolution"];
+        let cell = num(&res["cell"]);
+        assert_eq!(res["nodes"], 25);
+        assert!(res["converged"].as_bool().unwrap());
+        assert!(cell > 0.0 && num(&res["angle_cell_deg"]) > 0.0);
+        let ctx = format!("vt {vt}, θ {t0} → {t1}: {g}");
+        assert!(straight <= anta * (1.0 + 1e-3), "{ctx}");
+        assert!(anta <= kernel + cell, "{ctx}");
+        assert!(kernel <= fixed + cell, "{ctx}");
+        assert!(fixed <= upper * (1.0 + 1e-9), "{ctx}");
+        assert_eq!(g["paper_unsafe"].as_bool().unwrap(), paper < fixed, "{ctx}");
+        assert!(!g["fixed_sense"]["path"].as_array().unwrap().is_empty());
+        assert!(!g["antagonistic"]["path"].as_array().unwrap().is_empty());
+
+        let mut args = vec!["bound"];
+        args.extend(common);
+        args.extend(["--format", "json"]);
+        let b = json(&args);
+        assert_eq!(num(&b["exact"]["distance"]), straight, "{ctx}");
+        assert_eq!(num(&b["paper"]["distance"]), paper, "{ctx}");
+    }
+}
+
+/// A small grid: 21 nodes per side; the φ nodes are raised to span the rotation anyway.
+const COMPARE: [&str; 7] = [
+    "game",
+    "problems/convex-corner.toml",
+    "--compare",
+    "--grid",
+    "21",
+    "--angles",
+    "64",
+];
+
+fn compare_args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args: Vec<&str> = COMPARE.to_vec();
+    args.extend(extra);
+    args
+}
+
+/// `--compare --format json --svg`: one row per escape point with the straight-line and
+/// kernel numbers, L* never more than a cell below the straight-line number, flags that say
+/// what the numbers say; the SVG is well-formed with an `<svg>` root and draws the loci.
+/// The CSV of a second run carries the same numbers (the output is deterministic).
+#[test]
+fn compare_on_the_convex_corner_in_json_csv_and_svg() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("game-compare");
+    let svg_path = dir.join("corner.svg");
+    let _ = std::fs::remove_file(&svg_path);
+    let svg_arg = svg_path.to_str().unwrap();
+    let j = json(&compare_args(&["--format", "json", "--svg", svg_arg]));
+    assert_eq!(j["input"]["problem"], "convex-corner");
+    let points = j["points"].as_array().unwrap();
+    assert_eq!(points.len(), 4);
+    for p in points {
+        let s = num(&p["straight"]["distance"]);
+        let paper = num(&p["paper"]["distance"]);
+        let l = num(&p["kernel"]["distance"]);
+        let cell = num(&p["kernel"]["resolution"]["cell"]);
+        assert!(l >= s - cell, "{p}");
+        assert_eq!(p["straight_below_kernel"].as_bool().unwrap(), s < l - cell);
+        assert_eq!(p["paper_below_kernel"].as_bool().unwrap(), paper < l - cell);
+        assert!(num(&p["approach"]["ray"]) >= num(&p["approach"]["distance"]));
+        assert!(num(&p["fixed_sense"]["distance"]) <= num(&p["guaranteed"]["upper"]) * 1.000001);
+    }
+
+    let svg = std::fs::read_to_string(&svg_path).expect("svg written");
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let paths = doc
+        .descendants()
+        .filter(|n| matches!(n.tag_name().name(), "polyline" | "path"))
+        .count();
+    assert!(paths >= 8, "{paths} lines: the loci are missing");
+    assert!(svg.contains("L* locus"));
+
+    let out = vigil(&compare_args(&["--format", "csv"]));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4);
+    for (row, p) in rows.iter().zip(points) {
+        assert_eq!(row.len(), header.len());
+        for (c, v) in [
+            ("straight_distance", &p["straight"]["distance"]),
+            ("kernel_distance", &p["kernel"]["distance"]),
+            ("antagonistic_lower", &p["antagonistic"]["lower"]),
+            ("fixed_sense_distance", &p["fixed_sense"]["distance"]),
+        ] {
+            let x: f64 = row[col(c)].parse().unwrap();
+            assert_eq!(x, num(v), "{c}");
+        }
+    }
+}
+
+/// Bad input: one line on stderr naming the problem, exit status 2, nothing on stdout.
+#[test]
+fn bad_game_input_exits_2_with_a_message() {
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["game", "problems/no-such-file.toml", "--compare"],
+            "no-such-file.toml",
+        ),
+        (
+            &["game", "tests/data/bad/vo-not-above-vt.toml", "--compare"],
+            "vo",
+        ),
+        (&["game", "problems/convex-corner.toml"], "--compare"),
+        (
+            &[
+                "game",
+                "problems/convex-corner.toml",
+                "--compare",
+                "--grid",
+                "3",
+            ],
+            "--grid",
+        ),
+        (
+            &[
+                "game",
+                "--vt",
+                "1",
+                "--vo",
+                "0.5",
+                "--lss",
+                "1",
+                "--theta0-deg",
+                "0",
+                "--theta1-deg",
+                "90",
+            ],
+            "--vo",
+        ),
+        (&["game", "--vt", "0.5", "--vo", "1"], "--lss"),
+    ];
+    for (args, names) in cases {
+        let out = vigil(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("vigil: "), "{args:?}: {err}");
+        assert!(err.contains(names), "{args:?}: {err} should name {names}");
+    }
+}
