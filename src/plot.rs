@@ -6,12 +6,14 @@
 //! Every chart renders to a string, so the same input gives the same bytes.
 
 mod engine;
+mod game;
 mod map;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use engine::{convergence_chart, heat_map_chart, viridis, COLOUR_BAR_STEPS, COLOUR_BAR_WIDTH};
+pub use game::game_compare_chart;
 pub use map::{
     motion_colour, trajectory_chart, MAX_TRAJECTORY_POINTS, OBSTACLE_FILL, OUTLINE, ROD_SNAPSHOTS,
 };
