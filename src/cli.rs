@@ -136,7 +136,7 @@ pub struct PlotTableArgs {
     /// θ₁ grid in degrees (evenly spaced).
     #[arg(long = "theta1-deg", default_value = "-180:180:6", value_parser = parse_sweep, allow_hyphen_values = true)]
     pub theta1_deg: Sweep,
-    /// Output SVG file (default plots/heatmap-<quantity>.svg).
+    /// Output SVG file (default plots/heatmap-QUANTITY.svg).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }

@@ -302,13 +302,9 @@ fn greedy(
         // Near an edge the straight candidate slides along it (clamp); a discretised heading
         // that runs into an obstacle is simply not a candidate.
         // The straight candidate is already kept in the free space.
-        let v = if target_clear || i == 0 {
-            v
-        } else if env.segment_is_free(p, p + v * dt) {
-            v
-        } else {
+        if !(target_clear || i == 0 || env.segment_is_free(p, p + v * dt)) {
             continue;
-        };
+        }
         let w = policy.wanted_rate(plan, config, v, dt);
         let next = RodConfig::new(p + v * dt, config.phi + w * dt);
         let margin = if clear || env.is_free(next.target, next.phi) {

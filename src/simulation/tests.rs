@@ -78,7 +78,7 @@ fn any_scripted_path_in_the_open_plane_is_maintained() {
             .collect();
         let speed = 0.2 + 0.8 * rnd();
         let path = TargetPath::polyline(&pts, speed).unwrap();
-        let start = RodConfig::new(pts[0], 6.28 * rnd());
+        let start = RodConfig::new(pts[0], std::f64::consts::TAU * rnd());
         let run = simulate(
             &policy,
             &TargetModel::Path(path),

@@ -931,9 +931,9 @@ fn upper_solve(
             }
         }
     }
-    for j in 0..=n {
+    for (j, set) in sets.iter().enumerate().take(n + 1) {
         let c = unit_perp(g.phis[j]) * (sign * lss);
-        for v in &sets[j] {
+        for v in set {
             p.cone([
                 (&[(s_var(j), vo)], -eps),
                 (&[(s_var(j), v.x)], c.x),
@@ -946,9 +946,9 @@ fn upper_solve(
     };
     // Repair: raise every slowness to satisfy its cones exactly in floating point.
     let mut slowness: Vec<f64> = (0..=n).map(|j| x[s_var(j)].max(0.0)).collect();
-    for j in 0..=n {
+    for (j, set) in sets.iter().enumerate().take(n + 1) {
         let c = unit_perp(g.phis[j]) * (sign * lss);
-        for v in &sets[j] {
+        for v in set {
             slowness[j] = repair_slowness(slowness[j], *v, c, vo, eps);
         }
     }
@@ -976,9 +976,9 @@ fn upper_solve(
         }
     }
     // Verify: every cone holds exactly, every node inside its window.
-    for j in 0..=n {
+    for (j, set) in sets.iter().enumerate().take(n + 1) {
         let c = unit_perp(g.phis[j]) * (sign * lss);
-        for v in &sets[j] {
+        for v in set {
             if !cone_holds(slowness[j], *v, c, vo, eps) {
                 return Err(Error::Verification(format!(
                     "upper schedule: node {j} still breaks its speed cone after repair"
