@@ -8,31 +8,15 @@
 //!
 //! Set `VIGIL_BENCH_QUICK=1` for a short smoke run.
 
+mod common;
+use common::{quick, time_per_call};
+
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use vigil::bounds::{Goal, Kinematics};
 use vigil::socp::{self, LinearSolver, SenseChoice, SocpSettings};
 use vigil::table::{self, RowInput};
-
-fn quick() -> bool {
-    std::env::var_os("VIGIL_BENCH_QUICK").is_some()
-}
-
-/// Runs `f` repeatedly for at least `budget`, returning seconds per call (best of 3 runs).
-fn time_per_call(budget: Duration, mut f: impl FnMut()) -> f64 {
-    let mut best = f64::INFINITY;
-    for _ in 0..3 {
-        let start = Instant::now();
-        let mut calls = 0u64;
-        while start.elapsed() < budget || calls == 0 {
-            f();
-            calls += 1;
-        }
-        best = best.min(start.elapsed().as_secs_f64() / calls as f64);
-    }
-    best
-}
 
 fn closed_forms() {
     let k = Kinematics::new(0.75, 1.0, 1.0).expect("valid kinematics");

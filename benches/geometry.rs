@@ -4,8 +4,11 @@
 //!
 //! Run with `cargo bench --bench geometry` (`VIGIL_BENCH_QUICK=1` for a short smoke run).
 
+mod common;
+use common::{quick, time_per_call};
+
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use vigil::decomposition::decompose;
 use vigil::geometry::{Environment, FreeArcs};
@@ -46,25 +49,6 @@ fn twenty_edges() -> Environment {
     .expect("valid environment");
     assert_eq!(env.edge_count(), 20);
     env
-}
-
-fn quick() -> bool {
-    std::env::var_os("VIGIL_BENCH_QUICK").is_some()
-}
-
-/// Runs `f` repeatedly for at least `budget`, returning seconds per call (best of 3 runs).
-fn time_per_call(budget: Duration, mut f: impl FnMut()) -> f64 {
-    let mut best = f64::INFINITY;
-    for _ in 0..3 {
-        let start = Instant::now();
-        let mut calls = 0u64;
-        while start.elapsed() < budget || calls == 0 {
-            f();
-            calls += 1;
-        }
-        best = best.min(start.elapsed().as_secs_f64() / calls as f64);
-    }
-    best
 }
 
 fn free_arc_queries() {

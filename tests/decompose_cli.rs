@@ -1,31 +1,10 @@
 //! The `vigil arcs` and `vigil decompose` commands on the problem files, and one bad problem
 //! file per validation rule.
 
-use std::process::{Command, Output};
+mod common;
+use common::*;
 
 use serde_json::Value;
-
-fn vigil(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vigil"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run vigil")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = vigil(args);
-    assert!(
-        out.status.success(),
-        "vigil {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
 
 /// The decisions of the paper's examples and of the other files, with the reason.
 const DECISIONS: [(&str, &str); 6] = [

@@ -3,32 +3,11 @@
 //! Small grids keep each run to a few seconds; the tolerances come from the resolution each
 //! run reports.
 
+mod common;
+use common::*;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-use serde_json::Value;
-
-fn vigil(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vigil"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run vigil")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = vigil(args);
-    assert!(
-        out.status.success(),
-        "vigil {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
 
 /// The fields the issue lists, the ordering straight ≤ antagonistic ≤ kernel ≤ fixed sense ≤
 /// guaranteed within the kernel's reported cell, `straight` equal to `vigil bound`'s exact

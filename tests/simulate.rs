@@ -1,35 +1,10 @@
 //! `vigil simulate` run as a binary on the problem files: the JSON report, the CSV
 //! trajectory checked against the simulation's invariants, the SVG, and bad input.
 
-use std::process::{Command, Output};
+mod common;
+use common::*;
 
 use serde_json::Value;
-
-fn vigil(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vigil"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run vigil")
-}
-
-fn ok(args: &[&str]) -> Vec<u8> {
-    let out = vigil(args);
-    assert!(
-        out.status.success(),
-        "vigil {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
-}
-
-fn json(args: &[&str]) -> Value {
-    serde_json::from_slice(&ok(args)).expect("valid JSON")
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
 
 const MOTIONS: [&str; 5] = [
     "reactive",

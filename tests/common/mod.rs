@@ -1,0 +1,38 @@
+//! Helpers shared by the integration tests: run the real binary from the crate's root (so
+//! `problems/…` paths resolve) and read its JSON.
+
+#![allow(dead_code)]
+
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+/// Runs `vigil` with `args` in the crate's root.
+pub fn vigil(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vigil"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run vigil")
+}
+
+/// Runs `vigil` with `args`, which must succeed, and returns its stdout.
+pub fn ok(args: &[&str]) -> Vec<u8> {
+    let out = vigil(args);
+    assert!(
+        out.status.success(),
+        "vigil {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+/// Runs `vigil` with `args`, which must succeed, and parses its stdout as JSON.
+pub fn json(args: &[&str]) -> Value {
+    serde_json::from_slice(&ok(args)).expect("valid JSON")
+}
+
+/// A JSON number.
+pub fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
