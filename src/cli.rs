@@ -7,6 +7,7 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod plot;
 mod simulate;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -16,7 +17,6 @@ use crate::decomposition::{self, report as dreport, ConditionSettings, Decomposi
 use crate::error::Error;
 use crate::geometry::RodConfig;
 use crate::path::Vec2;
-use crate::plot;
 use crate::problem::Problem;
 use crate::report::{self, Format};
 use crate::socp::{LinearSolver, SocpSettings, MAX_HEADINGS};
@@ -85,6 +85,17 @@ pub enum PlotCommand {
     Table(PlotTableArgs),
     /// The SOCP bracket's relative errors against N on log–log axes, with fitted orders.
     Convergence(PlotConvergenceArgs),
+    /// The environment: boundary, obstacles, regions shaded, region boundaries, escape
+    /// points, escape-distance loci and optionally a rod.
+    Environment(plot::PlotEnvironmentArgs),
+    /// The cell adjacency graph before and after the elimination of escapable cells.
+    Graph(plot::PlotGraphArgs),
+    /// A simulation's trajectories with rod snapshots and the motion coloured along the path
+    /// (the run is set up as by `vigil simulate`).
+    Trajectory(plot::PlotTrajectoryArgs),
+    /// The differential-drive observer: control ellipse with its projections, and the
+    /// admissible wheel–rod angles.
+    Diffdrive(plot::PlotDiffdriveArgs),
     /// Redraws every committed figure into a directory.
     All(PlotAllArgs),
 }
@@ -173,6 +184,9 @@ pub struct PlotAllArgs {
     /// Directory the figures are written to.
     #[arg(long, default_value = "plots")]
     pub out: PathBuf,
+    /// Directory of the problem files the map figures are drawn from.
+    #[arg(long, default_value = "problems")]
+    pub problems: PathBuf,
 }
 
 /// Arguments of `vigil arcs`.
@@ -648,6 +662,8 @@ const FLAGS: &[&str] = &[
     "angles",
     "point",
     "phi-deg",
+    "rod",
+    "locus-rod-deg",
 ];
 
 /// One-line message for an error.
@@ -756,6 +772,10 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             PlotCommand::Bounds(a) => plot_bounds(&a),
             PlotCommand::Table(a) => plot_table(&a),
             PlotCommand::Convergence(a) => plot_convergence(&a),
+            PlotCommand::Environment(a) => plot::environment(&a),
+            PlotCommand::Graph(a) => plot::graph(&a),
+            PlotCommand::Trajectory(a) => plot::trajectory(&a),
+            PlotCommand::Diffdrive(a) => plot::diffdrive(&a),
             PlotCommand::All(a) => plot_all(&a),
         },
         Command::Diffdrive(a) => diffdrive(a.command),
@@ -772,16 +792,9 @@ fn diffdrive(command: DiffdriveCommand) -> Result<(), Failure> {
             let drive = nh::DiffDrive::new(a.vt, a.lss)?;
             let r = nr::bounds(&drive, a.relative_deg, a.cross_check)?;
             if let Some(path) = &a.svg {
-                let title = format!(
-                    "Control ellipse, Vt = {}, l = {}, θ_w − φ = {}°: α = {}, β = {}",
-                    a.vt,
-                    a.lss,
-                    a.relative_deg,
-                    plot::fmt_short(r.alpha),
-                    plot::fmt_short(r.beta)
-                );
+                let title = ellipse_title(a.vt, a.lss, a.relative_deg, r.alpha, r.beta);
                 let e = drive.ellipse(a.relative_deg.to_radians())?;
-                write_file(path, plot::ellipse_chart(&e, &title)?.as_bytes())?;
+                write_file(path, crate::plot::ellipse_chart(&e, &title)?.as_bytes())?;
             }
             nr::write_bounds(&mut out, &r, a.format)?;
         }
@@ -790,13 +803,10 @@ fn diffdrive(command: DiffdriveCommand) -> Result<(), Failure> {
             let limits = nh::Limits::new(a.u1max, a.u2max)?;
             let r = nr::admissible(&drive, &limits);
             if let Some(path) = &a.svg {
-                let title = format!(
-                    "Admissible wheel–rod angles, Vt = {}, l = {}, u1* = {}, u2* = {}",
-                    a.vt, a.lss, a.u1max, a.u2max
-                );
+                let title = admissible_title(a.vt, a.lss, a.u1max, a.u2max);
                 write_file(
                     path,
-                    plot::admissible_chart(&drive, &limits, &title)?.as_bytes(),
+                    crate::plot::admissible_chart(&drive, &limits, &title)?.as_bytes(),
                 )?;
             }
             nr::write_admissible(&mut out, &r, a.format)?;
@@ -814,7 +824,7 @@ fn diffdrive(command: DiffdriveCommand) -> Result<(), Failure> {
                     "Corner rule, p = {}°, q = {}°, γ_i = {}°, γ_f = {}°: winner {}",
                     a.p_deg, a.q_deg, a.gamma_i_deg, a.gamma_f_deg, r.winner
                 );
-                write_file(path, plot::corner_chart(&angles, &title)?.as_bytes())?;
+                write_file(path, crate::plot::corner_chart(&angles, &title)?.as_bytes())?;
             }
             nr::write_corner(&mut out, &r, a.format)?;
         }
@@ -822,6 +832,20 @@ fn diffdrive(command: DiffdriveCommand) -> Result<(), Failure> {
     }
     out.flush()?;
     Ok(())
+}
+
+/// Title of the control-ellipse figure.
+fn ellipse_title(vt: f64, lss: f64, relative_deg: f64, alpha: f64, beta: f64) -> String {
+    format!(
+        "Control ellipse, Vt = {vt}, l = {lss}, θ_w − φ = {relative_deg}°: α = {}, β = {}",
+        crate::plot::fmt_short(alpha),
+        crate::plot::fmt_short(beta)
+    )
+}
+
+/// Title of the admissible-angles figure.
+fn admissible_title(vt: f64, lss: f64, u1max: f64, u2max: f64) -> String {
+    format!("Admissible wheel–rod angles, Vt = {vt}, l = {lss}, u1* = {u1max}, u2* = {u2max}")
 }
 
 fn diffdrive_simulate(a: &DiffSimulateArgs, out: &mut dyn Write) -> Result<(), Failure> {
@@ -963,17 +987,17 @@ fn diffdrive_simulate(a: &DiffSimulateArgs, out: &mut dyn Write) -> Result<(), F
         let title = format!(
             "{} — u1* = {}, u2* = {}, θ_w − φ = {}°: {}",
             problem.name,
-            plot::fmt_short(limits.u1_max),
-            plot::fmt_short(limits.u2_max),
-            plot::fmt_short(a.relative_deg),
+            crate::plot::fmt_short(limits.u1_max),
+            crate::plot::fmt_short(limits.u2_max),
+            crate::plot::fmt_short(a.relative_deg),
             match &report.escape {
                 None => "maintained".to_string(),
-                Some(e) => format!("escaped at t = {}", plot::fmt_short(e.time)),
+                Some(e) => format!("escaped at t = {}", crate::plot::fmt_short(e.time)),
             }
         );
         write_file(
             path,
-            plot::diffdrive_run_chart(env, &run, &title)?.as_bytes(),
+            crate::plot::diffdrive_run_chart(env, &run, &title)?.as_bytes(),
         )?;
     }
     nr::write_simulation(out, &report, &run, a.format)?;
@@ -1122,9 +1146,10 @@ fn game_compare(file: &Path, a: &GameArgs) -> Result<(), Failure> {
             "{} — kernel of escape point {} at φ = {}°, L* and straight-line loci",
             problem.name,
             point,
-            plot::fmt_short(crate::angle::wrap_2pi(phi).to_degrees())
+            crate::plot::fmt_short(crate::angle::wrap_2pi(phi).to_degrees())
         );
-        let svg = plot::game_compare_chart(&problem.environment, &c, point, phi, &loci, &title)?;
+        let svg =
+            crate::plot::game_compare_chart(&problem.environment, &c, point, phi, &loci, &title)?;
         write_file(path, svg.as_bytes())?;
     }
     let input = report::CompareInput {
@@ -1230,7 +1255,7 @@ fn table(a: TableArgs) -> Result<(), Failure> {
 }
 
 fn write_table_svg(path: &Path, rows: &[table::Row], headings: usize) -> Result<(), Failure> {
-    let svg = plot::table_chart(rows, &table_title(rows, headings))?;
+    let svg = crate::plot::table_chart(rows, &table_title(rows, headings))?;
     write_file(path, svg.as_bytes())?;
     Ok(())
 }
@@ -1305,11 +1330,11 @@ fn plot_table(a: &PlotTableArgs) -> Result<(), Failure> {
             Quantity::Paper => "Paper escape distance",
             Quantity::Tightening => "Tightening exact/paper",
         },
-        plot::fmt_short(a.ratio),
-        plot::fmt_short(a.vo),
-        plot::fmt_short(a.lss)
+        crate::plot::fmt_short(a.ratio),
+        crate::plot::fmt_short(a.vo),
+        crate::plot::fmt_short(a.lss)
     );
-    let svg = plot::heat_map_chart(
+    let svg = crate::plot::heat_map_chart(
         &a.theta0_deg.0,
         &a.theta1_deg.0,
         &values,
@@ -1350,14 +1375,14 @@ fn plot_convergence(a: &PlotConvergenceArgs) -> Result<(), Failure> {
     let c = table::convergence(&input, &ns, &SocpSettings::default())?;
     let title = format!(
         "SOCP bracket against N — Vt = {}, Vo = {}, Lss = {}, θ₀ = {}°, θ₁ = {}° ({})",
-        plot::fmt_short(a.vt),
-        plot::fmt_short(a.vo),
-        plot::fmt_short(a.lss),
-        plot::fmt_short(a.theta0_deg),
-        plot::fmt_short(a.theta1_deg),
+        crate::plot::fmt_short(a.vt),
+        crate::plot::fmt_short(a.vo),
+        crate::plot::fmt_short(a.lss),
+        crate::plot::fmt_short(a.theta0_deg),
+        crate::plot::fmt_short(a.theta1_deg),
         c.sense
     );
-    let svg = plot::convergence_chart(&c, &title)?;
+    let svg = crate::plot::convergence_chart(&c, &title)?;
     write_file(&a.out, svg.as_bytes())?;
     eprintln!(
         "vigil: wrote {} (orders: lower {:.3}, upper {:.3})",
@@ -1411,6 +1436,53 @@ fn plot_all(a: &PlotAllArgs) -> Result<(), Failure> {
             path("convergence.svg"),
         ],
     ];
+    let mut commands = commands;
+    let problem = |name: &str| a.problems.join(name).display().to_string();
+    let strings = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<String>>();
+    // The seed's three examples (Figs 6–8): map with the initial rod and its loci, and graph.
+    for (stem, rod) in [
+        ("convex-corner", "4.3,3,0"),
+        ("nonconvex-corner", "3,2.5,90"),
+        ("rectangle", "2.5,0.8,0"),
+    ] {
+        let file = problem(&format!("{stem}.toml"));
+        let env_out = path(&format!("environment-{stem}.svg"));
+        let graph_out = path(&format!("graph-{stem}.svg"));
+        commands.push(strings(&[
+            "plot",
+            "environment",
+            &file,
+            "--rod",
+            rod,
+            "--out",
+            &env_out,
+        ]));
+        commands.push(strings(&["plot", "graph", &file, "--out", &graph_out]));
+    }
+    let open_room = problem("open-room.toml");
+    let out = path("trajectory-open-room.svg");
+    commands.push(strings(&[
+        "plot",
+        "trajectory",
+        &open_room,
+        "--target-path",
+        "out-of-the-room",
+        "--out",
+        &out,
+    ]));
+    let corner = problem("convex-corner.toml");
+    let out = path("trajectory-convex-corner-greedy.svg");
+    commands.push(strings(&[
+        "plot",
+        "trajectory",
+        &corner,
+        "--adversary",
+        "greedy",
+        "--out",
+        &out,
+    ]));
+    let out = path("diffdrive.svg");
+    commands.push(strings(&["plot", "diffdrive", "--out", &out]));
     for args in commands {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         match parse_command(&args)? {
@@ -1525,7 +1597,7 @@ fn table_title(rows: &[table::Row], n: usize) -> String {
         let v = f(&rows[0]);
         rows.iter()
             .all(|r| f(r) == v)
-            .then(|| format!("{name} = {}{unit}", plot::fmt_short(v)))
+            .then(|| format!("{name} = {}{unit}", crate::plot::fmt_short(v)))
     };
     let fixed: Vec<String> = [
         one(|r| r.vo, "Vo", ""),

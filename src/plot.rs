@@ -5,6 +5,7 @@
 //!
 //! Every chart renders to a string, so the same input gives the same bytes.
 
+mod decomposition;
 mod engine;
 mod game;
 mod map;
@@ -12,10 +13,15 @@ mod map;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+pub use decomposition::{
+    environment_chart, graph_chart, EnvironmentLayers, GRAPH_FIGURE_SIZE, LOST, LOST_OPACITY,
+    MIN_BLOCK_PX, MIN_LABEL_AREA_PX, REGION_OPACITY, REGION_TINTS,
+};
 pub use engine::{convergence_chart, heat_map_chart, viridis, COLOUR_BAR_STEPS, COLOUR_BAR_WIDTH};
 pub use game::game_compare_chart;
 pub use map::{
-    motion_colour, trajectory_chart, MAX_TRAJECTORY_POINTS, OBSTACLE_FILL, OUTLINE, ROD_SNAPSHOTS,
+    motion_colour, trajectory_chart, MAX_NUMBERED_ESCAPE_POINTS, MAX_TRAJECTORY_POINTS,
+    OBSTACLE_FILL, OUTLINE, ROD_SNAPSHOTS,
 };
 use plotters::coord::types::RangedCoordf64;
 
@@ -344,6 +350,10 @@ where
         .map_err(draw_err)
 }
 
+/// Top of an ellipse figure's y range, in units of its lower half-height: room for the
+/// legend above the ellipse.
+const LEGEND_HEADROOM: f64 = 1.5;
+
 /// The control ellipse E(δ) in the (u1, u3) plane (seed 002, figures 2–4): the boundary
 /// solid, its principal axes thin, the projections on the u1 axis (±α) and the u3 axis (±β)
 /// as dashed tangent lines with the tangent points marked, and the projected intervals drawn
@@ -352,17 +362,27 @@ where
 /// # Errors
 /// [`Error::Verification`] if the ellipse's axes cannot be computed or plotters fails.
 pub fn ellipse_chart(ellipse: &crate::nonholonomic::ControlEllipse, title: &str) -> Result<String> {
+    render_svg(|root| draw_ellipse(root, ellipse, title))
+}
+
+fn draw_ellipse(
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    ellipse: &crate::nonholonomic::ControlEllipse,
+    title: &str,
+) -> Result<()> {
     let b = ellipse.bounds();
     let axes = ellipse.axes()?;
     let boundary = ellipse.boundary(360)?;
     let tangent = ellipse.tangent_points();
     let (xr, yr) = (b.alpha * 1.25, b.beta * 1.25);
-    render_svg(|root| {
+    // Room above the ellipse for the legend.
+    let ytop = yr * LEGEND_HEADROOM;
+    {
         let mut chart = axes_chart(
             root,
             title,
             (-xr, xr),
-            (-yr, yr),
+            (-yr, ytop),
             (
                 "linear speed u1 (length / time)",
                 "rod rate u3 (rad / time)",
@@ -373,7 +393,7 @@ pub fn ellipse_chart(ellipse: &crate::nonholonomic::ControlEllipse, title: &str)
             .draw_series(LineSeries::new([(-xr, 0.0), (xr, 0.0)], grey))
             .map_err(draw_err)?;
         chart
-            .draw_series(LineSeries::new([(0.0, -yr), (0.0, yr)], grey))
+            .draw_series(LineSeries::new([(0.0, -yr), (0.0, ytop)], grey))
             .map_err(draw_err)?;
         let blue = colour(0);
         chart
@@ -407,7 +427,7 @@ pub fn ellipse_chart(ellipse: &crate::nonholonomic::ControlEllipse, title: &str)
             dashed_segment(
                 &mut chart,
                 (sign * b.alpha, -yr),
-                (sign * b.alpha, yr),
+                (sign * b.alpha, ytop),
                 c.stroke_width(LINE_WIDTH),
             )?;
         }
@@ -446,7 +466,7 @@ pub fn ellipse_chart(ellipse: &crate::nonholonomic::ControlEllipse, title: &str)
             .map_err(draw_err)?;
         series_labels(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())
-    })
+    }
 }
 
 /// α/u1* and β/u2* against the relative angle δ = θ_w − φ over [−180°, 180°], with the
@@ -459,8 +479,19 @@ pub fn admissible_chart(
     limits: &crate::nonholonomic::Limits,
     title: &str,
 ) -> Result<String> {
+    render_svg(|root| draw_admissible(root, drive, limits, title))
+}
+
+fn draw_admissible(
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    drive: &crate::nonholonomic::DiffDrive,
+    limits: &crate::nonholonomic::Limits,
+    title: &str,
+) -> Result<()> {
     use crate::nonholonomic::Admissible;
     let ymax = 3.0;
+    // Room below the curves (which never drop under 1/2) for the legend.
+    let ymin = -0.85;
     let curve = |f: &dyn Fn(f64) -> f64| -> Vec<Vec<(f64, f64)>> {
         // Split where a ratio leaves the chart (it blows up at ±90°), ending each piece on
         // the top edge.
@@ -496,12 +527,12 @@ pub fn admissible_chart(
     let (u1, u2, l) = (limits.u1_max, limits.u2_max, drive.lss());
     let alpha_ratio = curve(&|alpha| alpha / u1);
     let beta_ratio = curve(&|alpha| alpha / (l * u2));
-    render_svg(|root| {
+    {
         let mut chart = axes_chart(
             root,
             title,
             (-180.0, 180.0),
-            (0.0, ymax),
+            (ymin, ymax),
             (
                 "relative angle θ_w − φ (degrees)",
                 "required fraction of the limit",
@@ -590,7 +621,35 @@ pub fn admissible_chart(
             .legend(dashed_key!(KEY_BLACK));
         series_labels(&mut chart, SeriesLabelPosition::LowerMiddle)?;
         Ok(())
-    })
+    }
+}
+
+/// Height of the combined differential-drive figure: the control ellipse above the
+/// admissible angles, each on a house-size panel.
+pub const DIFFDRIVE_FIGURE_SIZE: (u32, u32) = (FIGURE_SIZE.0, 2 * FIGURE_SIZE.1);
+
+/// The differential-drive observer on one page: the control ellipse E(δ) with its
+/// projections α and β at one relative angle (top, as [`ellipse_chart`]) and α/u1*, β/u2*
+/// against δ with the admissible intervals (bottom, as [`admissible_chart`]).
+///
+/// # Errors
+/// As [`ellipse_chart`] and [`admissible_chart`].
+pub fn diffdrive_chart(
+    ellipse: &crate::nonholonomic::ControlEllipse,
+    drive: &crate::nonholonomic::DiffDrive,
+    limits: &crate::nonholonomic::Limits,
+    titles: (&str, &str),
+) -> Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, DIFFDRIVE_FIGURE_SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let (top, bottom) = root.split_vertically(FIGURE_SIZE.1);
+        draw_ellipse(&top, ellipse, titles.0)?;
+        draw_admissible(&bottom, drive, limits, titles.1)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
 }
 
 /// Data ranges that contain `points` with a margin and have the plotting area's aspect

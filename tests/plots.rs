@@ -188,3 +188,454 @@ fn bad_plot_arguments() {
         assert!(err.contains(flag), "{args:?}: {err}");
     }
 }
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let o = vigil(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
+}
+
+fn problem(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("problems")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// Elements `tag` whose attribute `key` equals `value`.
+fn with_attr<'a>(
+    doc: &'a roxmltree::Document<'a>,
+    tag: &str,
+    key: &str,
+    value: &str,
+) -> Vec<roxmltree::Node<'a, 'a>> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name(tag) && n.attribute(key) == Some(value))
+        .collect()
+}
+
+fn points_of(n: &roxmltree::Node) -> Vec<(f64, f64)> {
+    n.attribute("points")
+        .unwrap_or("")
+        .split_whitespace()
+        .map(|p| {
+            let (x, y) = p.split_once(',').expect("x,y");
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect()
+}
+
+/// The numbers among a figure's texts (tick labels).
+fn numbers(svg: &str) -> Vec<f64> {
+    texts(svg).iter().filter_map(|s| s.parse().ok()).collect()
+}
+
+/// Vertices [[x, y], …] of every obstacle and of the boundary of a problem file.
+type Ring = Vec<[f64; 2]>;
+
+fn polygons(file: &str) -> (Vec<Ring>, Option<Ring>) {
+    let v: toml::Value = toml::from_str(&read(Path::new(file))).expect("TOML");
+    let ring = |t: &toml::Value| -> Ring {
+        t["vertices"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| [p[0].as_float().unwrap(), p[1].as_float().unwrap()])
+            .collect()
+    };
+    let obstacles = v
+        .get("obstacles")
+        .and_then(|o| o.as_array())
+        .map(|a| a.iter().map(ring).collect())
+        .unwrap_or_default();
+    (obstacles, v.get("boundary").map(ring))
+}
+
+const PALETTE: [&str; 7] = [
+    "#0072B2", "#E69F00", "#009E73", "#D55E00", "#56B4E9", "#CC79A7", "#000000",
+];
+
+#[test]
+fn environment_figures_hold_the_workspace_escape_points_regions_and_loci() {
+    let dir = tmp("plot-env");
+    for (name, rod) in [
+        ("convex-corner.toml", "4.3,3,0"),
+        ("nonconvex-corner.toml", "3,2.5,90"),
+        ("rectangle.toml", "2.5,0.8,0"),
+        ("open-room.toml", "3,2.5,90"),
+    ] {
+        let file = problem(name);
+        let out = dir.join(name.replace(".toml", ".svg"));
+        let o = vigil(&[
+            "plot",
+            "environment",
+            &file,
+            "--rod",
+            rod,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let svg = read(&out);
+        let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+        let (obstacles, boundary) = polygons(&file);
+        // One filled polygon per obstacle, with its vertex count.
+        let filled = with_attr(&doc, "polygon", "fill", "#D9D9D9");
+        assert_eq!(filled.len(), obstacles.len(), "{name}: obstacles");
+        for (f, o) in filled.iter().zip(&obstacles) {
+            assert_eq!(points_of(f).len(), o.len(), "{name}");
+        }
+        // The boundary: one closed outline (vertices + 1 points).
+        let outlines: Vec<_> = with_attr(&doc, "polyline", "stroke", "#404040")
+            .into_iter()
+            .filter(|n| n.attribute("stroke-width") == Some("2"))
+            .collect();
+        assert_eq!(outlines.len(), boundary.iter().count(), "{name}: boundary");
+        if let (Some(b), Some(o)) = (&boundary, outlines.first()) {
+            assert_eq!(points_of(o).len(), b.len() + 1, "{name}");
+        }
+        // Escape points: one black diamond each, plus the legend's key.
+        let (at, deg) = rod.rsplit_once(',').unwrap();
+        let d = json(&[
+            "decompose",
+            &file,
+            "--at",
+            at,
+            "--rod-angle-deg",
+            deg,
+            "--loci",
+            "--headings",
+            "8",
+            "--format",
+            "json",
+        ]);
+        let points = d["escape_points"].as_array().unwrap();
+        let diamonds = with_attr(&doc, "polygon", "fill", "#000000")
+            .into_iter()
+            .filter(|n| points_of(n).len() == 4)
+            .count();
+        assert_eq!(diamonds, points.len() + 1, "{name}: escape points");
+        // Region labels name regions of the decomposition.
+        let regions = d["regions"].as_u64().unwrap() as usize;
+        let labels: Vec<usize> = texts(&svg)
+            .iter()
+            .filter_map(|t| t.strip_prefix('R'))
+            .filter_map(|t| t.split(' ').next().and_then(|n| n.parse().ok()))
+            .collect();
+        assert!(
+            !labels.is_empty() && labels.iter().all(|&r| r < regions),
+            "{name}: {labels:?}"
+        );
+        // Lost regions get the legend entry exactly when the decision says so.
+        let no_strategy = d["decision"] == "no-strategy";
+        assert_eq!(
+            texts(&svg).iter().any(|t| t.starts_with("lost region")),
+            no_strategy,
+            "{name}"
+        );
+        // Loci: one width-2 palette-coloured polyline per escape point whose locus is not
+        // the point itself, with the locus's points (+1 when it closes).
+        let loci = d["state"]["loci"].as_array().unwrap();
+        let expected: Vec<usize> = loci
+            .iter()
+            .filter(|l| {
+                let q = &points[l["escape_point"].as_u64().unwrap() as usize];
+                let (qx, qy) = (q["x"].as_f64().unwrap(), q["y"].as_f64().unwrap());
+                l["exact"].as_array().unwrap().iter().any(|p| {
+                    (p[0].as_f64().unwrap() - qx).hypot(p[1].as_f64().unwrap() - qy) > 1e-6
+                })
+            })
+            .map(|l| l["exact"].as_array().unwrap().len())
+            .collect();
+        let mut drawn: Vec<usize> = doc
+            .descendants()
+            .filter(|n| {
+                n.has_tag_name("polyline")
+                    && n.attribute("stroke-width") == Some("2")
+                    && PALETTE[..6].contains(&n.attribute("stroke").unwrap_or(""))
+            })
+            .map(|n| points_of(&n).len())
+            .collect();
+        drawn.sort();
+        let mut want: Vec<usize> = expected
+            .iter()
+            .map(|&k| if k == 72 { 73 } else { k })
+            .collect();
+        want.sort();
+        assert_eq!(drawn, want, "{name}: loci");
+        // Axes cover the workspace.
+        let all: Vec<[f64; 2]> = obstacles
+            .iter()
+            .flatten()
+            .chain(boundary.iter().flatten())
+            .copied()
+            .collect();
+        let nums = numbers(&svg);
+        let (lo, hi) = (
+            nums.iter().cloned().fold(f64::INFINITY, f64::min),
+            nums.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        );
+        for p in &all {
+            assert!(
+                lo <= p[0].min(p[1]) + 1.0 && hi >= p[0].max(p[1]) - 1.0,
+                "{name}: ticks {lo}…{hi}"
+            );
+        }
+    }
+}
+
+#[test]
+fn graph_figures_show_every_cell_before_and_the_survivors_after() {
+    let dir = tmp("plot-graph");
+    for name in [
+        "convex-corner.toml",
+        "nonconvex-corner.toml",
+        "rectangle.toml",
+        "pillar.toml",
+    ] {
+        let file = problem(name);
+        let out = dir.join(name.replace(".toml", ".svg"));
+        let o = vigil(&["plot", "graph", &file, "--out", out.to_str().unwrap()]);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let svg = read(&out);
+        let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+        let d = json(&["decompose", &file, "--format", "json"]);
+        let cells = d["cells"].as_u64().unwrap() as usize;
+        let mut survivors: Vec<String> = d["graph"]["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["label"].as_str().unwrap().to_string())
+            .collect();
+        survivors.sort();
+        let half = 800.0;
+        let (mut before, mut after) = (Vec::new(), Vec::new());
+        for n in doc.descendants().filter(|n| n.has_tag_name("text")) {
+            let Some(t) = n.text().map(str::trim) else {
+                continue;
+            };
+            if !t.starts_with("(R") {
+                continue;
+            }
+            let x: f64 = n.attribute("x").unwrap().parse().unwrap();
+            // Eliminated cells carry their round after the label.
+            let label = t.split(" r").next().unwrap().to_string();
+            if x < half {
+                before.push(label);
+            } else {
+                after.push(label);
+            }
+        }
+        assert_eq!(before.len(), cells, "{name}: nodes before");
+        after.sort();
+        assert_eq!(after, survivors, "{name}: nodes after");
+        let eliminated = texts(&svg)
+            .iter()
+            .filter(|t| t.starts_with("(R") && t.contains(" r"))
+            .count();
+        assert_eq!(
+            eliminated,
+            d["escapable"].as_u64().unwrap() as usize,
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn trajectory_figure_draws_the_run_coloured_by_motion() {
+    let dir = tmp("plot-trajectory");
+    let file = problem("open-room.toml");
+    let out = dir.join("t.svg");
+    let run = [
+        "--target-path",
+        "out-of-the-room",
+        "--dt",
+        "0.01",
+        "--duration",
+        "8",
+    ];
+    let mut args = vec!["plot", "trajectory", file.as_str()];
+    args.extend(run);
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = vigil(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = read(&out);
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    let mut sim = vec!["simulate", file.as_str()];
+    sim.extend(run);
+    sim.extend(["--format", "csv"]);
+    let o = vigil(&sim);
+    assert!(o.status.success());
+    let csv = String::from_utf8(o.stdout).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    let mut motions: Vec<String> = rows
+        .iter()
+        .map(|r| r.rsplit(',').next().unwrap().to_string())
+        .collect();
+    motions.sort();
+    motions.dedup();
+    // The legend names exactly the motions the run used.
+    let mut keyed: Vec<String> = texts(&svg)
+        .iter()
+        .filter_map(|t| t.strip_prefix("target: "))
+        .filter_map(|t| t.strip_suffix(" motion"))
+        .map(str::to_string)
+        .collect();
+    keyed.sort();
+    assert_eq!(keyed, motions);
+    // The target's path: width-3 polylines whose points add up to the samples (each run of
+    // one motion repeats its first sample as the previous run's last), minus the legend keys.
+    let target: Vec<usize> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke-width") == Some("3"))
+        .map(|n| points_of(&n))
+        .filter(|p| !(p.len() == 2 && p[0].1 == p[1].1 && p[1].0 - p[0].0 == 24.0))
+        .map(|p| p.len())
+        .collect();
+    let runs = target.len();
+    assert!(runs >= motions.len(), "{target:?}");
+    assert_eq!(
+        target.iter().sum::<usize>(),
+        rows.len() + runs - 1,
+        "{target:?}"
+    );
+}
+
+#[test]
+fn diffdrive_figure_has_the_ellipse_its_projections_and_the_intervals() {
+    let dir = tmp("plot-diffdrive");
+    let out = dir.join("d.svg");
+    let o = vigil(&[
+        "plot",
+        "diffdrive",
+        "--vt",
+        "1",
+        "--lss",
+        "1",
+        "--u1max",
+        "2",
+        "--u2max",
+        "1.5",
+        "--relative-deg",
+        "30",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = read(&out);
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    // The ellipse's boundary: a closed curve of 361 points, symmetric about the origin.
+    let ellipse: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline") && points_of(n).len() == 361)
+        .collect();
+    assert_eq!(ellipse.len(), 1);
+    let b = json(&[
+        "diffdrive",
+        "bounds",
+        "--vt",
+        "1",
+        "--lss",
+        "1",
+        "--relative-deg",
+        "30",
+        "--format",
+        "json",
+    ]);
+    let alpha = b["alpha"].as_f64().unwrap();
+    let beta = b["beta"].as_f64().unwrap();
+    let t = texts(&svg);
+    assert!(
+        t.iter()
+            .any(|s| s == &format!("projection on u1: ±α = ±{}", short(alpha))),
+        "{t:?}"
+    );
+    assert!(
+        t.iter()
+            .any(|s| s == &format!("projection on u3: ±β = ±{}", short(beta))),
+        "{t:?}"
+    );
+    let a = json(&[
+        "diffdrive",
+        "admissible",
+        "--vt",
+        "1",
+        "--lss",
+        "1",
+        "--u1max",
+        "2",
+        "--u2max",
+        "1.5",
+        "--format",
+        "json",
+    ]);
+    let half = a["half_width_deg"].as_f64().unwrap();
+    assert!(
+        t.iter()
+            .any(|s| s.starts_with("admissible:") && s.contains(&format!("{}°", short(half)))),
+        "{t:?}"
+    );
+    // Shaded intervals: two, the one around 180° split at the chart's edge.
+    let green = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some("#009E73"))
+        .count();
+    assert_eq!(green, 3 + 1, "three bands and the legend key");
+    // The second panel's x axis spans −180…180°.
+    let nums = numbers(&svg);
+    assert!(nums.contains(&-150.0) && nums.contains(&150.0), "{nums:?}");
+}
+
+fn short(x: f64) -> String {
+    let s = format!("{x:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+#[test]
+fn bad_map_plot_arguments() {
+    let corner = problem("convex-corner.toml");
+    for (args, flag) in [
+        (
+            vec!["plot", "environment", corner.as_str(), "--rod", "2,2,0"],
+            "--rod",
+        ),
+        (
+            vec!["plot", "environment", corner.as_str(), "--rod", "1,2"],
+            "--rod",
+        ),
+        (
+            vec![
+                "plot",
+                "trajectory",
+                corner.as_str(),
+                "--target-path",
+                "nowhere",
+            ],
+            "--target-path",
+        ),
+        (vec!["plot", "diffdrive", "--vt", "-1"], "vt"),
+        (
+            vec!["plot", "graph", "no-such-file.toml"],
+            "no-such-file.toml",
+        ),
+    ] {
+        let o = vigil(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(flag), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+    }
+}

@@ -27,6 +27,21 @@ pub enum Adversary {
 /// Arguments of `vigil simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
+    /// The run.
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Output format (`csv` writes the trajectory).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Draw the environment, both trajectories, rod snapshots and the escape points to this
+    /// SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+}
+
+/// What to simulate: shared by `vigil simulate` and `vigil plot trajectory`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
     /// Problem file (TOML).
     pub file: PathBuf,
     /// Follow this named target path of the file (at its speed, from its first vertex).
@@ -54,19 +69,55 @@ pub struct SimulateArgs {
     /// Headings the greedy and straight targets consider.
     #[arg(long, default_value_t = SimulationSettings::default().headings)]
     pub headings: usize,
-    /// Output format (`csv` writes the trajectory).
-    #[arg(long, value_enum, default_value_t = Format::Table)]
-    pub format: Format,
-    /// Draw the environment, both trajectories, rod snapshots and the escape points to this
-    /// SVG file.
-    #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
 }
 
-pub(super) fn simulate(a: SimulateArgs) -> Result<(), Failure> {
-    let problem = Problem::load(&a.file)?;
-    let env = &problem.environment;
-    let policy = Policy::new(&problem)?;
+/// A finished run with what produced it.
+pub(super) struct Simulated<'p> {
+    pub problem: &'p Problem,
+    pub policy: Policy<'p>,
+    pub settings: SimulationSettings,
+    pub run: simulation::Run,
+    /// The target path's name or the model's.
+    pub label: String,
+}
+
+impl Simulated<'_> {
+    /// The figure's title: problem, target, speeds and outcome.
+    pub fn title(&self) -> String {
+        let k = &self.problem.kinematics;
+        format!(
+            "{} — {} target, Vt = {}, Vo = {}, Lss = {}: {}",
+            self.problem.name,
+            self.label,
+            crate::plot::fmt_short(k.vt()),
+            crate::plot::fmt_short(k.vo()),
+            crate::plot::fmt_short(k.lss()),
+            match self.run.outcome {
+                simulation::Outcome::Maintained => "maintained".to_string(),
+                simulation::Outcome::Escaped { time, reason } => format!(
+                    "escaped at t = {} ({})",
+                    crate::plot::fmt_short(time),
+                    reason.name()
+                ),
+            }
+        )
+    }
+
+    /// The trajectory figure.
+    pub fn chart(&self) -> Result<String, Error> {
+        crate::plot::trajectory_chart(
+            &self.problem.environment,
+            self.policy.escape_points(),
+            &self.run,
+            &self.title(),
+        )
+    }
+}
+
+/// Resolves the target model and the start on `problem` (loaded from `a.file`), and runs
+/// the simulation.
+pub(super) fn run<'p>(a: &RunArgs, problem: &'p Problem) -> Result<Simulated<'p>, Failure> {
+    let policy = Policy::new(problem)?;
     let (model, path_start) = match (&a.target_path, a.adversary) {
         (Some(name), _) => {
             let Some(p) = problem.target_paths.iter().find(|p| &p.name == name) else {
@@ -100,7 +151,7 @@ pub(super) fn simulate(a: SimulateArgs) -> Result<(), Failure> {
         (None, Some(Adversary::Straight) | None) => (TargetModel::Straight, None),
     };
     let start = simulation::resolve_start(
-        &problem,
+        problem,
         path_start,
         a.start,
         a.rod_angle_deg.map(f64::to_radians),
@@ -112,32 +163,27 @@ pub(super) fn simulate(a: SimulateArgs) -> Result<(), Failure> {
         ..SimulationSettings::default()
     };
     let run = simulation::simulate(&policy, &model, start, &settings)?;
-    if let Some(svg) = &a.svg {
-        let title = format!(
-            "{} — {} target, Vt = {}, Vo = {}, Lss = {}: {}",
-            problem.name,
-            a.target_path.as_deref().unwrap_or(model.name()),
-            crate::plot::fmt_short(problem.kinematics.vt()),
-            crate::plot::fmt_short(problem.kinematics.vo()),
-            crate::plot::fmt_short(problem.kinematics.lss()),
-            match run.outcome {
-                simulation::Outcome::Maintained => "maintained".to_string(),
-                simulation::Outcome::Escaped { time, reason } => format!(
-                    "escaped at t = {} ({})",
-                    crate::plot::fmt_short(time),
-                    reason.name()
-                ),
-            }
-        );
-        let chart = crate::plot::trajectory_chart(env, policy.escape_points(), &run, &title)?;
-        write_file(svg, chart.as_bytes())?;
-    }
-    let mut out = stdout_writer();
     let label = a
         .target_path
         .clone()
         .unwrap_or_else(|| model.name().to_string());
-    simulation::report::write_run(&mut out, &problem, &label, &settings, &run, a.format)?;
+    Ok(Simulated {
+        problem,
+        policy,
+        settings,
+        run,
+        label,
+    })
+}
+
+pub(super) fn simulate(a: SimulateArgs) -> Result<(), Failure> {
+    let problem = Problem::load(&a.run.file)?;
+    let s = run(&a.run, &problem)?;
+    if let Some(svg) = &a.svg {
+        write_file(svg, s.chart()?.as_bytes())?;
+    }
+    let mut out = stdout_writer();
+    simulation::report::write_run(&mut out, s.problem, &s.label, &s.settings, &s.run, a.format)?;
     out.flush()?;
     Ok(())
 }

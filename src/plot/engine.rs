@@ -244,9 +244,12 @@ pub fn convergence_chart(c: &Convergence, title: &str) -> Result<String> {
                     grey.stroke_width(1),
                 ))
                 .map_err(draw_err)?
-                .label("guide ∝ N⁻²")
+                .label("guide ∝ N⁻² (dashed)")
                 .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1))
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (6, 0)], grey.stroke_width(1))
+                        + PathElement::new(vec![(11, 0), (17, 0)], grey.stroke_width(1))
+                        + PathElement::new(vec![(22, 0), (24, 0)], grey.stroke_width(1))
                 });
         }
         chart

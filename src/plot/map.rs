@@ -32,22 +32,60 @@ pub fn motion_colour(k: MotionKind) -> RGBColor {
     }
 }
 
-type MapChart<'a, 'b> =
+pub(crate) type MapChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Starts a map: caption, equal-aspect axes with units, the workspace drawn.
+/// Starts a map of the box `lo`–`hi`: caption, equal-aspect axes with units and room for a
+/// legend of `entries` lines (see [`map_layout`]), the workspace drawn. Returns the chart
+/// and where its legend goes.
 pub(crate) fn draw_map<'a, 'b>(
     root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
     env: &Environment,
-    lo: Vec2,
-    hi: Vec2,
+    (lo, hi): (Vec2, Vec2),
+    entries: usize,
     title: &str,
-) -> Result<MapChart<'a, 'b>> {
-    let ranges = super::equal_aspect(
-        [(lo.x, lo.y), (hi.x, hi.y)].into_iter(),
-        super::PLANE_ASPECT,
-    );
+) -> Result<(MapChart<'a, 'b>, SeriesLabelPosition)> {
+    let (ranges, legend, _) = map_layout(lo, hi, entries);
     let mut chart = super::plane_chart(root, title, ranges)?;
+    draw_workspace(&mut chart, env)?;
+    Ok((chart, legend))
+}
+
+/// x and y ranges of a chart.
+type Ranges = ((f64, f64), (f64, f64));
+
+/// Plotting area of a plane figure (px), as `PLANE_ASPECT` assumes.
+const PLOT_AREA: (f64, f64) = (858.0, 480.0);
+/// Room kept for the legend of a map (px): its width beside the map, its height per entry
+/// below it.
+const LEGEND_ROOM: (f64, f64) = (330.0, 21.0);
+
+/// Equal-aspect ranges for a map of the box `lo`–`hi` with room for a legend of `entries`
+/// lines beside it (right) or below it, whichever draws the map larger. Returns the ranges,
+/// the legend's position and the scale (px per length unit).
+pub(crate) fn map_layout(lo: Vec2, hi: Vec2, entries: usize) -> (Ranges, SeriesLabelPosition, f64) {
+    let (pw, ph) = PLOT_AREA;
+    let pad = 0.04 * (hi - lo).max();
+    let (lo, hi) = (lo - Vec2::repeat(pad), hi + Vec2::repeat(pad));
+    let (w, h) = ((hi.x - lo.x).max(1e-9), (hi.y - lo.y).max(1e-9));
+    let legend_h = LEGEND_ROOM.1 * entries as f64 + 16.0;
+    let side = (ph / h).min((pw - LEGEND_ROOM.0) / w);
+    let below = ((ph - legend_h) / h).min(pw / w);
+    let scale = side.max(below);
+    let (sw, sh) = (pw / scale, ph / scale);
+    if side >= below {
+        let y0 = 0.5 * (lo.y + hi.y) - 0.5 * sh;
+        let pos = SeriesLabelPosition::Coordinate((w * scale) as i32 + 12, 8);
+        (((lo.x, lo.x + sw), (y0, y0 + sh)), pos, scale)
+    } else {
+        let x0 = 0.5 * (lo.x + hi.x) - 0.5 * sw;
+        let pos = SeriesLabelPosition::Coordinate(8, (h * scale) as i32 + 8);
+        (((x0, x0 + sw), (hi.y - sh, hi.y)), pos, scale)
+    }
+}
+
+/// Draws the boundary (outline) and the obstacles (filled, outlined) on a map.
+pub(crate) fn draw_workspace(chart: &mut MapChart, env: &Environment) -> Result<()> {
     if let Some(b) = env.boundary() {
         let v: Vec<(f64, f64)> = b.vertices().iter().map(|p| (p.x, p.y)).collect();
         let mut closed = v.clone();
@@ -73,21 +111,36 @@ pub(crate) fn draw_map<'a, 'b>(
             )))
             .map_err(draw_err)?;
     }
-    Ok(chart)
+    Ok(())
 }
 
-/// Marks escape points (a black diamond, numbered), with a legend entry.
+/// Escape points are numbered on maps only when there are at most this many (more labels
+/// would overlap).
+pub const MAX_NUMBERED_ESCAPE_POINTS: usize = 12;
+
+/// Marks escape points (a black diamond, numbered E0, E1, … when there are at most
+/// [`MAX_NUMBERED_ESCAPE_POINTS`]), with a legend entry.
 pub(crate) fn draw_escape_points(chart: &mut MapChart, points: &[EscapePoint]) -> Result<()> {
     let black = RGBColor(0, 0, 0);
+    let numbered = points.len() <= MAX_NUMBERED_ESCAPE_POINTS;
     chart
         .draw_series(points.iter().enumerate().map(|(i, e)| {
             let p = (e.position.x, e.position.y);
+            let name = if numbered {
+                format!("E{i}")
+            } else {
+                String::new()
+            };
             EmptyElement::at(p)
                 + Polygon::new(vec![(0, -6), (6, 0), (0, 6), (-6, 0)], black.filled())
-                + Text::new(format!("E{i}"), (8, -16), (FONT, TICK_SIZE).into_font())
+                + Text::new(name, (8, -16), (FONT, TICK_SIZE).into_font())
         }))
         .map_err(draw_err)?
-        .label("escape point")
+        .label(if numbered {
+            "escape point".to_string()
+        } else {
+            format!("escape point ({})", points.len())
+        })
         .legend(move |(x, y)| {
             Polygon::new(
                 vec![(x + 12, y - 5), (x + 17, y), (x + 12, y + 5), (x + 7, y)],
@@ -109,13 +162,11 @@ pub fn trajectory_chart(
     title: &str,
 ) -> Result<String> {
     let step = run.trajectory.len().div_ceil(MAX_TRAJECTORY_POINTS).max(1);
-    let samples: Vec<_> = run
-        .trajectory
-        .iter()
-        .step_by(step)
-        .chain(run.trajectory.last())
-        .copied()
-        .collect();
+    let mut samples: Vec<_> = run.trajectory.iter().step_by(step).copied().collect();
+    // The last sample, unless the stride already ends on it.
+    if !run.trajectory.len().saturating_sub(1).is_multiple_of(step) {
+        samples.extend(run.trajectory.last().copied());
+    }
     let mut lo = Vec2::repeat(f64::INFINITY);
     let mut hi = Vec2::repeat(f64::NEG_INFINITY);
     for s in &samples {
@@ -143,7 +194,7 @@ pub fn trajectory_chart(
     {
         let root = SVGBackend::with_string(&mut svg, FIGURE_SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
-        let mut chart = draw_map(&root, env, lo, hi, title)?;
+        let (mut chart, legend) = draw_map(&root, env, (lo, hi), 8, title)?;
         // Rod snapshots, light.
         let grey = RGBColor(0x99, 0x99, 0x99);
         let every = (samples.len() / ROD_SNAPSHOTS).max(1);
@@ -214,7 +265,7 @@ pub fn trajectory_chart(
         draw_escape_points(&mut chart, points)?;
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend)
             .label_font((FONT, TICK_SIZE))
             .background_style(WHITE.mix(0.9))
             .border_style(RGBColor(0xBB, 0xBB, 0xBB))
