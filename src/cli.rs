@@ -1470,14 +1470,20 @@ fn plot_all(a: &PlotAllArgs) -> Result<(), Failure> {
         "--out",
         &out,
     ]));
-    let corner = problem("convex-corner.toml");
-    let out = path("trajectory-convex-corner-greedy.svg");
+    // A random target in the pillar room: every motion, and an escape near a pillar corner
+    // (the straight-line trigger is not safe against a curving target).
+    let pillar = problem("pillar.toml");
+    let out = path("trajectory-pillar-random.svg");
     commands.push(strings(&[
         "plot",
         "trajectory",
-        &corner,
+        &pillar,
         "--adversary",
-        "greedy",
+        "random",
+        "--seed",
+        "0",
+        "--duration",
+        "22",
         "--out",
         &out,
     ]));

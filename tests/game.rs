@@ -8,7 +8,6 @@ use common::*;
 
 use std::path::PathBuf;
 
-
 /// The fields the issue lists, the ordering straight ≤ antagonistic ≤ kernel ≤ fixed sense ≤
 /// guaranteed within the kernel's reported cell, `straight` equal to `vigil bound`'s exact
 /// distance, and `paper_unsafe` saying what the numbers say.

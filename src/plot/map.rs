@@ -220,9 +220,12 @@ pub fn trajectory_chart(
                 dark.stroke_width(1),
             ))
             .map_err(draw_err)?
-            .label("observer")
+            .label("observer (dashed)")
             .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], dark.stroke_width(1))
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (6, 0)], dark.stroke_width(1))
+                    + PathElement::new(vec![(10, 0), (16, 0)], dark.stroke_width(1))
+                    + PathElement::new(vec![(20, 0), (24, 0)], dark.stroke_width(1))
             });
         // Target path, one polyline per run of the same motion.
         let mut used: Vec<MotionKind> = Vec::new();
