@@ -28,6 +28,10 @@
 //! * [`decomposition`] — regions and cells of the configuration space, recursive
 //!   elimination of escapable cells and Proposition 1; escape points with safe arcs, the
 //!   escape-distance loci and Proposition 3 (`vigil arcs`, `vigil decompose`).
+//! * [`strategy`] — the seed's online observer: reactive, rotational and compliant motion,
+//!   with the motion chosen and why.
+//! * [`simulation`] — the policy against scripted, straight, greedy and random targets, the
+//!   invariants checked every step (`vigil simulate`).
 //! * [`report`], [`plot`] — terminal tables, CSV, JSON and SVG figures.
 //! * [`cli`] — the `vigil` command line.
 //!

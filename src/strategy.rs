@@ -32,6 +32,40 @@
 //! ([`EscapeReason::Distance`]), or keeping it free would need more than Vo
 //! ([`EscapeReason::Speed`]).
 
+//!
+//! ```
+//! use vigil::geometry::RodConfig;
+//! use vigil::path::Vec2;
+//! use vigil::problem::Problem;
+//! use vigil::strategy::{MotionKind, Policy};
+//!
+//! // A square pillar in the open plane (the seed's convex corners), Vt = 1, Vo = 2, Lss = 1.
+//! let problem = Problem::from_toml(
+//!     r#"
+//! name = "pillar"
+//! vt = 1.0
+//! vo = 2.0
+//! lss = 1.0
+//! [[obstacles]]
+//! vertices = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]
+//! "#,
+//!     "pillar.toml",
+//! )?;
+//! let policy = Policy::new(&problem)?;
+//! let v = Vec2::new(0.0, -1.0); // the target runs down, at full speed
+//! let dt = 1e-3;
+//! // Far from every corner: reactive motion, the observer copies the target's velocity.
+//! let far = policy.decide(RodConfig::new(Vec2::new(10.0, 10.0), 0.0), v, dt)?;
+//! assert_eq!(far.motion, MotionKind::Reactive);
+//! assert_eq!(far.observer_velocity, v);
+//! // Beside the corner (4, 0) with the rod along the wall, pointing up: within the escape
+//! // distance, so the rod turns, and never faster than Vo allows.
+//! let near = policy.decide(RodConfig::new(Vec2::new(4.3, 0.6), 90f64.to_radians()), v, dt)?;
+//! assert_ne!(near.motion, MotionKind::Reactive);
+//! assert!(near.max_speed <= 2.0 * (1.0 + 1e-9));
+//! # Ok::<(), vigil::Error>(())
+//! ```
+
 use std::f64::consts::{PI, TAU};
 
 use serde::Serialize;

@@ -20,6 +20,39 @@
 //!   still), the velocity after which the observer's margin (distance to the escape point
 //!   minus escape distance) is smallest, a step that defeats the observer first of all;
 //! * `random` — full speed with a heading that wanders (a seeded random walk).
+//!
+//! ```
+//! use vigil::problem::Problem;
+//! use vigil::simulation::{resolve_start, simulate, Outcome, SimulationSettings, TargetModel};
+//! use vigil::strategy::Policy;
+//!
+//! // The seed's Fig. 6: a room whose short sides are under 2·Lss — no strategy exists, and
+//! // the seed's straight target escapes.
+//! let problem = Problem::from_toml(
+//!     r#"
+//! name = "rectangle"
+//! vt = 1.0
+//! vo = 2.0
+//! lss = 1.0
+//! [boundary]
+//! vertices = [[0.0, 0.0], [5.0, 0.0], [5.0, 1.6], [0.0, 1.6]]
+//! [initial]
+//! target = [2.5, 0.8]
+//! rod_angle_deg = 0.0
+//! "#,
+//!     "rectangle.toml",
+//! )?;
+//! let policy = Policy::new(&problem)?;
+//! let start = resolve_start(&problem, None, None, None)?;
+//! let settings = SimulationSettings { duration: 5.0, ..SimulationSettings::default() };
+//! let run = simulate(&policy, &TargetModel::Straight, start, &settings)?;
+//! assert!(matches!(run.outcome, Outcome::Escaped { .. }));
+//! // Up to the escape every step kept the speed, the distance and the rod's freedom.
+//! assert!(run.max_observer_speed <= problem.kinematics.vo() * (1.0 + 1e-9));
+//! assert!(run.max_distance_error <= 1e-9 * problem.kinematics.lss());
+//! assert!(run.rod_free);
+//! # Ok::<(), vigil::Error>(())
+//! ```
 
 pub mod report;
 mod target;
