@@ -182,7 +182,8 @@ pub struct LocusPair {
     pub headings: Vec<f64>,
     /// From L* of the kernel (the ray cut where it leaves free space).
     pub kernel: Vec<Option<Vec2>>,
-    /// From the exact straight-line distance ([`escape_locus`]).
+    /// From the exact straight-line distance ([`escape_locus`]); `None` where the straight
+    /// run from that start to the point would cross an obstacle.
     pub straight: Vec<Option<Vec2>>,
 }
 
@@ -595,14 +596,14 @@ impl Comparison {
             let q = self.escape[i].position;
             let half = kern.resolution().window.half_width;
             let exact = escape_locus(kin, &self.escape, i, phi, &settings)?.exact;
-            let straight: Vec<Option<Vec2>> =
+            let starts: Vec<Option<Vec2>> =
                 (0..directions).map(|k| exact.get(k).copied()).collect();
             let max = half * std::f64::consts::SQRT_2;
             let step = 0.25 * kern.resolution().cell;
             // Along each heading, from the straight-line start outwards while it is free.
             let kernel = headings
                 .iter()
-                .zip(&straight)
+                .zip(&starts)
                 .map(|(&h, s)| {
                     let dir = unit(h);
                     let from = (s.as_ref()? - q).norm();
@@ -610,6 +611,12 @@ impl Comparison {
                     kern.escape_distance_within(dir, phi, ray)
                         .map(|l| q - dir * l)
                 })
+                .collect();
+            // A straight-line start from which the straight run to the point is blocked is
+            // no start at all: the straight locus is drawn where the run is possible.
+            let straight = starts
+                .iter()
+                .map(|s| s.filter(|&p| env.segment_is_free(p, q)))
                 .collect();
             out.push(LocusPair {
                 point: i,
@@ -625,6 +632,7 @@ impl Comparison {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::PointLocation;
 
     fn quick() -> CompareSettings {
         CompareSettings {
@@ -684,6 +692,32 @@ mod tests {
                 (l - ls[0]).abs() < 2.0 * c.points[0].kernel.as_ref().unwrap().resolution.cell,
                 "{ls:?}"
             );
+        }
+        // The straight-line loci keep only starts whose straight run to the corner misses the
+        // square (checked by sampling the run), and the square hides some of them (a point
+        // whose safe arc holds φ has L = 0: its locus is the point itself, all kept).
+        let env = &problem.environment;
+        let loci = c.loci(env, &problem.kinematics, 0.3, 72).unwrap();
+        assert_eq!(loci.len(), 4);
+        let hidden: usize = loci
+            .iter()
+            .map(|l| l.straight.iter().filter(|p| p.is_none()).count())
+            .sum();
+        assert!(hidden > 0);
+        for locus in &loci {
+            let q = c.points[locus.point].position;
+            let q = Vec2::new(q[0], q[1]);
+            assert!(
+                locus.straight.iter().flatten().count() > 0,
+                "point {}",
+                locus.point
+            );
+            for p in locus.straight.iter().flatten() {
+                for i in 0..=200 {
+                    let x = *p + (q - *p) * (i as f64 / 200.0);
+                    assert_ne!(env.locate(x), PointLocation::Forbidden, "{p:?} → {q:?}");
+                }
+            }
         }
     }
 
