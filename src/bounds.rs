@@ -347,10 +347,9 @@ impl Kinematics {
             // |atan2(s, c)| ≤ π/2 and 0 < m < 1, so m sin²φ < 1.
             ellip::ellipeinc(s.atan2(c).clamp(-FRAC_PI_2, FRAC_PI_2), self.m)
         };
-        match result {
-            Ok(v) => v,
-            Err(_) => unreachable!("finite amplitude and 0 < m < 1 (Kinematics::new)"),
-        }
+        // With 0 < m < 1 (Kinematics::new) only a NaN amplitude fails: NaN in, NaN out,
+        // as for every unchecked evaluation here.
+        result.unwrap_or(f64::NAN)
     }
 
     /// E(b|m) − E(a|m) with a single evaluation of E: both amplitudes are reduced to
@@ -414,7 +413,13 @@ impl Kinematics {
             Sense::Positive => self.vo * de + self.vt * ds,
             Sense::Negative => self.vt * ds - self.vo * de,
         };
-        (self.scale * bracket).max(0.0)
+        // Rounding can leave a tiny negative time; clamp it, but let a NaN through.
+        let t = self.scale * bracket;
+        if t < 0.0 {
+            0.0
+        } else {
+            t
+        }
     }
 
     /// Checked form of [`Kinematics::time`].
@@ -636,6 +641,16 @@ mod tests {
                 assert!((t - lim).abs() / lim < 1e-6, "{d} {s}: {t} vs {lim}");
             }
         }
+    }
+
+    #[test]
+    fn non_finite_angles_give_nan_not_a_panic() {
+        let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+        assert!(k.elliptic_e(f64::NAN).is_nan());
+        assert!(k.elliptic_e_between(f64::NAN, 1.0).is_nan());
+        assert!(k.time(f64::NAN, 1.0, Sense::Positive).is_nan());
+        assert!(k.paper(f64::INFINITY, 1.0).time.is_nan());
+        assert!(k.exact(0.0, Goal::Angle(f64::NAN)).time.is_nan());
     }
 
     #[test]
