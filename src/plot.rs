@@ -5,6 +5,22 @@
 //!
 //! Every chart renders to a string, so the same input gives the same bytes.
 
+/// The legend key of a dashed line in colour `c` (stroke width 2, or `w`). Defined before
+/// the chart modules so that every one of them can use it.
+macro_rules! dashed_key {
+    ($c:expr) => {
+        dashed_key!($c, 2)
+    };
+    ($c:expr, $w:expr) => {{
+        let c = $c;
+        move |(x, y): (i32, i32)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (9, 0)], c.stroke_width($w))
+                + PathElement::new(vec![(15, 0), (24, 0)], c.stroke_width($w))
+        }
+    }};
+}
+
 mod decomposition;
 mod engine;
 mod game;
@@ -255,11 +271,7 @@ fn draw_table_chart(
         .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
         .map_err(draw_err)?
         .label("dashed: paper bound (positive sense)")
-        .legend(move |(x, y)| {
-            EmptyElement::at((x, y))
-                + PathElement::new(vec![(0, 0), (9, 0)], black.stroke_width(2))
-                + PathElement::new(vec![(15, 0), (24, 0)], black.stroke_width(2))
-        });
+        .legend(dashed_key!(black));
     chart
         .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
         .map_err(draw_err)?
@@ -304,18 +316,6 @@ const KEY_BLACK: RGBColor = RGBColor(0x30, 0x30, 0x30);
 
 fn legend_line(c: RGBColor) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
     move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3))
-}
-
-/// The legend key of a dashed line in colour `c`.
-macro_rules! dashed_key {
-    ($c:expr) => {{
-        let c = $c;
-        move |(x, y): (i32, i32)| {
-            EmptyElement::at((x, y))
-                + PathElement::new(vec![(0, 0), (9, 0)], c.stroke_width(2))
-                + PathElement::new(vec![(15, 0), (24, 0)], c.stroke_width(2))
-        }
-    }};
 }
 
 fn dashed_segment<'a, DB: DrawingBackend + 'a>(

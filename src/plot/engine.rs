@@ -245,12 +245,7 @@ pub fn convergence_chart(c: &Convergence, title: &str) -> Result<String> {
                 ))
                 .map_err(draw_err)?
                 .label("guide ∝ N⁻² (dashed)")
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (6, 0)], grey.stroke_width(1))
-                        + PathElement::new(vec![(11, 0), (17, 0)], grey.stroke_width(1))
-                        + PathElement::new(vec![(22, 0), (24, 0)], grey.stroke_width(1))
-                });
+                .legend(dashed_key!(grey, 1));
         }
         chart
             .configure_series_labels()

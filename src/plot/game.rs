@@ -153,11 +153,7 @@ pub fn game_compare_chart(
                     .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
                     .map_err(draw_err)?
                     .label("straight-line locus (dashed)")
-                    .legend(|(x, y)| {
-                        EmptyElement::at((x, y))
-                            + PathElement::new(vec![(0, 0), (9, 0)], KEY_BLACK.stroke_width(2))
-                            + PathElement::new(vec![(15, 0), (24, 0)], KEY_BLACK.stroke_width(2))
-                    });
+                    .legend(dashed_key!(KEY_BLACK));
             }
         }
         for (i, e) in c.escape_points().iter().enumerate() {

@@ -221,12 +221,7 @@ pub fn trajectory_chart(
             ))
             .map_err(draw_err)?
             .label("observer (dashed)")
-            .legend(move |(x, y)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (6, 0)], dark.stroke_width(1))
-                    + PathElement::new(vec![(10, 0), (16, 0)], dark.stroke_width(1))
-                    + PathElement::new(vec![(20, 0), (24, 0)], dark.stroke_width(1))
-            });
+            .legend(dashed_key!(dark, 1));
         // Target path, one polyline per run of the same motion.
         let mut used: Vec<MotionKind> = Vec::new();
         let mut i = 0;
