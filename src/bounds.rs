@@ -225,6 +225,13 @@ pub struct Kinematics {
     scale: f64,
 }
 
+/// φ = nπ + r with |r| ≤ π/2: (n, r), for E(φ|m) = 2n·E(m) + E(r|m).
+#[inline]
+fn reduce_amplitude(phi: f64) -> (f64, f64) {
+    let n = (phi / PI).round();
+    (n, (phi - n * PI).clamp(-FRAC_PI_2, FRAC_PI_2))
+}
+
 /// Bulirsch's `el2` evaluates E(φ|m) from tan φ about 30 % faster than Carlson's
 /// `ellipeinc` but loses digits as the complementary modulus kc = √(1 − m) → 0 (measured
 /// against `ellipeinc`: 3e-15 at m = 0.95, 1.5e-14 at 0.99, 1e-11 at 1 − 1e-6); vigil uses it
@@ -329,11 +336,7 @@ impl Kinematics {
     /// every real amplitude: φ = nπ + r with |r| ≤ π/2 and E(φ|m) = 2n·E(m) + E(r|m).
     #[inline]
     pub fn elliptic_e(&self, phi: f64) -> f64 {
-        if phi.abs() <= FRAC_PI_2 {
-            return self.elliptic_e_reduced(phi.sin(), phi.cos());
-        }
-        let n = (phi / PI).round();
-        let r = (phi - n * PI).clamp(-FRAC_PI_2, FRAC_PI_2);
+        let (n, r) = reduce_amplitude(phi);
         2.0 * n * self.e_complete + self.elliptic_e_reduced(r.sin(), r.cos())
     }
 
@@ -359,12 +362,8 @@ impl Kinematics {
     /// cos σ = (cos u cos v − sin u sin v Δ(u) Δ(v))/D, joins E(r_b) and E(−r_a) (E is
     /// odd); |σ| ≤ π. Also avoids the cancellation of E(b) − E(a) for nearby amplitudes.
     pub fn elliptic_e_between(&self, a: f64, b: f64) -> f64 {
-        let reduce = |phi: f64| {
-            let n = (phi / PI).round();
-            (n, (phi - n * PI).clamp(-FRAC_PI_2, FRAC_PI_2))
-        };
-        let (na, ra) = reduce(a);
-        let (nb, rb) = reduce(b);
+        let (na, ra) = reduce_amplitude(a);
+        let (nb, rb) = reduce_amplitude(b);
         let m = self.m;
         let (su, cu) = rb.sin_cos();
         let (sv, cv) = (-ra).sin_cos();
