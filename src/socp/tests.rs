@@ -1,6 +1,6 @@
 use super::*;
 use crate::bounds::{Goal, Kinematics};
-use crate::plane::{SafeArc, Sense};
+use crate::plane::{unit, unit_perp, SafeArc, Sense};
 use std::f64::consts::{PI, TAU};
 
 fn bracket(outcome: SocpOutcome) -> Bracket {
