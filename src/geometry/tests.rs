@@ -1,5 +1,6 @@
 use super::*;
-use crate::plane::unit;
+use crate::plane::{unit, wrap_2pi};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 fn v(x: f64, y: f64) -> Vec2 {
     Vec2::new(x, y)
