@@ -67,6 +67,7 @@ use serde::Serialize;
 use crate::error::{Error, Parameter, Result};
 use crate::geometry::{Contact, Environment, FreeArc};
 use crate::plane::Vec2;
+use sample::Labelled;
 
 pub use escape::{
     assess, assess_with, escape_loci, escape_locus, escape_points, fastest_rotation,
@@ -293,6 +294,35 @@ pub fn decompose_with(
     settings: &DecompositionSettings,
 ) -> Result<Decomposition> {
     settings.validate()?;
+    let (lo, hi) = sample_box(env, settings)?;
+    let lab = sample::label_grid(env, lo, hi, settings);
+    let (regions, mut cells, first_cell) = regions_and_cells(env, &lab);
+    let (boundaries, routes) = boundaries_and_routes(&lab, &regions, &first_cell, cells.len());
+    let decision = eliminate_and_decide(&routes, &regions, &mut cells);
+    let diagnostics = Diagnostics {
+        unsampled_labels: lab.unsampled.len(),
+        indirect_links: lab.indirect_links,
+        direct_links: lab.links.len(),
+        fragments_merged: lab.fragments_merged,
+    };
+    Ok(Decomposition {
+        settings: *settings,
+        regions,
+        cells,
+        boundaries,
+        decision,
+        diagnostics,
+        grid: lab.grid,
+        routes,
+    })
+}
+
+/// The box to sample: the environment's bounding box grown by the margin.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `samples-per-lss` when the grid would exceed
+/// [`DecompositionSettings::max_samples`].
+fn sample_box(env: &Environment, settings: &DecompositionSettings) -> Result<(Vec2, Vec2)> {
     let l = env.lss();
     let (lo, hi) = env.bounding_box(settings.margin * l);
     let step = l / settings.samples_per_lss;
@@ -307,10 +337,13 @@ pub fn decompose_with(
             settings.samples_per_lss,
         ));
     }
-    let lab = sample::label_grid(env, lo, hi, settings);
-    let cell_area = lab.grid.spacing.0 * lab.grid.spacing.1;
+    Ok((lo, hi))
+}
 
-    // Regions and cells.
+/// One region per component and one cell per arc of its label, with the arcs at the
+/// region's representative point; also each region's first cell id.
+fn regions_and_cells(env: &Environment, lab: &Labelled) -> (Vec<Region>, Vec<Cell>, Vec<usize>) {
+    let cell_area = lab.grid.spacing.0 * lab.grid.spacing.1;
     let mut regions = Vec::with_capacity(lab.comp_label.len());
     let mut cells = Vec::new();
     let mut first_cell = Vec::with_capacity(lab.comp_label.len());
@@ -342,10 +375,19 @@ pub fn decompose_with(
             representative: rep,
         });
     }
+    (regions, cells, first_cell)
+}
 
-    // Boundary stretches and escape routes.
+/// The boundary stretches (one per group of links with the same regions and continuation
+/// pattern) and every cell's escape routes across them.
+fn boundaries_and_routes(
+    lab: &Labelled,
+    regions: &[Region],
+    first_cell: &[usize],
+    cell_count: usize,
+) -> (Vec<Boundary>, Vec<Vec<Route>>) {
     let mut boundaries = Vec::new();
-    let mut routes: Vec<Vec<Route>> = vec![Vec::new(); cells.len()];
+    let mut routes: Vec<Vec<Route>> = vec![Vec::new(); cell_count];
     for ((a, b, pairs), members) in sample::group_links(&lab.links) {
         let id = boundaries.len();
         let (a, b) = (a as usize, b as usize);
@@ -369,35 +411,51 @@ pub fn decompose_with(
                 .collect();
             routes[k].push(Route { boundary: id, to });
         }
-        let inner: Vec<(Vec2, Vec2)> = members
-            .iter()
-            .map(|&i| {
-                let l = &lab.links[i];
-                if l.comps.0 as usize == a {
-                    l.inner
-                } else {
-                    (l.inner.1, l.inner.0)
-                }
-            })
-            .collect();
-        let points: Vec<Vec2> = inner.iter().map(|(p, q)| (p + q) * 0.5).collect();
-        let mean = points.iter().fold(Vec2::zeros(), |s, p| s + p) / points.len() as f64;
-        let best = (0..points.len())
-            .min_by(|&i, &j| {
-                (points[i] - mean)
-                    .norm()
-                    .total_cmp(&(points[j] - mean).norm())
-            })
-            .unwrap_or(0);
-        boundaries.push(Boundary {
-            regions: (a, b),
-            continuation,
-            representative: points[best],
-            sides: inner[best],
-            points,
-        });
+        boundaries.push(stretch(lab, (a, b), continuation, &members));
     }
-    let rounds = eliminate_rounds(&routes);
+    (boundaries, routes)
+}
+
+/// The boundary stretch between regions `a` and `b` made of the links `members`: its points
+/// (the midpoints of the located crossings) and the one nearest their mean.
+fn stretch(
+    lab: &Labelled,
+    (a, b): (usize, usize),
+    continuation: Vec<(usize, usize)>,
+    members: &[usize],
+) -> Boundary {
+    let inner: Vec<(Vec2, Vec2)> = members
+        .iter()
+        .map(|&i| {
+            let l = &lab.links[i];
+            if l.comps.0 as usize == a {
+                l.inner
+            } else {
+                (l.inner.1, l.inner.0)
+            }
+        })
+        .collect();
+    let points: Vec<Vec2> = inner.iter().map(|(p, q)| (p + q) * 0.5).collect();
+    let mean = points.iter().fold(Vec2::zeros(), |s, p| s + p) / points.len() as f64;
+    let best = (0..points.len())
+        .min_by(|&i, &j| {
+            (points[i] - mean)
+                .norm()
+                .total_cmp(&(points[j] - mean).norm())
+        })
+        .unwrap_or(0);
+    Boundary {
+        regions: (a, b),
+        continuation,
+        representative: points[best],
+        sides: inner[best],
+        points,
+    }
+}
+
+/// Runs the recursive elimination, marks the cells it removes and decides Proposition 1.
+fn eliminate_and_decide(routes: &[Vec<Route>], regions: &[Region], cells: &mut [Cell]) -> Decision {
+    let rounds = eliminate_rounds(routes);
     for (c, round) in cells.iter_mut().zip(&rounds) {
         c.alive = round.is_none();
         c.eliminated_in_round = *round;
@@ -407,27 +465,11 @@ pub fn decompose_with(
         .filter(|r| r.cells.iter().all(|&k| !cells[k].alive))
         .map(|r| r.id)
         .collect();
-    let decision = if lost.is_empty() {
+    if lost.is_empty() {
         Decision::StrategyMayExist
     } else {
         Decision::NoStrategy { lost_regions: lost }
-    };
-    let diagnostics = Diagnostics {
-        unsampled_labels: lab.unsampled.len(),
-        indirect_links: lab.indirect_links,
-        direct_links: lab.links.len(),
-        fragments_merged: lab.fragments_merged,
-    };
-    Ok(Decomposition {
-        settings: *settings,
-        regions,
-        cells,
-        boundaries,
-        decision,
-        diagnostics,
-        grid: lab.grid,
-        routes,
-    })
+    }
 }
 
 impl Decomposition {

@@ -173,6 +173,62 @@ impl UnionFind {
     }
 }
 
+/// The sample lattice: `nx × ny` samples from `lo` at `spacing`, sample k = j·nx + i at
+/// (i, j).
+#[derive(Debug, Clone, Copy)]
+struct Lattice {
+    lo: Vec2,
+    spacing: (f64, f64),
+    nx: usize,
+    ny: usize,
+}
+
+impl Lattice {
+    /// The lattice over [lo, hi] at about `step` (at least two samples each way).
+    fn new(lo: Vec2, hi: Vec2, step: f64) -> Self {
+        let nx = (((hi.x - lo.x) / step).ceil() as usize).max(2);
+        let ny = (((hi.y - lo.y) / step).ceil() as usize).max(2);
+        let spacing = ((hi.x - lo.x) / nx as f64, (hi.y - lo.y) / ny as f64);
+        Lattice {
+            lo,
+            spacing,
+            nx,
+            ny,
+        }
+    }
+
+    /// Number of samples.
+    fn len(self) -> usize {
+        self.nx * self.ny
+    }
+
+    /// Position of sample k.
+    fn point(self, k: usize) -> Vec2 {
+        sample_point(self.lo, self.spacing, k % self.nx, k / self.nx)
+    }
+}
+
+/// Links between neighbouring samples that an edge crosses: horizontal (k, k+1) in `h`,
+/// vertical (k, k+nx) in `v`.
+struct Cuts {
+    h: Vec<bool>,
+    v: Vec<bool>,
+}
+
+/// The samples' label ids (or [`FORBIDDEN`]), the interned labels and the interner.
+type SampleLabels = (Vec<u32>, Vec<LabelKey>, HashMap<LabelKey, u32>);
+
+/// Components of equal labels: each sample's component (or [`FORBIDDEN`]), each
+/// component's label id and sample count.
+struct Components {
+    comp: Vec<u32>,
+    label: Vec<u32>,
+    samples: Vec<usize>,
+}
+
+/// The located boundary crossings, the number of indirect links and the unsampled labels.
+type Crossings = (Vec<Link>, usize, BTreeSet<LabelKey>);
+
 /// Labels the grid, finds components, merges fragments and locates boundaries.
 pub(super) fn label_grid(
     env: &Environment,
@@ -181,13 +237,50 @@ pub(super) fn label_grid(
     s: &DecompositionSettings,
 ) -> Labelled {
     let l = env.lss();
-    let step = l / s.samples_per_lss;
-    let nx = (((hi.x - lo.x) / step).ceil() as usize).max(2);
-    let ny = (((hi.y - lo.y) / step).ceil() as usize).max(2);
-    let spacing = ((hi.x - lo.x) / nx as f64, (hi.y - lo.y) / ny as f64);
-    let n = nx * ny;
-
+    let lat = Lattice::new(lo, hi, l / s.samples_per_lss);
     // 1. Labels, row by row in parallel, interned in row order (deterministic ids).
+    let (ids, labels, interner) = label_samples(env, lat);
+    // 2. Links that cross an edge (a thin wall between two samples) do not connect.
+    let cuts = cut_links(env, lat);
+    // 3. Components of equal labels over uncut links.
+    let mut uf = join_equal_neighbours(&ids, &cuts, lat);
+    // 4. Fragments: the thin tips of regions (near tangencies) fall apart into a few lone
+    // samples. A small component joins a same-label component when a straight segment
+    // between them carries that label all along.
+    let fragments_merged = merge_fragments(env, &ids, &mut uf, lat, s);
+    // 5. Components in row-major order of first sample.
+    let comps = components(&ids, &mut uf);
+    let comp_rep = representatives(&comps.comp, comps.label.len(), lat);
+    // 6. Boundaries: bisect every link between different components.
+    let (links, indirect_links, unsampled) =
+        locate_boundaries(env, &interner, &ids, &comps.comp, &cuts, lat, s);
+    let region = comps
+        .comp
+        .iter()
+        .map(|&c| (c != FORBIDDEN).then_some(c))
+        .collect();
+    Labelled {
+        grid: SampleGrid {
+            origin: lo,
+            spacing: lat.spacing,
+            size: (lat.nx, lat.ny),
+            region,
+        },
+        labels,
+        comp_label: comps.label,
+        comp_samples: comps.samples,
+        comp_rep,
+        links,
+        indirect_links,
+        unsampled,
+        fragments_merged,
+    }
+}
+
+/// Labels every sample (rows in parallel, each with its own table) and interns the rows'
+/// labels in row order, so that label ids do not depend on the scheduling.
+fn label_samples(env: &Environment, lat: Lattice) -> SampleLabels {
+    let (nx, ny) = (lat.nx, lat.ny);
     let rows: Vec<(Vec<u32>, Vec<LabelKey>)> = (0..ny)
         .into_par_iter()
         .map(|j| {
@@ -196,7 +289,7 @@ pub(super) fn label_grid(
             let mut table = Vec::new();
             let ids = (0..nx)
                 .map(|i| {
-                    env.free_arcs_into(sample_point(lo, spacing, i, j), &mut arcs);
+                    env.free_arcs_into(sample_point(lat.lo, lat.spacing, i, j), &mut arcs);
                     if arcs.location() != PointLocation::Free {
                         return FORBIDDEN;
                     }
@@ -212,7 +305,7 @@ pub(super) fn label_grid(
         .collect();
     let mut interner: HashMap<LabelKey, u32> = HashMap::new();
     let mut labels: Vec<LabelKey> = Vec::new();
-    let mut ids = Vec::with_capacity(n);
+    let mut ids = Vec::with_capacity(lat.len());
     for (row, table) in rows {
         let global: Vec<u32> = table
             .into_iter()
@@ -231,33 +324,33 @@ pub(super) fn label_grid(
             }
         }));
     }
+    (ids, labels, interner)
+}
 
-    // 2. Links that cross an edge (a thin wall between two samples) do not connect.
-    let (cut_h, cut_v) = cut_links(env, lo, spacing, nx, ny);
-
-    // 3. Components of equal labels over uncut links.
-    let mut uf = UnionFind::new(n);
+/// Joins every sample with its right and upper neighbours of the same label over uncut links.
+fn join_equal_neighbours(ids: &[u32], cuts: &Cuts, lat: Lattice) -> UnionFind {
+    let (nx, ny) = (lat.nx, lat.ny);
+    let mut uf = UnionFind::new(lat.len());
     for j in 0..ny {
         for i in 0..nx {
             let k = j * nx + i;
             if ids[k] == FORBIDDEN {
                 continue;
             }
-            if i + 1 < nx && ids[k + 1] == ids[k] && !cut_h[k] {
+            if i + 1 < nx && ids[k + 1] == ids[k] && !cuts.h[k] {
                 uf.union(k as u32, (k + 1) as u32);
             }
-            if j + 1 < ny && ids[k + nx] == ids[k] && !cut_v[k] {
+            if j + 1 < ny && ids[k + nx] == ids[k] && !cuts.v[k] {
                 uf.union(k as u32, (k + nx) as u32);
             }
         }
     }
+    uf
+}
 
-    // 4. Fragments: the thin tips of regions (near tangencies) fall apart into a few lone
-    // samples. A small component joins a same-label component when a straight segment
-    // between them carries that label all along.
-    let fragments_merged = merge_fragments(env, &ids, &mut uf, lo, spacing, nx, ny, s);
-
-    // 5. Components in row-major order of first sample.
+/// Numbers the components in row-major order of their first sample.
+fn components(ids: &[u32], uf: &mut UnionFind) -> Components {
+    let n = ids.len();
     let mut comp_of_root: HashMap<u32, u32> = HashMap::new();
     let mut comp = vec![FORBIDDEN; n];
     let mut comp_label = Vec::new();
@@ -275,34 +368,34 @@ pub(super) fn label_grid(
         comp[k] = c;
         comp_samples[c as usize] += 1;
     }
-    let comp_rep = representatives(&comp, comp_label.len(), lo, spacing, nx, ny);
+    Components {
+        comp,
+        label: comp_label,
+        samples: comp_samples,
+    }
+}
 
-    // 6. Boundaries: bisect every link between different components.
-    let pairs: Vec<(usize, usize)> = (0..ny)
-        .flat_map(|j| (0..nx).map(move |i| (i, j)))
-        .flat_map(|(i, j)| {
-            let k = j * nx + i;
-            let mut v = Vec::with_capacity(2);
-            if i + 1 < nx && !cut_h[k] {
-                v.push((k, k + 1));
-            }
-            if j + 1 < ny && !cut_v[k] {
-                v.push((k, k + nx));
-            }
-            v
-        })
-        .filter(|&(a, b)| comp[a] != FORBIDDEN && comp[b] != FORBIDDEN && comp[a] != comp[b])
-        .collect();
-    let point = |k: usize| sample_point(lo, spacing, k % nx, k / nx);
-    let tol = s.boundary_tolerance * l;
+/// Bisects every uncut link between samples of different components (in parallel) and
+/// sorts the outcomes into direct crossings, indirect links and unsampled labels.
+fn locate_boundaries(
+    env: &Environment,
+    interner: &HashMap<LabelKey, u32>,
+    ids: &[u32],
+    comp: &[u32],
+    cuts: &Cuts,
+    lat: Lattice,
+    s: &DecompositionSettings,
+) -> Crossings {
+    let pairs = crossing_links(comp, cuts, lat);
+    let tol = s.boundary_tolerance * env.lss();
     let kinds: Vec<LinkKind> = pairs
         .par_iter()
         .map(|&(a, b)| {
             bisect_link(
                 env,
-                &interner,
-                (point(a), ids[a], comp[a]),
-                (point(b), ids[b], comp[b]),
+                interner,
+                (lat.point(a), ids[a], comp[a]),
+                (lat.point(b), ids[b], comp[b]),
                 tol,
                 s.min_overlap,
             )
@@ -320,37 +413,33 @@ pub(super) fn label_grid(
             }
         }
     }
+    (links, indirect_links, unsampled)
+}
 
-    let region = comp
-        .iter()
-        .map(|&c| (c != FORBIDDEN).then_some(c))
-        .collect();
-    Labelled {
-        grid: SampleGrid {
-            origin: lo,
-            spacing,
-            size: (nx, ny),
-            region,
-        },
-        labels,
-        comp_label,
-        comp_samples,
-        comp_rep,
-        links,
-        indirect_links,
-        unsampled,
-        fragments_merged,
-    }
+/// The uncut links (k, k+1) and (k, k+nx) between samples of different components, in
+/// row-major order.
+fn crossing_links(comp: &[u32], cuts: &Cuts, lat: Lattice) -> Vec<(usize, usize)> {
+    let (nx, ny) = (lat.nx, lat.ny);
+    (0..ny)
+        .flat_map(|j| (0..nx).map(move |i| (i, j)))
+        .flat_map(|(i, j)| {
+            let k = j * nx + i;
+            let mut v = Vec::with_capacity(2);
+            if i + 1 < nx && !cuts.h[k] {
+                v.push((k, k + 1));
+            }
+            if j + 1 < ny && !cuts.v[k] {
+                v.push((k, k + nx));
+            }
+            v
+        })
+        .filter(|&(a, b)| comp[a] != FORBIDDEN && comp[b] != FORBIDDEN && comp[a] != comp[b])
+        .collect()
 }
 
 /// Marks the horizontal links (k, k+1) and vertical links (k, k+nx) that an edge crosses.
-fn cut_links(
-    env: &Environment,
-    lo: Vec2,
-    (hx, hy): (f64, f64),
-    nx: usize,
-    ny: usize,
-) -> (Vec<bool>, Vec<bool>) {
+fn cut_links(env: &Environment, lat: Lattice) -> Cuts {
+    let (lo, (hx, hy), nx, ny) = (lat.lo, lat.spacing, lat.nx, lat.ny);
     let mut cut_h = vec![false; nx * ny];
     let mut cut_v = vec![false; nx * ny];
     for (_, poly) in env.polygons() {
@@ -379,20 +468,20 @@ fn cut_links(
             }
         }
     }
-    (cut_h, cut_v)
+    Cuts { h: cut_h, v: cut_v }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Merges each component of fewer than `fragment_samples` samples into a same-label
+/// component within `fragment_radius` when the straight segment to it carries the label all
+/// along and is free; returns the number of merges.
 fn merge_fragments(
     env: &Environment,
     ids: &[u32],
     uf: &mut UnionFind,
-    lo: Vec2,
-    spacing: (f64, f64),
-    nx: usize,
-    ny: usize,
+    lat: Lattice,
     s: &DecompositionSettings,
 ) -> usize {
+    let (lo, spacing, nx, ny) = (lat.lo, lat.spacing, lat.nx, lat.ny);
     let n = ids.len();
     let mut merged = 0;
     let radius = s.fragment_radius as isize;
@@ -449,15 +538,9 @@ fn merge_fragments(
 
 /// For each component, its sample farthest (in grid steps) from any other component,
 /// forbidden space or the grid's edge; ties go to the first in row-major order.
-fn representatives(
-    comp: &[u32],
-    count: usize,
-    lo: Vec2,
-    spacing: (f64, f64),
-    nx: usize,
-    ny: usize,
-) -> Vec<Vec2> {
-    let n = nx * ny;
+fn representatives(comp: &[u32], count: usize, lat: Lattice) -> Vec<Vec2> {
+    let (nx, ny) = (lat.nx, lat.ny);
+    let n = lat.len();
     let big = u32::MAX / 2;
     let mut d = vec![big; n];
     for j in 0..ny {
@@ -507,9 +590,7 @@ fn representatives(
             best[c as usize] = (d[k], k);
         }
     }
-    best.into_iter()
-        .map(|(_, k)| sample_point(lo, spacing, k % nx, k / nx))
-        .collect()
+    best.into_iter().map(|(_, k)| lat.point(k)).collect()
 }
 
 /// Bisects the segment between two samples of different components down to `tol`.
