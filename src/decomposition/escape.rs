@@ -129,53 +129,11 @@ pub fn escape_points(
             safe_arcs: env.vertex_safe_arcs(&v),
         });
     }
-    let mut escaping: Vec<Vec<usize>> = vec![Vec::new(); d.boundaries.len()];
-    for c in d.cells.iter().filter(|c| !c.alive) {
-        for b in d.escape_routes(c.id) {
-            escaping[b].push(c.id);
-        }
-    }
-    for (bi, cells) in escaping.into_iter().enumerate() {
+    for (bi, cells) in escaping_cells(d).into_iter().enumerate() {
         if cells.is_empty() {
             continue;
         }
-        let b = &d.boundaries[bi];
-        let arcs_of = |p: Vec2, region: usize| -> Vec<(usize, FreeArc)> {
-            let cell_ids = &d.regions[region].cells;
-            let a = env.free_arcs(p);
-            let (_, offset) = super::sample::label_of(a.arcs());
-            let n = a.arcs().len();
-            if n != cell_ids.len() {
-                return Vec::new();
-            }
-            a.arcs()
-                .iter()
-                .enumerate()
-                .map(|(i, arc)| (cell_ids[(i + n - offset) % n], *arc))
-                .collect()
-        };
-        let side0 = arcs_of(b.sides.0, b.regions.0);
-        let side1 = arcs_of(b.sides.1, b.regions.1);
-        let mut safe = Vec::new();
-        for &(x, y) in &b.continuation {
-            if !(d.cells[x].alive && d.cells[y].alive) {
-                continue;
-            }
-            let ax = side0.iter().find(|(k, _)| *k == x);
-            let ay = side1.iter().find(|(k, _)| *k == y);
-            if let (Some((_, ax)), Some((_, ay))) = (ax, ay) {
-                intersect_arcs(ax, ay.start(), ay.len(), &mut safe);
-            }
-        }
-        out.push(EscapePoint {
-            kind: EscapeKind::EscapableCells {
-                boundary: bi,
-                cells,
-            },
-            position: b.representative,
-            extent: b.points.clone(),
-            safe_arcs: normalise(safe),
-        });
+        out.push(boundary_escape(env, d, bi, cells));
     }
     for e in declared {
         let safe_arcs = match e.safe_arc {
@@ -195,6 +153,72 @@ pub fn escape_points(
         });
     }
     out
+}
+
+/// Per boundary stretch, the eliminated cells that escape across it.
+fn escaping_cells(d: &Decomposition) -> Vec<Vec<usize>> {
+    let mut escaping: Vec<Vec<usize>> = vec![Vec::new(); d.boundaries.len()];
+    for c in d.cells.iter().filter(|c| !c.alive) {
+        for b in d.escape_routes(c.id) {
+            escaping[b].push(c.id);
+        }
+    }
+    escaping
+}
+
+/// The escape point of boundary stretch `bi` across which `cells` escape: its safe arcs are
+/// where the surviving cells on its two sides continue each other.
+fn boundary_escape(
+    env: &Environment,
+    d: &Decomposition,
+    bi: usize,
+    cells: Vec<usize>,
+) -> EscapePoint {
+    let b = &d.boundaries[bi];
+    let side0 = cell_arcs(env, d, b.sides.0, b.regions.0);
+    let side1 = cell_arcs(env, d, b.sides.1, b.regions.1);
+    let mut safe = Vec::new();
+    for &(x, y) in &b.continuation {
+        if !(d.cells[x].alive && d.cells[y].alive) {
+            continue;
+        }
+        let ax = side0.iter().find(|(k, _)| *k == x);
+        let ay = side1.iter().find(|(k, _)| *k == y);
+        if let (Some((_, ax)), Some((_, ay))) = (ax, ay) {
+            intersect_arcs(ax, ay.start(), ay.len(), &mut safe);
+        }
+    }
+    EscapePoint {
+        kind: EscapeKind::EscapableCells {
+            boundary: bi,
+            cells,
+        },
+        position: b.representative,
+        extent: b.points.clone(),
+        safe_arcs: normalise(safe),
+    }
+}
+
+/// The free arcs at `p` with the cells of `region` they belong to (none when the arc count
+/// differs from the region's cell count).
+fn cell_arcs(
+    env: &Environment,
+    d: &Decomposition,
+    p: Vec2,
+    region: usize,
+) -> Vec<(usize, FreeArc)> {
+    let cell_ids = &d.regions[region].cells;
+    let a = env.free_arcs(p);
+    let (_, offset) = super::sample::label_of(a.arcs());
+    let n = a.arcs().len();
+    if n != cell_ids.len() {
+        return Vec::new();
+    }
+    a.arcs()
+        .iter()
+        .enumerate()
+        .map(|(i, arc)| (cell_ids[(i + n - offset) % n], *arc))
+        .collect()
 }
 
 fn arc(start: f64, end: f64) -> FreeArc {

@@ -130,10 +130,22 @@ fn segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     (p - (a + d * t)).norm()
 }
 
+/// Every candidate critical curve of `env`, in the order reach lines, vertex circles, edge
+/// extensions, vertex pairs, conchoids (see [`Environment::critical_curves`]).
 pub(super) fn critical_curves(env: &Environment, samples: usize) -> Vec<CriticalCurve> {
-    let l = env.lss();
     let samples = samples.max(3);
     let mut out = Vec::new();
+    reach_lines(env, &mut out);
+    vertex_circles(env, samples, &mut out);
+    edge_extensions(env, &mut out);
+    vertex_pairs(env, &mut out);
+    conchoids(env, samples, &mut out);
+    out
+}
+
+/// Each edge's parallel at distance Lss on the free side.
+fn reach_lines(env: &Environment, out: &mut Vec<CriticalCurve>) {
+    let l = env.lss();
     for e in &env.edges {
         let away = if e.forbidden_left { -e.nl } else { e.nl };
         out.push(CriticalCurve {
@@ -141,6 +153,11 @@ pub(super) fn critical_curves(env: &Environment, samples: usize) -> Vec<Critical
             points: vec![e.a + away * l, e.b + away * l],
         });
     }
+}
+
+/// The circle of radius Lss about each vertex, with `samples` + 1 points.
+fn vertex_circles(env: &Environment, samples: usize, out: &mut Vec<CriticalCurve>) {
+    let l = env.lss();
     for v in &env.vertices {
         out.push(CriticalCurve {
             kind: CurveKind::VertexCircle { vertex: v.contact },
@@ -149,6 +166,11 @@ pub(super) fn critical_curves(env: &Environment, samples: usize) -> Vec<Critical
                 .collect(),
         });
     }
+}
+
+/// Each edge extended by Lss beyond both of its vertices.
+fn edge_extensions(env: &Environment, out: &mut Vec<CriticalCurve>) {
+    let l = env.lss();
     for e in &env.edges {
         for (vertex, at, other) in [(e.va, e.a, e.b), (e.vb, e.b, e.a)] {
             let dir = (at - other).normalize();
@@ -161,6 +183,12 @@ pub(super) fn critical_curves(env: &Environment, samples: usize) -> Vec<Critical
             });
         }
     }
+}
+
+/// For two non-adjacent vertices closer than Lss, the segment from the near one away from
+/// the far one, of length Lss minus their gap.
+fn vertex_pairs(env: &Environment, out: &mut Vec<CriticalCurve>) {
+    let l = env.lss();
     let adjacent = |i: usize, j: usize| {
         env.edges
             .iter()
@@ -182,6 +210,12 @@ pub(super) fn critical_curves(env: &Environment, samples: usize) -> Vec<Critical
             });
         }
     }
+}
+
+/// For each vertex and each edge not at it, the conchoid over the part of the edge within
+/// Lss of the vertex, sampled with `samples` points.
+fn conchoids(env: &Environment, samples: usize, out: &mut Vec<CriticalCurve>) {
+    let l = env.lss();
     for (i, v) in env.vertices.iter().enumerate() {
         for e in &env.edges {
             if e.ia == i || e.ib == i {
@@ -221,5 +255,4 @@ pub(super) fn critical_curves(env: &Environment, samples: usize) -> Vec<Critical
             });
         }
     }
-    out
 }
