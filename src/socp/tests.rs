@@ -39,7 +39,11 @@ fn brackets_closed_form_over_grid() {
                     if ex > 0.0 {
                         let gap = (up - lo) / ex;
                         worst_gap = worst_gap.max(gap);
-                        assert!(gap <= 1e-3, "ratio {ratio} {i0}->{i1} {sense}: gap {gap:e}");
+                        // The README's figure: at most 6.1e-4 over this grid.
+                        assert!(
+                            gap <= 6.1e-4,
+                            "ratio {ratio} {i0}->{i1} {sense}: gap {gap:e}"
+                        );
                     }
                 }
             }
@@ -75,6 +79,50 @@ fn convergence_orders() {
     eprintln!("lower errors {lo_err:?} order {pl:.3}; upper errors {up_err:?} order {pu:.3}");
     assert!((1.8..=2.2).contains(&pl), "lower-bound order {pl}");
     assert!((1.8..=2.2).contains(&pu), "upper-bound order {pu}");
+}
+
+/// Both bounds converge as N⁻² on every case, not only one: seven requirements (speed
+/// ratios 0.05 to 0.99, rotations of 57° to 344°, both senses), N = 64 … 1024, fitted
+/// orders within 0.015 of 2 (measured 1.987 to 2.000). The solver's tolerances are tightened
+/// to 1e-11 so that its own error (about 1e-8 of the time at the default settings, which
+/// flattens the fit at N = 1024 to as little as 1.62) stays below the discretisation's.
+#[test]
+fn convergence_orders_over_cases() {
+    let settings = with_tolerance(1e-11);
+    let ns = [64, 128, 256, 512, 1024];
+    let (mut lowest, mut highest) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(ratio, t0, t1, sense) in &[
+        (0.75, -0.5, 2.6, Sense::Positive),
+        (0.25, 0.0, 1.0, Sense::Positive),
+        (0.5, 0.3, 4.0, Sense::Positive),
+        (0.9, 0.0, -2.0, Sense::Negative),
+        (0.99, 1.0, 2.0, Sense::Positive),
+        (0.05, 0.0, 6.0, Sense::Positive),
+        (0.6, 2.0, 0.5, Sense::Negative),
+    ] {
+        let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+        let exact = k.in_sense(t0, Goal::Angle(t1), sense).time;
+        let (mut lo_err, mut up_err) = (Vec::new(), Vec::new());
+        for &n in &ns {
+            let s = SocpSettings {
+                headings: n,
+                ..settings.clone()
+            };
+            let b = bracket(free_space(&k, t0, Goal::Angle(t1), sense.into(), &s).unwrap());
+            lo_err.push((exact - b.lower.time) / exact);
+            up_err.push((b.upper.time - exact) / exact);
+        }
+        for (which, errs) in [("lower", &lo_err), ("upper", &up_err)] {
+            let p = crate::table::fit_order(&ns, errs);
+            lowest = lowest.min(p);
+            highest = highest.max(p);
+            assert!(
+                (p - 2.0).abs() <= 0.015,
+                "ratio {ratio} {t0}->{t1} {sense}: {which} order {p} ({errs:?})"
+            );
+        }
+    }
+    eprintln!("fitted orders from {lowest:.4} to {highest:.4}");
 }
 
 /// The observer speed along the upper schedule, sampled densely and computed from the
@@ -371,6 +419,13 @@ fn windows_force_a_wait() {
         b.lower.time,
         b.upper.time
     );
+    // The bracket itself is narrow: measured (upper − lower)/lower = 6.8e-6.
+    assert!(
+        b.upper.time - b.lower.time <= 1e-4 * b.lower.time,
+        "width of [{}, {}]",
+        b.lower.time,
+        b.upper.time
+    );
     // The schedule waits for the window to open and respects every window.
     let first_inside = b.upper.nodes.iter().find(|n| n.phi >= deg(60.0)).unwrap();
     assert!(first_inside.arrive >= 4.0);
@@ -417,6 +472,13 @@ fn windows_force_the_other_way() {
     );
     let tol = 0.01 + 0.01 * dp;
     assert!(b.lower.time <= dp + tol && dp <= b.upper.time + tol);
+    // The bracket itself is narrow: measured (upper − lower)/lower = 5.5e-5.
+    assert!(
+        b.upper.time - b.lower.time <= 1e-4 * b.lower.time,
+        "width of [{}, {}]",
+        b.lower.time,
+        b.upper.time
+    );
     // Only positive: the windows make it impossible.
     let pos_only = RotationProblem {
         sense: SenseChoice::Positive,
@@ -503,4 +565,188 @@ fn solver_failure_is_an_error_not_a_number() {
         Err(Error::Solver { status, .. }) => assert_eq!(status.to_string(), "MaxIterations"),
         other => panic!("expected a solver error, got {other:?}"),
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// Certified whatever the solver's tolerances: the lower bound re-certified from loose solves
+// and from perturbed duals.
+
+/// Settings with every Clarabel tolerance (gap absolute and relative, feasibility) at `tol`.
+fn with_tolerance(tol: f64) -> SocpSettings {
+    SocpSettings {
+        tol_gap_abs: tol,
+        tol_gap_rel: tol,
+        tol_feas: tol,
+        ..SocpSettings::default()
+    }
+}
+
+/// Free-space requirements over every speed ratio of `brackets_closed_form_over_grid`:
+/// rotations short and long, both senses, (ratio, θ₀, θ₁, sense) in radians.
+fn certificate_cases() -> Vec<(f64, f64, f64, Sense)> {
+    let mut cases = Vec::new();
+    for &ratio in &[0.05, 0.3, 0.6, 0.8, 0.9, 0.99] {
+        for &(t0, t1) in &[(7.0, 90.0), (-353.0, 300.0), (97.0, -30.0), (187.0, 60.0)] {
+            for sense in [Sense::Positive, Sense::Negative] {
+                cases.push((ratio, deg(t0), deg(t1), sense));
+            }
+        }
+    }
+    cases
+}
+
+/// The window of `windows_force_a_wait`: headings in [60°, 90°] free only after t = 4.
+fn wait_window(phi: f64) -> TimeWindow {
+    let d = crate::plane::wrap_2pi(phi).to_degrees();
+    if (60.0..=90.0).contains(&d) {
+        TimeWindow {
+            earliest: 4.0,
+            latest: f64::INFINITY,
+        }
+    } else {
+        TimeWindow::ALWAYS
+    }
+}
+
+/// A target running along +y at Vt, the rod from `t0` to `t1` in `sense`.
+fn straight_problem<'a>(
+    k: &Kinematics,
+    t0: f64,
+    t1: f64,
+    sense: Sense,
+    windows: Option<WindowFn<'a>>,
+) -> RotationProblem<'a> {
+    RotationProblem {
+        kinematics: *k,
+        path: TargetPath::straight(Vec2::zeros(), FRAC_PI_2, k.vt()).unwrap(),
+        phi_start: t0,
+        goal: Goal::Angle(t1),
+        sense: sense.into(),
+        windows,
+    }
+}
+
+/// With every Clarabel tolerance loosened from 1e-8 to 1e-3 the bracket is wider but still
+/// holds the closed form: the lower bound comes from the dual certificate, not from the
+/// solver's optimality, and the upper schedule is repaired and verified. With time windows
+/// (no closed form) the loose bracket overlaps the tight one.
+#[test]
+fn loose_tolerances_keep_the_bracket_certified() {
+    let loose = with_tolerance(1e-3);
+    let mut worst: f64 = 0.0;
+    for (ratio, t0, t1, sense) in certificate_cases() {
+        let k = Kinematics::new(ratio, 1.0, 1.3).unwrap();
+        let exact = k.in_sense(t0, Goal::Angle(t1), sense).time;
+        let b = bracket(free_space(&k, t0, Goal::Angle(t1), sense.into(), &loose).unwrap());
+        let (lo, up) = (b.lower.time, b.upper.time);
+        let tag = format!("ratio {ratio} {t0}->{t1} {sense}");
+        assert!(
+            lo <= exact * (1.0 + 1e-12),
+            "{tag}: lower {lo} > exact {exact}"
+        );
+        assert!(
+            up >= exact * (1.0 - 1e-12),
+            "{tag}: upper {up} < exact {exact}"
+        );
+        // Still a useful bound (measured: within 1.3e-2 of the exact time).
+        worst = worst.max((exact - lo) / exact);
+        assert!(
+            lo >= exact * (1.0 - 2e-2),
+            "{tag}: lower {lo} far below {exact}"
+        );
+    }
+    eprintln!("worst relative shortfall of the lower bound at tolerance 1e-3: {worst:e}");
+    let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let problem = straight_problem(&k, 0.0, deg(150.0), Sense::Positive, Some(&wait_window));
+    let tight = bracket(solve_with(&problem, &SocpSettings::default()).unwrap());
+    let b = bracket(solve_with(&problem, &loose).unwrap());
+    assert!(
+        b.lower.time <= tight.upper.time && tight.lower.time <= b.upper.time,
+        "loose [{}, {}] vs tight [{}, {}]",
+        b.lower.time,
+        b.upper.time,
+        tight.lower.time,
+        tight.upper.time
+    );
+}
+
+/// A small deterministic generator (SplitMix64), uniform in [−1, 1).
+fn splitmix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+/// The lower-bound programme of `problem` in `sense` (a straight path: one segment),
+/// solved at the default settings, with Clarabel's dual z.
+fn lower_with_dual(problem: &RotationProblem, sense: Sense) -> (Program, Vec<f64>) {
+    let settings = SocpSettings::default();
+    let g = grid(problem, sense, &settings).unwrap();
+    let assign = vec![0; g.n + 1];
+    let (prog, solved, _) = lower_program(problem, &g, &assign, &settings).unwrap();
+    match solved {
+        Solved::Optimal { z, .. } => (prog, z),
+        Solved::Infeasible => panic!("the relaxation is feasible"),
+    }
+}
+
+/// Any dual vector certifies a lower bound: z is projected onto the dual cone and the bound
+/// −bᵀz / (1 + Σ max(−rⱼ, 0)) corrected for the reduced cost r = Aᵀz + q it leaves. So
+/// Clarabel's dual with noise of every size (relative 1e-6 to 1), scaled up or down, or
+/// with its sign flipped, never certifies more than the true minimum — the closed form in
+/// free space, the verified schedule's time with windows — while the unperturbed dual is
+/// tight.
+#[test]
+fn perturbed_duals_still_certify_a_lower_bound() {
+    let mut seed = 16u64;
+    let mut check = |prog: &Program, z: &[f64], truth: f64, tag: &str| {
+        let base = prog.certified_lower_bound(z);
+        assert!(
+            base <= truth * (1.0 + 1e-12) && base >= truth * (1.0 - 1e-3),
+            "{tag}: unperturbed {base} vs {truth}"
+        );
+        for scale in [1e-6, 1e-3, 1e-1, 1.0] {
+            for _ in 0..4 {
+                let zp: Vec<f64> = z
+                    .iter()
+                    .map(|&zi| zi + scale * splitmix(&mut seed) * (zi.abs() + 1.0))
+                    .collect();
+                let lb = prog.certified_lower_bound(&zp);
+                assert!(
+                    lb <= truth * (1.0 + 1e-12),
+                    "{tag}: noise {scale}: {lb} > {truth}"
+                );
+            }
+            for f in [1.0 + scale, 1.0 - scale, -1.0] {
+                let zp: Vec<f64> = z.iter().map(|&zi| zi * f).collect();
+                let lb = prog.certified_lower_bound(&zp);
+                assert!(
+                    lb <= truth * (1.0 + 1e-12),
+                    "{tag}: factor {f}: {lb} > {truth}"
+                );
+            }
+        }
+    };
+    for (ratio, t0, t1, sense) in certificate_cases().into_iter().step_by(3) {
+        let k = Kinematics::new(ratio, 1.0, 1.3).unwrap();
+        let exact = k.in_sense(t0, Goal::Angle(t1), sense).time;
+        let (prog, z) = lower_with_dual(&straight_problem(&k, t0, t1, sense, None), sense);
+        check(
+            &prog,
+            &z,
+            exact,
+            &format!("ratio {ratio} {t0}->{t1} {sense}"),
+        );
+    }
+    // With windows the variables are the node times, not the steps.
+    let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let problem = straight_problem(&k, 0.0, deg(150.0), Sense::Positive, Some(&wait_window));
+    let upper = bracket(solve_with(&problem, &SocpSettings::default()).unwrap())
+        .upper
+        .time;
+    let (prog, z) = lower_with_dual(&problem, Sense::Positive);
+    check(&prog, &z, upper, "windows");
 }
