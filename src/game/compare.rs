@@ -777,7 +777,9 @@ mod tests {
 
     /// In the concave room the worst approaches start near walls, where the value along the
     /// ray flattens: L* is still never below the straight-line number (the target may run
-    /// straight, and the walls only take options from the observer), within a cell.
+    /// straight, and the walls only take options from the observer), within a cell. Every
+    /// corner has a kernel value, and the straight-line number is flagged below it at all
+    /// four, as the README says (L* about 0.81 against 0.69 straight).
     #[test]
     fn concave_corners_keep_straight_below_l_star() {
         let problem = crate::problem::fixture("nonconvex-corner");
@@ -795,10 +797,17 @@ mod tests {
         for row in &c.points {
             let s = row.straight.unwrap().distance;
             let k = row.kernel.as_ref().unwrap();
-            let l = k.distance.unwrap_or(f64::INFINITY);
-            assert!(l >= s - k.resolution.cell, "{row:?}");
+            let cell = k.resolution.cell;
+            let l = k
+                .distance
+                .unwrap_or_else(|| panic!("no kernel value at corner {}: {row:?}", row.index));
+            assert!(l >= s - cell, "{row:?}");
             let a = row.approach.unwrap();
             assert!(a.ray >= a.distance, "{a:?}");
+            // Flagged, and by the numbers: the straight line is more than a cell below L*.
+            assert!(row.straight_below_kernel, "corner {}: {row:?}", row.index);
+            assert!(s < l - cell, "corner {}: straight {s}, L* {l}", row.index);
+            eprintln!("corner {}: straight {s}, L* {l}, cell {cell}", row.index);
         }
     }
 }

@@ -74,7 +74,7 @@ fn proposition_i_holds_against_random_and_antagonistic_targets() {
                 assert!(run.max_observer_speed <= b.alpha * (1.0 + 1e-9), "{tag}");
                 assert_eq!(run.min_clearance, f64::INFINITY, "{tag}");
                 for s in &run.trajectory {
-                    assert!((s.observer - s.target).norm() - lss <= 1e-9 * lss);
+                    assert!(((s.observer - s.target).norm() - lss).abs() <= 1e-9 * lss);
                 }
                 for w in run.trajectory.windows(2) {
                     let chord = (w[1].observer - w[0].observer).norm() / (w[1].t - w[0].t);
@@ -206,8 +206,42 @@ fn rejects_bad_input() {
         .starts_with("target-path must stay in the free space"));
 }
 
+/// Distance from the point `p` to the segment [a, b].
+fn point_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let ab = b - a;
+    let t = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+    (a + ab * t - p).norm()
+}
+
+/// Distance between the segments [a, b] and [c, d]: 0 when they cross, otherwise the least
+/// distance from an end of one to the other.
+fn segment_segment(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
+    let cross = |u: Vec2, v: Vec2| u.x * v.y - u.y * v.x;
+    let (d1, d2) = (cross(b - a, c - a), cross(b - a, d - a));
+    let (d3, d4) = (cross(d - c, a - c), cross(d - c, b - c));
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return 0.0;
+    }
+    point_segment(a, c, d)
+        .min(point_segment(b, c, d))
+        .min(point_segment(c, a, b))
+        .min(point_segment(d, a, b))
+}
+
+/// The rod's clearance computed here, independently of `geometry` (parry): the least
+/// distance from the segment target → observer to any edge of the polygons.
+fn clearance_by_hand(polygons: &[&[Vec2]], target: Vec2, observer: Vec2) -> f64 {
+    polygons
+        .iter()
+        .flat_map(|p| (0..p.len()).map(move |i| (p[i], p[(i + 1) % p.len()])))
+        .map(|(a, b)| segment_segment(target, observer, a, b))
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// Random and antagonistic targets stay in the free space, and the run's invariants
-/// hold among obstacles: the rod's clearance never goes below the recorded minimum.
+/// hold among obstacles: the rod's clearance never goes below the recorded minimum, and the
+/// recorded minimum is the least clearance over the steps as computed by hand from the
+/// trajectory (segment-to-edge distances, not `Environment::clearance`).
 #[test]
 fn adversaries_respect_obstacles() {
     let drive = DiffDrive::new(1.0, 1.0).unwrap();
@@ -224,7 +258,7 @@ fn adversaries_respect_obstacles() {
         Vec2::new(2.5, 0.5),
         Vec2::new(1.5, 0.5),
     ];
-    let env = Environment::new(1.0, Some(room), vec![pillar]).unwrap();
+    let env = Environment::new(1.0, Some(room.clone()), vec![pillar.clone()]).unwrap();
     let start = InitialState {
         target: Vec2::new(0.0, 0.0),
         rod: PI,
@@ -267,6 +301,26 @@ fn adversaries_respect_obstacles() {
             );
         }
         assert!(run.min_clearance.is_finite() && run.max_observer_speed <= limits.u1_max);
+        // The target is inside the room and outside the pillar, by coordinates.
+        for s in &run.trajectory {
+            let (x, y) = (s.target.x, s.target.y);
+            assert!(x.abs() <= 4.0 && y.abs() <= 4.0, "{m:?}: {:?}", s.target);
+            assert!(
+                !((1.5..=2.5).contains(&x) && y.abs() < 0.5),
+                "{m:?}: {:?}",
+                s.target
+            );
+        }
+        let by_hand = kept
+            .iter()
+            .map(|s| clearance_by_hand(&[&room, &pillar], s.target, s.observer))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (by_hand - run.min_clearance).abs() <= 1e-9,
+            "{m:?}: recorded {} vs by hand {by_hand}",
+            run.min_clearance
+        );
+        assert!(by_hand > 0.0, "{m:?}: {by_hand}");
         if *m == TargetModel::Antagonistic {
             // Running away along the rod, it meets the pillar and is held there.
             let held = run
