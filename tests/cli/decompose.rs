@@ -20,6 +20,71 @@ const DECISIONS: [(&str, &str); 6] = [
     ("corridor", "strategy-may-exist"),
 ];
 
+/// The counts README.md and docs/decomposition.md state, each derived there by hand:
+/// (file, regions, cells, escapable, rounds).
+const STATED_COUNTS: [(&str, u64, u64, u64, u64); 3] = [
+    // Seed Fig. 6: three bands in the middle column, eight regions per end column (the
+    // outer bands cut by one corner circle, the middle one by both, which cross there):
+    // 3 + 2·8 regions; 4 + 2·14 cells; every cell escapable, in five rounds.
+    ("rectangle", 3 + 2 * 8, 4 + 2 * 14, 4 + 2 * 14, 5),
+    // Seed Fig. 7, per corner of the square: the far region, two edge strips shared with
+    // the neighbours, three parts of the corner disc: 1 + 4 + 4·3 regions, one cell each.
+    ("convex-corner", 1 + 4 + 4 * 3, 1 + 4 + 4 * 3, 0, 0),
+    // Seed Fig. 8, per corner of the room: two regions of its own, three cells, the
+    // into-corner one escapable (one per corner, all in the first round).
+    ("nonconvex-corner", 1 + 4 + 4 * 2, 1 + 4 + 4 * 3, 4, 1),
+];
+
+/// Vertices of a problem file's boundary (if any) and obstacles, read from the TOML here.
+fn rings(name: &str) -> (Option<Vec<[f64; 2]>>, Vec<Vec<[f64; 2]>>) {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("problems/{name}.toml"));
+    let v: toml::Value = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let ring = |t: &toml::Value| -> Vec<[f64; 2]> {
+        t["vertices"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| [p[0].as_float().unwrap(), p[1].as_float().unwrap()])
+            .collect()
+    };
+    let obstacles = v
+        .get("obstacles")
+        .and_then(|o| o.as_array())
+        .map(|a| a.iter().map(ring).collect())
+        .unwrap_or_default();
+    (v.get("boundary").map(ring), obstacles)
+}
+
+/// The reflex vertices of the free space, by orientation: the corners of an obstacle that
+/// turn with its own orientation (convex obstacle corners) and the corners of the boundary
+/// that turn against it (reflex boundary corners).
+fn reflex_vertices(name: &str) -> Vec<[f64; 2]> {
+    let (boundary, obstacles) = rings(name);
+    let turning = |ring: &[[f64; 2]], with: bool| -> Vec<[f64; 2]> {
+        let n = ring.len();
+        let area: f64 = (0..n)
+            .map(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % n]);
+                a[0] * b[1] - a[1] * b[0]
+            })
+            .sum();
+        (0..n)
+            .filter(|&i| {
+                let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+                let cross = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
+                (cross * area > 0.0) == with
+            })
+            .map(|i| ring[i])
+            .collect()
+    };
+    let mut out: Vec<[f64; 2]> = boundary.iter().flat_map(|b| turning(b, false)).collect();
+    for o in &obstacles {
+        out.extend(turning(o, true));
+    }
+    out
+}
+
 #[test]
 fn decisions_of_the_problem_files() {
     for (name, decision) in DECISIONS {
@@ -57,6 +122,24 @@ fn decisions_of_the_problem_files() {
         } else {
             assert!(j["lost_regions"].as_array().unwrap().is_empty());
         }
+        // The counts the documents state.
+        if let Some(&(_, r, c, e, rounds)) = STATED_COUNTS.iter().find(|s| s.0 == name) {
+            assert_eq!((regions, cells, escapable), (r, c, e), "{name}");
+            assert_eq!(j["rounds"].as_u64(), Some(rounds), "{name}: rounds");
+        }
+        // One reflex-vertex escape point at every reflex vertex of the free space.
+        let mut found: Vec<[f64; 2]> = j["escape_points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| e["kind"] == "reflex-vertex")
+            .map(|e| [num(&e["x"]), num(&e["y"])])
+            .collect();
+        let mut want = reflex_vertices(name);
+        for v in [&mut found, &mut want] {
+            v.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+        }
+        assert_eq!(found, want, "{name}: reflex vertices");
         // Doubling the resolution changes neither the decision nor the counts.
         let d = json(&[
             "decompose",
@@ -70,6 +153,43 @@ fn decisions_of_the_problem_files() {
             assert_eq!(j[key], d[key], "{name}: {key}");
         }
     }
+}
+
+/// The rectangle's elimination as docs/decomposition.md tells it (the seed would stop where
+/// the first region is lost: the middle band, in round 2, after 14 eliminations), and the
+/// concave room's as the README tells it: its four into-corner cells R3, R4, R9 and R11 go
+/// in the first round, each between the two walls of its own corner.
+#[test]
+fn eliminations_of_the_seeds_examples() {
+    let j = json(&["decompose", "problems/rectangle.toml", "--format", "json"]);
+    assert_eq!(j["first_loss_round"], 2);
+    assert_eq!(j["escapable_at_first_loss"], 14);
+    assert_eq!(j["lost_regions"].as_array().unwrap().len(), 19);
+    let j = json(&[
+        "decompose",
+        "problems/nonconvex-corner.toml",
+        "--format",
+        "json",
+    ]);
+    let gone = j["eliminated"].as_array().unwrap();
+    let mut regions: Vec<u64> = gone.iter().map(|c| c["region"].as_u64().unwrap()).collect();
+    regions.sort();
+    assert_eq!(regions, [3, 4, 9, 11]);
+    let mut corners = Vec::new();
+    for c in gone {
+        assert_eq!(c["eliminated_in_round"], 1, "{c}");
+        let edge = |k: &str| {
+            assert_eq!(c[k]["kind"], "edge", "{c}");
+            assert_eq!(c[k]["polygon"], 0, "{c}: the boundary");
+            c[k]["index"].as_u64().unwrap()
+        };
+        let (a, b) = (edge("start_contact"), edge("end_contact"));
+        // Consecutive walls of the four-sided room meet at the corner between them.
+        assert!((a + 1) % 4 == b || (b + 1) % 4 == a, "{c}");
+        corners.push(if (a + 1) % 4 == b { b } else { a });
+    }
+    corners.sort();
+    assert_eq!(corners, [0, 1, 2, 3], "one cell per corner");
 }
 
 #[test]

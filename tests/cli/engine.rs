@@ -96,6 +96,61 @@ fn bound_json_has_every_key_and_a_consistent_bracket() {
     assert!((nodes[0]["phi_deg"].as_f64().unwrap() - (-30.0)).abs() < 1e-9);
 }
 
+/// Minimum rotation time from the rates alone, by composite Simpson quadrature (no
+/// elliptic integral): Lss·|ω±| = √(Vo² − Vt² sin²θ) ∓ Vt cos θ, so
+/// t₊ = ∫ Lss dθ / (√(…) − Vt cos θ) over θ₀ → θ₀ + Δ₊ and t₋ = ∫ Lss dθ / (√(…) + Vt cos θ)
+/// over θ₀ − Δ₋ → θ₀, with Δ₊ the counter-clockwise rotation from θ₀ to θ₁ and Δ₋ = 2π − Δ₊.
+fn quadrature_times(vt: f64, vo: f64, lss: f64, theta0_deg: f64, theta1_deg: f64) -> (f64, f64) {
+    let tau = std::f64::consts::TAU;
+    let t0 = theta0_deg.to_radians();
+    let dpos = (theta1_deg - theta0_deg).to_radians().rem_euclid(tau);
+    let root = |t: f64| (vo * vo - vt * vt * t.sin().powi(2)).sqrt();
+    let simpson = |f: &dyn Fn(f64) -> f64, a: f64, b: f64| {
+        let n = 20_000;
+        let h = (b - a) / n as f64;
+        let inner: f64 = (1..n)
+            .map(|i| f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+            .sum();
+        h / 3.0 * (f(a) + inner + f(b))
+    };
+    if dpos == 0.0 {
+        return (0.0, 0.0);
+    }
+    let pos = simpson(&|t| lss / (root(t) - vt * t.cos()), t0, t0 + dpos);
+    let neg = simpson(&|t| lss / (root(t) + vt * t.cos()), t0 - (tau - dpos), t0);
+    (pos, neg)
+}
+
+/// A CSV text as rows of name → field.
+fn csv_rows(text: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("a header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    lines
+        .map(|l| {
+            let fields: Vec<&str> = l.split(',').collect();
+            assert_eq!(fields.len(), header.len(), "{l}");
+            header
+                .iter()
+                .cloned()
+                .zip(fields.iter().map(|f| f.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1e-300)
+}
+
+/// `bound`'s CSV row and its table hold the numbers of its JSON (the CSV to the last digit,
+/// the table to its six figures), and those agree with the rates integrated by quadrature:
+/// the paper's positive-sense time, the exact minimum over both senses, L = Vt·t, and
+/// tightening = exact/paper.
 #[test]
 fn bound_csv_and_table() {
     let mut args = BOUND.to_vec();
@@ -111,8 +166,196 @@ fn bound_csv_and_table() {
     assert!(header.contains(&"socp_upper_distance"));
     let o = vigil(BOUND);
     assert!(o.status.success());
-    let text = stdout(&o);
-    assert!(text.contains("paper") && text.contains("socp upper") && text.contains("negative"));
+    let table = stdout(&o);
+    assert!(table.contains("paper") && table.contains("socp upper") && table.contains("negative"));
+
+    let mut jargs = BOUND.to_vec();
+    jargs.extend(["--format", "json"]);
+    let j = json(&vigil(&jargs));
+    let csv = &csv_rows(&text)[0];
+    let field = |k: &str| {
+        csv[k]
+            .parse::<f64>()
+            .unwrap_or_else(|_| panic!("{k}: {}", csv[k]))
+    };
+    for (key, path) in [
+        ("paper_time", "paper.time"),
+        ("paper_distance", "paper.distance"),
+        ("exact_time", "exact.time"),
+        ("exact_distance", "exact.distance"),
+        ("socp_lower_time", "socp.lower.time"),
+        ("socp_lower_distance", "socp.lower.distance"),
+        ("socp_upper_time", "socp.upper.time"),
+        ("socp_upper_distance", "socp.upper.distance"),
+        ("socp_headings", "socp.headings"),
+        ("tightening", "tightening"),
+        ("vt", "input.vt"),
+        ("theta1_deg", "input.theta1_deg"),
+    ] {
+        assert_eq!(field(key), num(&j, path), "{key}");
+    }
+    assert_eq!(csv["exact_sense"], j["exact"]["sense"].as_str().unwrap());
+    assert_eq!(csv["socp_sense"], j["socp"]["sense"].as_str().unwrap());
+    // The table: per method its sense, then time and distance at six significant figures.
+    for (label, key) in [
+        ("paper", "paper"),
+        ("exact", "exact"),
+        ("socp lower", "socp.lower"),
+        ("socp upper", "socp.upper"),
+    ] {
+        let line = table
+            .lines()
+            .find(|l| l.trim_start().starts_with(label) && !l.contains('='))
+            .unwrap_or_else(|| panic!("no {label} row: {table}"));
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let n = words.len();
+        let (t, d): (f64, f64) = (words[n - 2].parse().unwrap(), words[n - 1].parse().unwrap());
+        assert!(
+            close(t, num(&j, &format!("{key}.time")), 5e-6),
+            "{label}: {line}"
+        );
+        assert!(
+            close(d, num(&j, &format!("{key}.distance")), 5e-6),
+            "{label}: {line}"
+        );
+    }
+    // Independent numbers: the rates integrated.
+    let vt = 0.75;
+    let (pos, neg) = quadrature_times(vt, 1.0, 2.0, -30.0, 250.0);
+    assert!(close(num(&j, "paper.time"), pos, 1e-9), "{pos}");
+    assert!(close(num(&j, "exact.time"), pos.min(neg), 1e-9), "{neg}");
+    assert_eq!(
+        j["exact"]["sense"],
+        if neg < pos { "negative" } else { "positive" }
+    );
+    for m in ["paper", "exact", "socp.lower", "socp.upper"] {
+        let (t, d) = (
+            num(&j, &format!("{m}.time")),
+            num(&j, &format!("{m}.distance")),
+        );
+        assert!(close(d, vt * t, 1e-12), "{m}: L = Vt t");
+    }
+    let tightening = num(&j, "exact.distance") / num(&j, "paper.distance");
+    assert!(close(num(&j, "tightening"), tightening, 1e-12));
+}
+
+/// Every row of a sweep over all five flags comes in the documented order (speeds — each
+/// Vt with each Vo — then Lss, θ₀, θ₁, the last varying fastest), and each row holds its
+/// own requirement's numbers: the exact distance equals Vt times the quadrature minimum.
+#[test]
+fn table_rows_follow_the_documented_order() {
+    let (vts, vos, lsss, t0s, t1s) = (
+        [0.5, 0.8],
+        [1.0, 2.0],
+        [1.0, 1.5],
+        [-90.0, 0.0],
+        [45.0, 200.0, 300.0],
+    );
+    let o = vigil(&[
+        "table",
+        "--vt",
+        "0.5,0.8",
+        "--vo",
+        "1,2",
+        "--lss",
+        "1,1.5",
+        "--theta0-deg",
+        "-90,0",
+        "--theta1-deg",
+        "45,200,300",
+        "--headings",
+        "16",
+        "--format",
+        "csv",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = csv_rows(&stdout(&o));
+    let mut want = Vec::new();
+    for vt in vts {
+        for vo in vos {
+            for lss in lsss {
+                for t0 in t0s {
+                    for t1 in t1s {
+                        want.push([vt, vo, lss, t0, t1]);
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(rows.len(), want.len());
+    for (i, (r, w)) in rows.iter().zip(&want).enumerate() {
+        let f = |k: &str| r[k].parse::<f64>().unwrap();
+        let got = [f("vt"), f("vo"), f("lss"), f("theta0_deg"), f("theta1_deg")];
+        assert_eq!(&got, w, "row {i}");
+        let (pos, neg) = quadrature_times(w[0], w[1], w[2], w[3], w[4]);
+        assert!(
+            close(f("exact_distance"), w[0] * pos.min(neg), 1e-9),
+            "row {i} {w:?}: {} vs {}",
+            f("exact_distance"),
+            w[0] * pos.min(neg)
+        );
+    }
+}
+
+/// A solver failure is exit status 1, nothing on stdout and one line on stderr: Lss = 1e300
+/// is valid input (Lss/(Vo² − Vt²) does not overflow), and Clarabel stops with a numerical
+/// error on the upper programme, after its retry with robust settings.
+#[test]
+fn solver_failure_exits_1() {
+    for cmd in ["bound", "table"] {
+        let o = vigil(&[
+            cmd,
+            "--vt",
+            "0.5",
+            "--vo",
+            "1",
+            "--lss",
+            "1e300",
+            "--theta0-deg",
+            "0",
+            "--theta1-deg",
+            "90",
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{cmd}: {err}");
+        assert!(o.stdout.is_empty(), "{cmd}");
+        assert_eq!(err.lines().count(), 1, "{cmd}: {err}");
+        assert!(
+            err.starts_with("vigil: conic solver failed") && err.contains("NumericalError"),
+            "{cmd}: {err}"
+        );
+    }
+}
+
+/// Closing stdout early is not a failure: a 800 kB table read for one byte exits 0 and
+/// says nothing on stderr.
+#[test]
+fn closed_stdout_exits_0() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vigil"))
+        .args([
+            "table",
+            "--format",
+            "csv",
+            "--ratio",
+            "0.5",
+            "--theta1-deg",
+            "0:360:0.05",
+            "--headings",
+            "1",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the vigil binary runs");
+    let mut out = child.stdout.take().unwrap();
+    let mut byte = [0u8; 1];
+    out.read_exact(&mut byte).expect("one byte");
+    drop(out);
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
 }
 
 const HEADER: &str = "vt,vo,lss,theta0_deg,theta1_deg,paper_distance,exact_distance,exact_sense,socp_lower_distance,socp_upper_distance,tightening";

@@ -51,6 +51,16 @@ fn plot_all_is_deterministic_and_matches_the_committed_figures() {
         .collect();
     names.sort();
     assert!(names.len() >= 5, "{names:?}");
+    // Both ways: every committed figure is still produced, and nothing else is.
+    let mut kept: Vec<String> = std::fs::read_dir(&committed)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    kept.sort();
+    assert_eq!(
+        names, kept,
+        "`vigil plot all` writes these figures, plots/ holds those"
+    );
     for name in &names {
         let (x, y) = (read(&a.join(name)), read(&b.join(name)));
         assert_eq!(x, y, "{name} differs between two runs");
@@ -60,6 +70,22 @@ fn plot_all_is_deterministic_and_matches_the_committed_figures() {
             "plots/{name} is stale: run `vigil plot all`"
         );
     }
+}
+
+/// The main job, `vigil table --svg plots/escape-distance.svg` on the embedded defaults,
+/// draws the committed figure byte for byte (as `plot all` does).
+#[test]
+fn the_main_job_draws_the_committed_escape_distance_figure() {
+    let dir = tmp("main-job");
+    let out = dir.join("escape-distance.svg");
+    let o = vigil(&["table", "--svg", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!o.stdout.is_empty(), "the table goes to stdout");
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("plots/escape-distance.svg");
+    assert!(
+        read(&out) == read(&committed),
+        "plots/escape-distance.svg is not what the main job draws"
+    );
 }
 
 #[test]
