@@ -163,7 +163,7 @@ impl TimeVars {
 
 /// Builds and solves the necessary conditions for one segment assignment: the programme (for
 /// its certificate), the solver's answer and the node times τ₀…τ_N (empty when infeasible).
-fn lower_program(
+pub(super) fn lower_program(
     problem: &RotationProblem,
     g: &Grid,
     assign: &[usize],

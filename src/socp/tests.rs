@@ -1,3 +1,5 @@
+use super::lower::lower_program;
+use super::program::{Program, Solved};
 use super::*;
 use crate::bounds::{Goal, Kinematics};
 use crate::plane::{unit, unit_perp, SafeArc, Sense};
