@@ -752,3 +752,27 @@ fn perturbed_duals_still_certify_a_lower_bound() {
     let (prog, z) = lower_with_dual(&problem, Sense::Positive);
     check(&prog, &z, upper, "windows");
 }
+
+/// A dual outside the cone is projected before it certifies anything. Two hand-made
+/// programmes whose minimum is known: min x s.t. x ≥ 1 and x ≥ −5 (minimum 1), where the
+/// unprojected z = (1, −1) on the two non-negative rows would give −bᵀz = 6 with r = 0; and
+/// min t s.t. x = 3, ‖(x, 0)‖ ≤ t (minimum 3), where z = (−2 | 1, −2, 0) outside the
+/// second-order cone would give 6 with r = 0. Projected, both certify exactly the minimum.
+#[test]
+fn duals_outside_the_cone_are_projected() {
+    let mut p = Program::new(1);
+    p.set_objective(0, 1.0);
+    p.at_least(&[(0, 1.0)], 1.0);
+    p.at_least(&[(0, 1.0)], -5.0);
+    let lb = p.certified_lower_bound(&[1.0, -1.0]);
+    assert!((lb - 1.0).abs() <= 1e-12, "non-negative cone: {lb}");
+    let mut p = Program::new(2);
+    p.set_objective(0, 1.0);
+    p.equal(&[(1, 1.0)], 3.0);
+    p.cone([(&[(0, 1.0)], 0.0), (&[(1, 1.0)], 0.0), (&[], 0.0)]);
+    let lb = p.certified_lower_bound(&[-2.0, 1.0, -2.0, 0.0]);
+    assert!(
+        lb <= 3.0 * (1.0 + 1e-12) && lb >= 3.0 * (1.0 - 1e-12),
+        "second-order cone: {lb}"
+    );
+}
