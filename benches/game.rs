@@ -1,18 +1,25 @@
-//! Benchmark of the discriminating-kernel solver (`cargo bench --bench game`): the kernel on
-//! a 101×101×128 grid for Vt/Vo = 0.75, θ₀ = 90°, θ₁ = 270° (free space), wall time and
-//! peak memory on all cores; with `VIGIL_PEER_PYTHON` pointing at a Python that has
-//! hj_reachability installed, the same grid and Hamiltonian in that peer, side by side in
-//! the same run. The peer is timed on `VIGIL_PEER_FRACTION` (default 0.05) of vigil's
-//! horizon and its time scaled up (its cost is linear in the horizon). Set
-//! `VIGIL_BENCH_QUICK=1` for a 41×41×64 smoke run.
+//! Benchmark of the discriminating-kernel solver at equal accuracy (`cargo bench --bench
+//! game`): the free-space game of `vigil game --vt 0.5 --vo 1 --lss 1 --theta0-deg 0
+//! --theta1-deg 90`, whose L* is bracketed to 7e-4 by the antagonistic lower bound and the
+//! exact fixed-sense value. vigil's kernel runs on several grids (N×N×128, N in
+//! `VIGIL_GRIDS`, default 41,61,81,101) and each L* is compared with that bracket; with
+//! `VIGIL_PEER_PYTHON` pointing at a Python that has hj_reachability installed, the peer
+//! (`benches/peer/hj_game.py`: the same game and Hamiltonian, the goal arc frozen, run to
+//! convergence, L* read the same way) runs on the grids of `VIGIL_PEER_GRIDS` (default
+//! 41,61,81). Prints one line per run and, per solver, the least time that reached each
+//! error. Set `VIGIL_BENCH_QUICK=1` for a 25- and 41-node smoke run of both.
 
 use std::process::Command;
 use std::time::Instant;
 
 use vigil::bounds::Kinematics;
-use vigil::game::{self, EscapeRequirement, FreeSpace, GridWindow, KernelProblem, KernelSettings};
+use vigil::game::{
+    self, AntagonisticSettings, EscapeRequirement, FreeSpace, GridWindow, KernelProblem,
+    KernelSettings,
+};
 use vigil::plane::Vec2;
 
+/// Peak resident memory of this process so far (MB).
 fn peak_rss_mb() -> f64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
@@ -24,102 +31,184 @@ fn peak_rss_mb() -> f64 {
         .map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
-fn main() {
-    let quick = std::env::var_os("VIGIL_BENCH_QUICK").is_some();
-    let (nodes, angles) = if quick { (41, 64) } else { (101, 128) };
-    let k = Kinematics::new(0.75, 1.0, 1.0).expect("valid kinematics");
-    let (t0, d) = (90f64.to_radians(), 180f64.to_radians());
-    let fs = game::fixed_sense(&k, t0, d).expect("fixed sense");
-    let half = 1.3 * fs.distance;
-    let goal = t0 + d;
+/// A comma-separated list of grid sizes from `var`, or `default`.
+fn grids(var: &str, default: &[usize]) -> Vec<usize> {
+    std::env::var(var)
+        .ok()
+        .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or_else(|| default.to_vec())
+}
+
+/// One solver's run: grid nodes, L*, seconds, peak memory (MB).
+struct Run {
+    solver: &'static str,
+    nodes: usize,
+    distance: Option<f64>,
+    seconds: f64,
+    rss_mb: f64,
+}
+
+/// Relative distance of L* from the bracket [lo, hi] (0 inside it).
+fn error(distance: Option<f64>, (lo, hi): (f64, f64)) -> f64 {
+    distance.map_or(f64::INFINITY, |l| {
+        (lo - l).max(l - hi).max(0.0) / (0.5 * (lo + hi))
+    })
+}
+
+/// The fixed game: kinematics, θ₀, the goal angle, the window's half width.
+struct Case {
+    k: Kinematics,
+    theta0: f64,
+    goal: f64,
+    half: f64,
+}
+
+fn vigil_run(case: &Case, nodes: usize) -> Run {
     let problem = KernelProblem {
-        kinematics: k,
+        kinematics: case.k,
         arena: &FreeSpace,
-        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), goal).expect("arc")),
+        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), case.goal).expect("arc")),
         window: GridWindow {
             center: [0.0, 0.0],
-            half_width: half,
+            half_width: case.half,
         },
     };
     let settings = KernelSettings {
         nodes,
-        angles,
+        angles: 128,
         ..KernelSettings::default()
     };
-    let before = peak_rss_mb();
     let start = Instant::now();
     let kern = game::kernel(&problem, &settings).expect("kernel");
-    let secs = start.elapsed().as_secs_f64();
-    let rss = peak_rss_mb();
-    let r = kern.resolution();
-    let l = kern.escape_distance(Vec2::new(0.0, 1.0), t0);
-    let horizon = r.sweeps as f64 * r.time_step;
-    println!(
-        "vigil kernel {nodes}×{nodes}×{angles}, {} headings + aim + standing, {} threads: {secs:.2} s, peak RSS {rss:.0} MB (before {before:.0} MB); {} sweeps of Δt {:.3} (horizon {horizon:.2}), {} column updates ({:.0}% of a full sweep each), L* = {:?} (fixed sense {:.4})",
-        r.headings,
-        rayon::current_num_threads(),
-        r.sweeps,
-        r.time_step,
-        r.column_updates,
-        100.0 * r.column_updates as f64 / (r.sweeps.max(1) * nodes * nodes) as f64,
-        l,
-        fs.distance
-    );
-    let Some(python) = std::env::var_os("VIGIL_PEER_PYTHON") else {
-        println!("peer: set VIGIL_PEER_PYTHON to a Python with hj_reachability to compare");
-        return;
-    };
-    let fraction: f64 = std::env::var("VIGIL_PEER_FRACTION")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0.05);
+    let seconds = start.elapsed().as_secs_f64();
+    Run {
+        solver: "vigil kernel",
+        nodes,
+        distance: kern.escape_distance(Vec2::new(0.0, 1.0), case.theta0),
+        seconds,
+        rss_mb: peak_rss_mb(),
+    }
+}
+
+fn peer_run(python: &std::ffi::OsStr, case: &Case, nodes: usize) -> Option<Run> {
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/peer/hj_game.py");
-    let out = Command::new(python)
+    let args = [
+        case.k.vt(),
+        case.k.vo(),
+        case.k.lss(),
+        case.half,
+        nodes as f64,
+        128.0,
+        64.0,
+        case.theta0,
+        case.goal,
+    ];
+    let out = match Command::new(python)
         .arg(script)
-        .args(
-            [
-                k.vt(),
-                k.vo(),
-                k.lss(),
-                half,
-                nodes as f64,
-                angles as f64,
-                r.headings as f64,
-                goal,
-                horizon * fraction,
-            ]
-            .map(|v| v.to_string()),
-        )
-        .output();
-    match out {
-        Ok(o) if o.status.success() => {
-            let text = String::from_utf8_lossy(&o.stdout);
-            let v: serde_json::Value = match text.lines().last().map(serde_json::from_str) {
-                Some(Ok(v)) => v,
-                _ => {
-                    println!("peer: unreadable output {text}");
-                    return;
-                }
-            };
-            let psecs = v["seconds"].as_f64().unwrap_or(f64::NAN);
-            let prss = v["peak_rss_mb"].as_f64().unwrap_or(f64::NAN);
-            let full = psecs / fraction;
-            println!(
-                "hj_reachability same grid: {psecs:.2} s for {:.0}% of the horizon → {full:.1} s for all of it, peak RSS {prss:.0} MB",
-                100.0 * fraction
-            );
-            println!(
-                "side by side: vigil {secs:.2} s / {rss:.0} MB, hj_reachability {full:.1} s / {prss:.0} MB: vigil {:.1}× faster",
-                full / secs
-            );
+        .args(args.map(|v| v.to_string()))
+        .output()
+    {
+        Ok(o) if o.status.success() => o,
+        Ok(o) => {
+            let err = String::from_utf8_lossy(&o.stderr);
+            println!("peer failed: {}", err.lines().last().unwrap_or(""));
+            return None;
         }
-        Ok(o) => println!(
-            "peer failed: {}",
-            String::from_utf8_lossy(&o.stderr)
-                .lines()
-                .last()
-                .unwrap_or("")
-        ),
-        Err(e) => println!("peer could not start: {e}"),
+        Err(e) => {
+            println!("peer could not start: {e}");
+            return None;
+        }
+    };
+    let text = String::from_utf8_lossy(&out.stdout);
+    let Some(Ok(v)) = text
+        .lines()
+        .last()
+        .map(serde_json::from_str::<serde_json::Value>)
+    else {
+        println!("peer: unreadable output {text}");
+        return None;
+    };
+    Some(Run {
+        solver: "hj_reachability",
+        nodes,
+        distance: v["escape_distance"].as_f64(),
+        seconds: v["seconds"].as_f64().unwrap_or(f64::NAN),
+        rss_mb: v["peak_rss_mb"].as_f64().unwrap_or(f64::NAN),
+    })
+}
+
+fn main() {
+    let quick = std::env::var_os("VIGIL_BENCH_QUICK").is_some();
+    let k = Kinematics::new(0.5, 1.0, 1.0).expect("valid kinematics");
+    let (theta0, delta) = (0.0, 90f64.to_radians());
+    let fs = game::fixed_sense(&k, theta0, delta).expect("fixed sense");
+    let anta = game::antagonistic(
+        &k,
+        theta0,
+        delta,
+        &fs.path,
+        &AntagonisticSettings::default(),
+    )
+    .expect("antagonistic");
+    let bracket = (anta.lower, fs.distance);
+    println!(
+        "L* in [{:.5}, {:.5}] (antagonistic lower bound, exact fixed sense)",
+        bracket.0, bracket.1
+    );
+    let case = Case {
+        k,
+        theta0,
+        goal: theta0 + delta,
+        half: 1.3 * fs.distance,
+    };
+    let quick_grids = [25, 41];
+    let mut runs: Vec<Run> = Vec::new();
+    let report = |r: &Run| {
+        println!(
+            "{:>15} {n}×{n}×128: L* = {:>8} error {:>9.2e}, {:.2} s, peak RSS {:.0} MB",
+            r.solver,
+            r.distance.map_or("none".into(), |l| format!("{l:.5}")),
+            error(r.distance, bracket),
+            r.seconds,
+            r.rss_mb,
+            n = r.nodes,
+        )
+    };
+    let mine = if quick {
+        quick_grids.to_vec()
+    } else {
+        grids("VIGIL_GRIDS", &[41, 61, 81, 101])
+    };
+    for n in mine {
+        runs.push(vigil_run(&case, n));
+        report(runs.last().expect("a run"));
+    }
+    if let Some(python) = std::env::var_os("VIGIL_PEER_PYTHON") {
+        let theirs = if quick {
+            quick_grids.to_vec()
+        } else {
+            grids("VIGIL_PEER_GRIDS", &[41, 61, 81])
+        };
+        for n in theirs {
+            if let Some(r) = peer_run(&python, &case, n) {
+                report(&r);
+                runs.push(r);
+            }
+        }
+    } else {
+        println!("peer: set VIGIL_PEER_PYTHON to a Python with hj_reachability to compare");
+    }
+    for target in [5e-2, 2e-2, 1e-2, 5e-3] {
+        let best = |solver: &str| {
+            runs.iter()
+                .filter(|r| r.solver == solver && error(r.distance, bracket) <= target)
+                .map(|r| r.seconds)
+                .fold(f64::INFINITY, f64::min)
+        };
+        println!(
+            "time to an error ≤ {target:.0e}: vigil {:.2} s, hj_reachability {:.2} s",
+            best("vigil kernel"),
+            best("hj_reachability")
+        );
     }
 }
