@@ -221,6 +221,10 @@ pub enum Parameter {
     Window,
     /// Stages of the antagonistic search (`stages`).
     Stages,
+    /// Relative time margin of an antagonistic win (`win margin`).
+    WinMargin,
+    /// Heading tolerance of an antagonistic seed path (`seed tolerance`).
+    SeedTolerance,
     /// Table size of the fixed-sense computation (`table`).
     Table,
     /// Velocity samples of the fixed-sense computation (`velocity-samples`).
@@ -346,6 +350,8 @@ impl fmt::Display for Parameter {
             P::Tolerance => "tolerance",
             P::Window => "window",
             P::Stages => "stages",
+            P::WinMargin => "win margin",
+            P::SeedTolerance => "seed tolerance",
             P::Table => "table",
             P::VelocitySamples => "velocity-samples",
             P::PathPoints => "path-points",

@@ -1,5 +1,7 @@
 //! Escape-distance evaluations and sweeps: for each (Vt, Vo, Lss, θ₀, θ₁) the paper's
-//! bound, the exact straight-line minimum and the SOCP bracket, computed in parallel.
+//! bound, the exact straight-line minimum and the SOCP bracket, computed in parallel, and
+//! with [`compute_lstar`] the bracket on L* against every target path
+//! ([`game::BracketTable`](crate::game::BracketTable)).
 //!
 //! Rows carry θ₀ and θ₁ in degrees, as the user gave them, because they are printed; the
 //! computations convert to radians.
@@ -22,6 +24,7 @@ use serde::Serialize;
 
 use crate::bounds::{Goal, Kinematics, Rotation};
 use crate::error::{Error, Parameter, Result};
+use crate::game::{BracketSettings, BracketTable};
 use crate::plane::Sense;
 use crate::progress::{Progress, Steps};
 use crate::socp::{self, Bracket, SocpOutcome, SocpSettings};
@@ -167,6 +170,26 @@ pub struct Row {
     pub socp_upper_distance: f64,
     /// exact / paper (1 when both are 0: no rotation is needed).
     pub tightening: f64,
+    /// The bracket on L*, the distance that holds against every target path (absent
+    /// when the table is computed without it).
+    #[serde(flatten)]
+    pub lstar: Option<LStarColumns>,
+}
+
+/// The L* columns of a table row: the bracket on the escape distance against every target
+/// path ([`BracketTable`]), and whether the paper's number is beaten.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LStarColumns {
+    /// max(exact straight-line distance, antagonistic bound): a target wins from any
+    /// nearer start.
+    pub lstar_lower_distance: f64,
+    /// The smallest distance vigil guarantees against every target path: the exact
+    /// fixed-sense distance in the better sense.
+    pub lstar_upper_distance: f64,
+    /// The sense of the maximal-rate observer that guarantees `lstar_upper_distance`.
+    pub lstar_upper_sense: Sense,
+    /// True when the paper's distance is below `lstar_lower_distance`: a target beats it.
+    pub paper_unsafe: bool,
 }
 
 impl Evaluation {
@@ -185,6 +208,7 @@ impl Evaluation {
             socp_lower_distance: self.socp.lower.distance,
             socp_upper_distance: self.socp.upper.distance,
             tightening: tightening(self.exact.distance, self.paper.distance),
+            lstar: None,
         }
     }
 }
@@ -252,6 +276,58 @@ pub fn compute(
             let row = evaluate(input, settings).map(|e| e.row());
             steps.step();
             row
+        })
+        .collect()
+}
+
+/// [`compute`] with the L* columns: one [`BracketTable`] per speed ratio (the
+/// fixed-sense tables depend on Vt/Vo only and distances scale with Lss), built in
+/// parallel, then every row in parallel. `progress`, when given, is advanced once per row.
+///
+/// # Errors
+/// As [`compute`], and [`Error::InvalidParameter`] for bad bracket settings.
+pub fn compute_lstar(
+    inputs: &[RowInput],
+    settings: &SocpSettings,
+    lstar: &BracketSettings,
+    progress: Option<&dyn Progress>,
+) -> Result<Vec<Row>> {
+    if inputs.len() > MAX_ROWS {
+        return Err(Error::invalid(
+            Parameter::Rows,
+            format!("must not exceed {MAX_ROWS} (narrow the sweep)"),
+            inputs.len(),
+        ));
+    }
+    settings.validate()?;
+    let mut ratios: Vec<u64> = inputs.iter().map(|i| (i.vt / i.vo).to_bits()).collect();
+    ratios.sort_unstable();
+    ratios.dedup();
+    let tables: Vec<(u64, BracketTable)> = ratios
+        .par_iter()
+        .map(|&r| {
+            let k = Kinematics::new(f64::from_bits(r), 1.0, 1.0)?;
+            Ok((r, BracketTable::new(&k, lstar)?))
+        })
+        .collect::<Result<_>>()?;
+    let steps = Steps::new(progress, inputs.len());
+    inputs
+        .par_iter()
+        .map(|input| {
+            let mut row = evaluate(input, settings)?.row();
+            let r = (input.vt / input.vo).to_bits();
+            // Every ratio of the inputs has its table.
+            let table = &tables[tables.partition_point(|t| t.0 < r)].1;
+            let b = table.bracket(input.theta0_deg.to_radians(), input.theta1_deg.to_radians())?;
+            let lower = row.exact_distance.max(input.lss * b.lower);
+            row.lstar = Some(LStarColumns {
+                lstar_lower_distance: lower,
+                lstar_upper_distance: input.lss * b.upper.distance,
+                lstar_upper_sense: b.upper.sense,
+                paper_unsafe: row.paper_distance < lower,
+            });
+            steps.step();
+            Ok(row)
         })
         .collect()
 }

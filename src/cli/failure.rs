@@ -137,6 +137,8 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         | P::Obstacle(_)
         | P::Obstacles
         | P::Margin
+        | P::WinMargin
+        | P::SeedTolerance
         | P::BoundaryTolerance
         | P::MinOverlap
         | P::TargetX

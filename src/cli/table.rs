@@ -1,7 +1,9 @@
 //! `vigil table`: escape distances over sweeps of angles and speeds; also the rows and the
 //! figure of `vigil plot bounds` and of `plot all`'s main figure.
 
+use vigil::game::BracketSettings;
 use vigil::plot;
+use vigil::progress::Progress;
 use vigil::report::{self, engine::Table};
 use vigil::table::{self, Row, Sweep, TargetSpeeds, DEFAULT_RATIOS};
 use vigil::Error;
@@ -12,6 +14,9 @@ use super::{to_stdout, write_file, Failure};
 
 /// Sweeps of at least this many rows show a progress bar.
 const BAR_ROWS: usize = 200;
+
+/// With the L* columns, sweeps of at least this many rows show a progress bar.
+const LSTAR_BAR_ROWS: usize = 10;
 
 /// Arguments of `vigil table`. Each sweep is a comma-separated list of items, each a VALUE
 /// or an inclusive range START:STOP:STEP.
@@ -42,6 +47,10 @@ pub struct Args {
     /// SOCP options.
     #[command(flatten)]
     pub socp: SocpArgs,
+    /// Leave out the bracket on L* (the distance against every target path): only the
+    /// straight-line numbers, much faster.
+    #[arg(long = "no-game")]
+    pub no_game: bool,
     /// The figure.
     #[command(flatten)]
     pub svg: SvgArgs,
@@ -61,6 +70,7 @@ impl Default for Args {
             vo: NumberList::of(&[1.0]),
             lss: NumberList::of(&[1.0]),
             socp: SocpArgs::default(),
+            no_game: false,
             svg: SvgArgs::default(),
             output: OutputArgs::default(),
         }
@@ -91,13 +101,27 @@ impl Args {
     pub fn rows(&self) -> Result<Vec<Row>, Failure> {
         let inputs = self.sweep().inputs()?;
         let settings = self.socp.settings();
-        let rows = if inputs.len() >= BAR_ROWS {
+        let lstar = BracketSettings::default();
+        let compute = |progress: Option<&dyn Progress>| {
+            if self.no_game {
+                table::compute(&inputs, &settings, progress)
+            } else {
+                table::compute_lstar(&inputs, &settings, &lstar, progress)
+            }
+        };
+        // The L* columns take about a tenth of a second per row: a bar from a few rows.
+        let bar_rows = if self.no_game {
+            BAR_ROWS
+        } else {
+            LSTAR_BAR_ROWS
+        };
+        let rows = if inputs.len() >= bar_rows {
             let bar = Bar::new("rows");
-            let rows = table::compute(&inputs, &settings, Some(&bar));
+            let rows = compute(Some(&bar));
             bar.finish();
             rows
         } else {
-            table::compute(&inputs, &settings, None)
+            compute(None)
         };
         Ok(rows?)
     }

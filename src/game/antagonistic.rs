@@ -1,62 +1,110 @@
-//! A lower bound on L* from convex subproblems: the target commits to a polyline of a few
-//! stages of equal duration, the observer knows it and turns the rod in minimum time (the
-//! engine's SOCP, either sense); if even that observer is too late, the reacting observer
-//! is too (docs/design.md §7).
+//! A lower bound on L*: the target commits to a path, the observer knows it in advance and
+//! turns the rod in minimum time, either sense; if even that observer is too late, every
+//! reacting observer is too (docs/design.md §7).
 //!
-//! For a candidate shape (stage headings α₁…α_m) and stage duration τ the path ends at
-//! P(τ) = τ·Vt·Σ u(αᵢ), which is the escape point: D = |P|, and the rod starts at
-//! φ₀ = θ₀ + heading(P) − π/2 (θ₀ is relative to the direction to E) and must turn through
-//! Δ to reach φ₀ + Δ. The target wins when the SOCP's certified lower bound on the rotation
-//! time exceeds its arrival time m·τ; the critical τ is found by bisection (only a τ at
-//! which the win is verified is reported). The shapes are searched coarse-to-fine by
-//! coordinate steps on the headings, candidates in parallel, seeded with the straight run
-//! and a polyline through the fixed-sense optimal path.
+//! The observer that knows the path is the [clairvoyant](super::clairvoyant) one: against
+//! a path of straight stages its minimum time is exact, in closed form, whatever it does
+//! (turning back, dwelling), so a win against it is certified for every observer, with no
+//! discretisation.
 //!
-//! The SOCP's lower bound for a polyline is certified for the segment assignment it
-//! converged to (`LowerBound::global` is false), so this bound is too.
+//! A candidate is a shape (stage headings and relative durations) and a scale T: the path
+//! ends at P = Vt·T·Σ wᵢ u(αᵢ), which is the escape point, so D = |P|, the rod starts at
+//! φ₀ = θ₀ + heading(P) − π/2 (θ₀ is relative to the direction to E) and must reach
+//! φ₀ + Δ (or the arc beyond it). The target wins when the clairvoyant time exceeds its
+//! arrival time T; the largest such T is found by bisection (only a T at which the win is
+//! verified is kept). Candidates:
+//!
+//! * the straight run, whose distance is the exact straight-line one (no margin: the
+//!   closed form is its own certificate);
+//! * the chords of the fixed-sense optimal paths passed in (either sense), which beat the
+//!   observer in their own sense from their exact distance and are kept where they also
+//!   beat it in the other;
+//! * a compromise searched coarse-to-fine by coordinate steps on the headings of a path of
+//!   equal-duration stages, candidates in parallel, from the best of the above.
+//!
+//! Curved candidates are kept only with a relative time margin (the clairvoyant time at
+//! least (1 + margin) times the arrival), so that the engine's SOCP, a relaxation of the
+//! same observer, confirms the win at a fine N (tested at N = 2048).
 
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::bounds::{Goal, Kinematics};
 use crate::error::{Error, Parameter, Result};
-use crate::path::TargetPath;
 use crate::plane::SafeArc;
 use crate::plane::{unit, Vec2};
-use crate::socp::{self, RotationProblem, SenseChoice, SocpOutcome, SocpSettings};
 
+use super::clairvoyant::{self, Stage};
 use super::fixed_sense::PathPoint;
 
 /// Settings of the antagonistic search, with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AntagonisticSettings {
-    /// Stages of the target's polyline (default 4).
+    /// Equal-duration stages of the searched compromise path (default 8).
     pub stages: usize,
     /// Coarse-to-fine rounds; the heading step halves after a round without improvement
-    /// (default 6).
+    /// (default 12).
     pub rounds: usize,
     /// First heading step in degrees (default 16).
     pub initial_step_deg: f64,
-    /// Bisection steps on the stage duration (default 18).
+    /// Bisection steps on the path's duration (default 40).
     pub bisection: usize,
-    /// SOCP settings (default: 64 headings).
-    pub socp: SocpSettings,
+    /// A seed path's steps are joined into one stage while their headings stay within this
+    /// many degrees of the stage's first (default 0.5).
+    pub seed_tolerance_deg: f64,
+    /// Relative time margin of a curved candidate's win (default 1e-5).
+    pub margin: f64,
+    /// The search stops when a candidate comes within this relative distance of the
+    /// smallest distance a seed gives (a fixed-sense distance, which no path beats in its
+    /// sense; default 2e-4).
+    pub stop: f64,
 }
 
 impl Default for AntagonisticSettings {
     fn default() -> Self {
         AntagonisticSettings {
-            stages: 4,
-            rounds: 6,
+            stages: 8,
+            rounds: 12,
             initial_step_deg: 16.0,
-            bisection: 18,
-            socp: SocpSettings {
-                headings: 64,
-                ..SocpSettings::default()
-            },
+            bisection: 40,
+            seed_tolerance_deg: 0.5,
+            margin: 1e-5,
+            stop: 2e-4,
         }
+    }
+}
+
+impl AntagonisticSettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for stages outside 1…1024, a seed tolerance outside
+    /// (0°, 90°] or a margin outside [0, 1).
+    pub fn validate(&self) -> Result<()> {
+        if self.stages == 0 || self.stages > 1024 {
+            return Err(Error::invalid(
+                Parameter::Stages,
+                "must be between 1 and 1024",
+                self.stages,
+            ));
+        }
+        if !(self.seed_tolerance_deg > 0.0 && self.seed_tolerance_deg <= 90.0) {
+            return Err(Error::invalid(
+                Parameter::SeedTolerance,
+                "must lie in (0, 90] degrees",
+                self.seed_tolerance_deg,
+            ));
+        }
+        if !(0.0..1.0).contains(&self.margin) {
+            return Err(Error::invalid(
+                Parameter::WinMargin,
+                "must lie in [0, 1)",
+                self.margin,
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -65,8 +113,8 @@ impl Default for AntagonisticSettings {
 pub struct Antagonistic {
     /// D from which the worst path found beats even an observer that knows it.
     pub lower: f64,
-    /// Whether the bound is certified globally (false: the SOCP's lower bound for a
-    /// polyline holds for the segment assignment it found).
+    /// Whether the bound is certified against every observer (true: the clairvoyant
+    /// observer's time is exact).
     pub global: bool,
     /// Vertices of the worst path, from the target's start to the escape point, rotated so
     /// that the escape point lies on +y as in [`fixed_sense`](super::fixed_sense).
@@ -75,11 +123,11 @@ pub struct Antagonistic {
     pub candidates: usize,
 }
 
-/// Searches polylines for the largest distance from which the target beats the
+/// Searches target paths for the largest distance from which the target beats the
 /// path-knowing observer. `fixed_path` seeds the search.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for bad settings; errors of the SOCP layer.
+/// [`Error::InvalidParameter`] for bad settings.
 pub fn antagonistic(
     kinematics: &Kinematics,
     theta0: f64,
@@ -104,215 +152,360 @@ pub fn antagonistic_to_arc(
     fixed_path: &[PathPoint],
     settings: &AntagonisticSettings,
 ) -> Result<Antagonistic> {
-    if !(0.0..=std::f64::consts::TAU).contains(&width) {
+    let seed = Seed {
+        path: fixed_path,
+        distance: None,
+    };
+    antagonistic_seeded(kinematics, theta0, delta, width, &[seed], settings)
+}
+
+/// A path that seeds the search: from the target's start with the escape point on +y (as
+/// [`FixedSense::path`](super::FixedSense)), with the distance it is expected to reach
+/// when known (the fixed-sense distance of its sense: tried first).
+#[derive(Debug, Clone, Copy)]
+pub struct Seed<'a> {
+    /// The path's points.
+    pub path: &'a [PathPoint],
+    /// The distance to try first.
+    pub distance: Option<f64>,
+}
+
+impl<'a> Seed<'a> {
+    /// The optimal path of a fixed-sense result, with its distance.
+    pub fn fixed(f: &'a super::FixedSense) -> Self {
+        Seed {
+            path: &f.path,
+            distance: Some(f.distance),
+        }
+    }
+}
+
+/// [`antagonistic_to_arc`] with several seeds (the fixed-sense optimal paths of both senses,
+/// say).
+///
+/// # Errors
+/// As [`antagonistic_to_arc`].
+pub fn antagonistic_seeded(
+    kinematics: &Kinematics,
+    theta0: f64,
+    delta: f64,
+    width: f64,
+    seeds: &[Seed],
+    settings: &AntagonisticSettings,
+) -> Result<Antagonistic> {
+    if !(0.0..=TAU).contains(&width) {
         return Err(Error::invalid(
             Parameter::ArcWidth,
             "must lie between 0 and 360 degrees",
             width.to_degrees(),
         ));
     }
-    if settings.stages == 0 || settings.stages > 64 {
-        return Err(Error::invalid(
-            Parameter::Stages,
-            "must be between 1 and 64",
-            settings.stages,
-        ));
-    }
-    let m = settings.stages;
+    settings.validate()?;
     if delta == 0.0 {
         return Ok(Antagonistic {
             lower: 0.0,
-            global: false,
+            global: true,
             path: vec![[0.0, 0.0]],
             candidates: 0,
         });
     }
-    let eval = |shape: &[f64], floor: f64| {
-        critical(kinematics, theta0, delta, width, shape, floor, settings)
+    let search = Search {
+        k: kinematics,
+        theta0,
+        delta,
+        width,
+        settings,
     };
-    let straight = vec![FRAC_PI_2; m];
-    let mut seeds = vec![straight];
-    if let Some(seed) = polyline_seed(fixed_path, m) {
-        seeds.push(seed);
-    }
-    let scored: Vec<(f64, Vec<f64>)> = seeds
-        .par_iter()
-        .map(|s| eval(s, 0.0).map(|d| (d, s.clone())))
-        .collect::<Result<_>>()?;
-    let mut candidates = scored.len();
-    let (mut best, mut shape) =
-        scored
-            .into_iter()
-            .fold((f64::NEG_INFINITY, Vec::new()), |acc, x| {
-                if x.0 > acc.0 {
-                    x
-                } else {
-                    acc
-                }
-            });
-    let mut step = settings.initial_step_deg.to_radians();
-    for _ in 0..settings.rounds {
-        let trials: Vec<Vec<f64>> = (0..m)
-            .flat_map(|i| {
-                [-1.0, 1.0].map(|s| {
-                    let mut t = shape.clone();
-                    t[i] += s * step;
-                    t
+    Ok(search.run(seeds))
+}
+
+/// One requirement and the search's settings.
+struct Search<'a> {
+    k: &'a Kinematics,
+    theta0: f64,
+    delta: f64,
+    width: f64,
+    settings: &'a AntagonisticSettings,
+}
+
+/// A candidate: its shape (stages with relative durations) and its verified distance.
+#[derive(Debug, Clone)]
+struct Candidate {
+    shape: Vec<Stage>,
+    distance: f64,
+}
+
+impl Search<'_> {
+    /// Straight run, seeds, then the coordinate search from the best of them.
+    fn run(&self, seeds: &[Seed]) -> Antagonistic {
+        let straight = Candidate {
+            shape: vec![Stage {
+                heading: FRAC_PI_2,
+                duration: 1.0,
+            }],
+            distance: self.k.exact(self.theta0, self.goal(self.theta0)).distance,
+        };
+        let tolerance = self.settings.seed_tolerance_deg.to_radians();
+        let scored: Vec<Candidate> = seeds
+            .par_iter()
+            .filter_map(|seed| {
+                let shape = stages_of(seed.path, tolerance)?;
+                Some(match seed.distance {
+                    Some(d) => self.at_expected(shape, d),
+                    None => self.candidate(shape, 0.0),
                 })
             })
             .collect();
-        let scored: Vec<(f64, Vec<f64>)> = trials
-            .into_par_iter()
-            .map(|t| eval(&t, best).map(|d| (d, t)))
-            .collect::<Result<_>>()?;
-        candidates += scored.len();
-        let mut improved = false;
-        for (d, t) in scored {
-            if d > best {
-                best = d;
-                shape = t;
-                improved = true;
+        let mut candidates = 1 + scored.len();
+        let best =
+            scored
+                .into_iter()
+                .fold(straight, |a, b| if b.distance > a.distance { b } else { a });
+        let ceiling = seeds
+            .iter()
+            .filter_map(|s| s.distance)
+            .fold(f64::INFINITY, f64::min);
+        let (best, searched) = if best.distance >= ceiling * (1.0 - self.settings.stop) {
+            (best, 0)
+        } else {
+            self.refine(best)
+        };
+        candidates += searched;
+        Antagonistic {
+            lower: best.distance,
+            global: true,
+            path: self.vertices(&best),
+            candidates,
+        }
+    }
+
+    /// Coordinate search on the headings of `self.settings.stages` equal-duration stages,
+    /// from `start` resampled; returns the better of `start` and the search's best, and
+    /// the number of shapes tried.
+    fn refine(&self, start: Candidate) -> (Candidate, usize) {
+        let m = self.settings.stages;
+        let mut headings = resample(&start.shape, m);
+        let mut best = start;
+        let mut tried = 0;
+        let mut step = self.settings.initial_step_deg.to_radians();
+        for _ in 0..self.settings.rounds {
+            let trials: Vec<Vec<f64>> = (0..m)
+                .flat_map(|i| {
+                    [-1.0, 1.0].map(|s| {
+                        let mut t = headings.clone();
+                        t[i] += s * step;
+                        t
+                    })
+                })
+                .collect();
+            tried += trials.len();
+            let floor = best.distance;
+            let scored: Vec<(Candidate, Vec<f64>)> = trials
+                .into_par_iter()
+                .map(|t| (self.candidate(equal_stages(&t), floor), t))
+                .collect();
+            let mut improved = false;
+            for (c, t) in scored {
+                if c.distance > best.distance {
+                    best = c;
+                    headings = t;
+                    improved = true;
+                }
+            }
+            if !improved {
+                step *= 0.5;
             }
         }
-        if !improved {
-            step *= 0.5;
+        (best, tried)
+    }
+
+    /// The goal from the start rod angle `phi` (relative angles: the goal is Δ beyond).
+    fn goal(&self, phi: f64) -> Goal {
+        let end = phi + self.delta;
+        if self.width > 0.0 {
+            // A width in (0, 2π] was checked, so the arc is valid.
+            SafeArc::new(end, end + self.width)
+                .map(Goal::Arc)
+                .unwrap_or(Goal::Angle(end))
+        } else {
+            Goal::Angle(end)
         }
     }
-    Ok(Antagonistic {
-        lower: best.max(0.0),
-        global: false,
-        path: vertices(kinematics, &shape, best_tau(kinematics, &shape, best)),
-        candidates,
-    })
-}
 
-/// Stage duration that gives distance `d` for `shape`.
-fn best_tau(k: &Kinematics, shape: &[f64], d: f64) -> f64 {
-    let sum: Vec2 = shape.iter().map(|&a| unit(a)).sum();
-    d / (k.vt() * sum.norm()).max(f64::MIN_POSITIVE)
-}
-
-/// Polyline vertices for a shape and stage duration, rotated so that the end lies on +y.
-fn vertices(k: &Kinematics, shape: &[f64], tau: f64) -> Vec<[f64; 2]> {
-    let mut p = Vec2::zeros();
-    let mut pts = vec![p];
-    for &a in shape {
-        p += unit(a) * (k.vt() * tau);
-        pts.push(p);
+    /// A seed expected to reach `expected` (its fixed-sense distance, which no path beats
+    /// in that sense): screened at 1e-3 below it, then bisected in between; a seed that
+    /// loses there (the other sense wins against it) is bisected in full.
+    fn at_expected(&self, shape: Vec<Stage>, expected: f64) -> Candidate {
+        let length = self.length(&shape);
+        let low = expected * (1.0 - 1e-3) / length;
+        if length > 0.0 && self.wins(&shape, low) {
+            let distance = self.bisect(&shape, low, expected / length, 20) * length;
+            Candidate { shape, distance }
+        } else {
+            self.candidate(shape, 0.0)
+        }
     }
-    let end = p;
-    let rot = FRAC_PI_2 - end.y.atan2(end.x);
-    let (s, c) = rot.sin_cos();
-    pts.iter()
-        .map(|q| [c * q.x - s * q.y, s * q.x + c * q.y])
+
+    /// The distance the target covers on `shape` per unit of scale.
+    fn length(&self, shape: &[Stage]) -> f64 {
+        let end: Vec2 = shape.iter().map(|s| unit(s.heading) * s.duration).sum();
+        self.k.vt() * end.norm()
+    }
+
+    /// The largest verified distance of `shape` by bisection on its duration. With
+    /// `floor` > 0 the shape is screened first: if the target does not win from `floor`,
+    /// the shape cannot improve on it and it scores `floor`; otherwise the bisection starts
+    /// from there.
+    fn candidate(&self, shape: Vec<Stage>, floor: f64) -> Candidate {
+        let length = self.length(&shape);
+        if length < 1e-12 {
+            return Candidate {
+                shape,
+                distance: 0.0,
+            };
+        }
+        // Beyond the guaranteed rotation time the observer has surely finished.
+        let guaranteed = self.k.lss() * self.delta / (self.k.vo() - self.k.vt());
+        let total: f64 = shape.iter().map(|s| s.duration).sum();
+        let (mut lo, hi) = (0.0, guaranteed / total);
+        let floor_scale = floor / length;
+        if floor > 0.0 && floor_scale < hi {
+            if !self.wins(&shape, floor_scale) {
+                return Candidate {
+                    shape,
+                    distance: floor,
+                };
+            }
+            lo = floor_scale;
+        }
+        let distance = self.bisect(&shape, lo, hi, self.settings.bisection) * length;
+        Candidate { shape, distance }
+    }
+
+    /// Bisection on the scale between `lo` (a win, or 0) and `hi`: the last win.
+    fn bisect(&self, shape: &[Stage], mut lo: f64, mut hi: f64, steps: usize) -> f64 {
+        for _ in 0..steps {
+            let mid = 0.5 * (lo + hi);
+            if self.wins(shape, mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    /// True when the clairvoyant observer needs more than (1 + margin) times the target's
+    /// arrival time against `shape` scaled by `scale`.
+    fn wins(&self, shape: &[Stage], scale: f64) -> bool {
+        let (stages, phi) = self.place(shape, scale);
+        let arrival: f64 = stages.iter().map(|s| s.duration).sum();
+        clairvoyant::min_time(self.k, phi, self.goal(phi), &stages)
+            > (1.0 + self.settings.margin) * arrival
+    }
+
+    /// The stages of `shape` scaled by `scale` and the start rod angle that puts the
+    /// escape point at relative angle θ₀ from the target.
+    fn place(&self, shape: &[Stage], scale: f64) -> (Vec<Stage>, f64) {
+        let end: Vec2 = shape.iter().map(|s| unit(s.heading) * s.duration).sum();
+        let phi = self.theta0 + end.y.atan2(end.x) - FRAC_PI_2;
+        let stages = shape
+            .iter()
+            .map(|s| Stage {
+                heading: s.heading,
+                duration: s.duration * scale,
+            })
+            .collect();
+        (stages, phi)
+    }
+
+    /// Vertices of a candidate's path, rotated so that the escape point lies on +y.
+    fn vertices(&self, c: &Candidate) -> Vec<[f64; 2]> {
+        let end: Vec2 = c.shape.iter().map(|s| unit(s.heading) * s.duration).sum();
+        let scale = c.distance / (self.k.vt() * end.norm()).max(f64::MIN_POSITIVE);
+        let rot = FRAC_PI_2 - end.y.atan2(end.x);
+        let mut p = Vec2::zeros();
+        let mut pts = vec![[0.0, 0.0]];
+        for s in &c.shape {
+            p += unit(s.heading + rot) * (self.k.vt() * s.duration * scale);
+            pts.push([p.x, p.y]);
+        }
+        pts
+    }
+}
+
+/// Equal-duration stages with these headings.
+fn equal_stages(headings: &[f64]) -> Vec<Stage> {
+    headings
+        .iter()
+        .map(|&heading| Stage {
+            heading,
+            duration: 1.0,
+        })
         .collect()
 }
 
-/// Headings of the chords of the fixed-sense path at m + 1 equal times.
-fn polyline_seed(path: &[PathPoint], m: usize) -> Option<Vec<f64>> {
-    let total = path.last()?.t;
-    if total <= 0.0 {
-        return None;
-    }
+/// The headings of `m` equal-duration stages that follow `shape`: the direction of the
+/// displacement over each m-th of its duration.
+fn resample(shape: &[Stage], m: usize) -> Vec<f64> {
+    let total: f64 = shape.iter().map(|s| s.duration).sum();
     let at = |t: f64| -> Vec2 {
-        let i = path.partition_point(|p| p.t < t).clamp(1, path.len() - 1);
-        let (a, b) = (&path[i - 1], &path[i]);
-        let f = if b.t > a.t {
-            (t - a.t) / (b.t - a.t)
-        } else {
-            0.0
-        };
+        let (mut p, mut clock) = (Vec2::zeros(), 0.0);
+        for s in shape {
+            let d = s.duration.min((t - clock).max(0.0));
+            p += unit(s.heading) * d;
+            clock += s.duration;
+        }
+        p
+    };
+    (0..m)
+        .map(|i| {
+            let d = at(total * (i + 1) as f64 / m as f64) - at(total * i as f64 / m as f64);
+            d.y.atan2(d.x)
+        })
+        .collect()
+}
+
+/// A path as full-speed stages: consecutive steps are joined while their headings stay
+/// within `tolerance` of the stage's first, and each stage runs along the chord of its
+/// steps for as long as full speed takes (the shape is rescaled anyway).
+fn stages_of(path: &[PathPoint], tolerance: f64) -> Option<Vec<Stage>> {
+    let step = |w: &[PathPoint]| {
         Vec2::new(
-            a.position[0] + f * (b.position[0] - a.position[0]),
-            a.position[1] + f * (b.position[1] - a.position[1]),
+            w[1].position[0] - w[0].position[0],
+            w[1].position[1] - w[0].position[1],
         )
     };
-    Some(
-        (0..m)
-            .map(|i| {
-                let d = at(total * (i + 1) as f64 / m as f64) - at(total * i as f64 / m as f64);
-                d.y.atan2(d.x)
-            })
-            .collect(),
-    )
+    let mut stages = Vec::new();
+    let mut run = Vec2::zeros();
+    let mut first: Option<f64> = None;
+    for w in path.windows(2) {
+        let d = step(w);
+        if d.norm() == 0.0 {
+            continue;
+        }
+        let h = d.y.atan2(d.x);
+        if let Some(f) = first {
+            if crate::plane::wrap_pi(h - f).abs() > tolerance {
+                stages.push(chord(run));
+                run = Vec2::zeros();
+                first = Some(h);
+            }
+        } else {
+            first = Some(h);
+        }
+        run += d;
+    }
+    if run.norm() > 0.0 {
+        stages.push(chord(run));
+    }
+    (!stages.is_empty()).then_some(stages)
 }
 
-/// The largest verified distance for a shape, by bisection on the stage duration.
-///
-/// With `floor` > 0 (the best distance found so far) the shape is screened first: if the
-/// target does not win from `floor`, the shape cannot improve on it and `floor` itself is
-/// returned after one SOCP instead of a full bisection; otherwise the bisection starts from
-/// the verified `floor`. Either way the result is a verified distance or `floor`.
-fn critical(
-    k: &Kinematics,
-    theta0: f64,
-    delta: f64,
-    width: f64,
-    shape: &[f64],
-    floor: f64,
-    settings: &AntagonisticSettings,
-) -> Result<f64> {
-    let m = shape.len() as f64;
-    let sum: Vec2 = shape.iter().map(|&a| unit(a)).sum();
-    if sum.norm() < 1e-9 {
-        return Ok(0.0);
+/// A full-speed stage along `d` (unit speed: the shape is rescaled).
+fn chord(d: Vec2) -> Stage {
+    Stage {
+        heading: d.y.atan2(d.x),
+        duration: d.norm(),
     }
-    // Beyond the guaranteed rotation time the observer has surely finished.
-    let guaranteed = k.lss() * delta / (k.vo() - k.vt());
-    let (mut lo, mut hi) = (0.0, guaranteed / m);
-    let tau_floor = floor / (k.vt() * sum.norm());
-    if floor > 0.0 && tau_floor < hi {
-        if !target_wins(k, theta0, delta, width, shape, tau_floor, &settings.socp)? {
-            return Ok(floor);
-        }
-        lo = tau_floor;
-    }
-    for _ in 0..settings.bisection {
-        let tau = 0.5 * (lo + hi);
-        if target_wins(k, theta0, delta, width, shape, tau, &settings.socp)? {
-            lo = tau;
-        } else {
-            hi = tau;
-        }
-    }
-    Ok(lo * k.vt() * sum.norm())
-}
-
-/// True when the certified lower bound on the path-knowing observer's rotation time
-/// exceeds the target's arrival time.
-fn target_wins(
-    k: &Kinematics,
-    theta0: f64,
-    delta: f64,
-    width: f64,
-    shape: &[f64],
-    tau: f64,
-    settings: &SocpSettings,
-) -> Result<bool> {
-    let mut p = Vec2::zeros();
-    let mut pts = vec![p];
-    for &a in shape {
-        p += unit(a) * (k.vt() * tau);
-        pts.push(p);
-    }
-    let heading = p.y.atan2(p.x);
-    let phi_start = theta0 + heading - FRAC_PI_2;
-    let problem = RotationProblem {
-        kinematics: *k,
-        path: TargetPath::polyline(&pts, k.vt())?,
-        phi_start,
-        goal: if width > 0.0 {
-            Goal::Arc(SafeArc::new(phi_start + delta, phi_start + delta + width)?)
-        } else {
-            Goal::Angle(phi_start + delta)
-        },
-        sense: SenseChoice::Fastest,
-        windows: None,
-    };
-    let arrival = tau * shape.len() as f64;
-    Ok(match socp::solve_with(&problem, settings)? {
-        SocpOutcome::Bracket(b) => b.lower.time > arrival,
-        SocpOutcome::Undetermined { lower, .. } => lower.time > arrival,
-        SocpOutcome::Escapes { .. } => true,
-    })
 }

@@ -176,46 +176,132 @@ pub fn fixed_sense_with(
     delta: f64,
     settings: &FixedSenseSettings,
 ) -> Result<FixedSense> {
-    settings.validate()?;
-    crate::error::require_finite(Parameter::Theta0Deg, theta0)?;
-    if !(0.0..=TAU).contains(&delta) {
-        return Err(Error::invalid(
-            Parameter::Rotation,
-            "must lie between 0 and 360 degrees",
-            delta.to_degrees(),
-        ));
+    FixedSenseSolver::new(kinematics, Sense::Positive, settings)?.solve(theta0, delta)
+}
+
+/// The fixed-sense computation for one kinematics and one sense, tabulated once and reused
+/// across requirements: the table of G is the expensive part (milliseconds), after which
+/// each requirement costs one minimisation over ψ of the support function (tens of
+/// microseconds) and, for [`FixedSenseSolver::solve`], the optimal path.
+///
+/// In the negative sense the rod turns from φ₀ = θ₀ down to θ₀ − Δ at the maximal rate
+/// |ω₋|; everything else is as in [`fixed_sense`] (by the mirror x ↦ −x it is the positive
+/// sense from π − θ₀ through the same Δ).
+///
+/// ```
+/// use vigil::bounds::Kinematics;
+/// use vigil::game::{FixedSenseSettings, FixedSenseSolver};
+/// use vigil::plane::Sense;
+/// let k = Kinematics::new(0.5, 1.0, 1.0)?;
+/// let s = FixedSenseSettings::default();
+/// let negative = FixedSenseSolver::new(&k, Sense::Negative, &s)?;
+/// let positive = FixedSenseSolver::new(&k, Sense::Positive, &s)?;
+/// let (theta0, delta) = (0.3, 2.0);
+/// let mirrored = positive.distance(std::f64::consts::PI - theta0, delta)?;
+/// assert!((negative.distance(theta0, delta)? - mirrored).abs() < 1e-9);
+/// # Ok::<(), vigil::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct FixedSenseSolver {
+    inner: Inner,
+    fine: Table,
+    sense: Sense,
+    settings: FixedSenseSettings,
+}
+
+impl FixedSenseSolver {
+    /// Tabulates G for `kinematics` in `sense`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for bad settings.
+    pub fn new(
+        kinematics: &Kinematics,
+        sense: Sense,
+        settings: &FixedSenseSettings,
+    ) -> Result<Self> {
+        settings.validate()?;
+        let inner = Inner::new(kinematics, settings.velocity_samples, sense);
+        let fine = Table::new(&inner, settings.table);
+        Ok(FixedSenseSolver {
+            inner,
+            fine,
+            sense,
+            settings: settings.clone(),
+        })
     }
-    let heading = FRAC_PI_2;
-    let (phi0, phi1) = (theta0, theta0 + delta);
-    if delta == 0.0 {
-        return Ok(FixedSense {
-            distance: 0.0,
-            error: 0.0,
-            time: 0.0,
-            normal: heading,
-            path: vec![PathPoint {
-                t: 0.0,
-                phi: phi0,
-                position: [0.0, 0.0],
-                heading,
-            }],
-        });
+
+    /// The sense of rotation.
+    pub fn sense(&self) -> Sense {
+        self.sense
     }
-    let inner = Inner::new(kinematics, settings.velocity_samples, Sense::Positive);
-    let fine = Table::new(&inner, settings.table);
-    let (distance, normal) = fine.radial(phi0, phi1, heading);
-    let (coarse, _) = fine.every_other().radial(phi0, phi1, heading);
-    let (path, time) = optimal_path(&inner, phi0, phi1, normal, settings);
-    Ok(FixedSense {
-        distance,
-        error: (distance - coarse).abs(),
-        time,
-        normal,
-        path,
-    })
+
+    /// The escape distance D* alone (no error estimate, no path).
+    ///
+    /// # Errors
+    /// As [`fixed_sense`].
+    pub fn distance(&self, theta0: f64, delta: f64) -> Result<f64> {
+        let (lo, hi) = self.span(theta0, delta)?;
+        Ok(if delta == 0.0 {
+            0.0
+        } else {
+            self.fine.radial(lo, hi, FRAC_PI_2).0
+        })
+    }
+
+    /// The escape distance with its error estimate, the optimal normal and the target's
+    /// optimal path.
+    ///
+    /// # Errors
+    /// As [`fixed_sense`].
+    pub fn solve(&self, theta0: f64, delta: f64) -> Result<FixedSense> {
+        let (lo, hi) = self.span(theta0, delta)?;
+        let heading = FRAC_PI_2;
+        let (phi0, phi1) = (theta0, theta0 + self.sense.sign() * delta);
+        if delta == 0.0 {
+            return Ok(FixedSense {
+                distance: 0.0,
+                error: 0.0,
+                time: 0.0,
+                normal: heading,
+                path: vec![PathPoint {
+                    t: 0.0,
+                    phi: phi0,
+                    position: [0.0, 0.0],
+                    heading,
+                }],
+            });
+        }
+        let (distance, normal) = self.fine.radial(lo, hi, heading);
+        let (coarse, _) = self.fine.every_other().radial(lo, hi, heading);
+        let (path, time) = optimal_path(&self.inner, phi0, phi1, normal, &self.settings);
+        Ok(FixedSense {
+            distance,
+            error: (distance - coarse).abs(),
+            time,
+            normal,
+            path,
+        })
+    }
+
+    /// The rod angles [lo, hi] the rotation sweeps, after checking the input.
+    fn span(&self, theta0: f64, delta: f64) -> Result<(f64, f64)> {
+        crate::error::require_finite(Parameter::Theta0Deg, theta0)?;
+        if !(0.0..=TAU).contains(&delta) {
+            return Err(Error::invalid(
+                Parameter::Rotation,
+                "must lie between 0 and 360 degrees",
+                delta.to_degrees(),
+            ));
+        }
+        Ok(match self.sense {
+            Sense::Positive => (theta0, theta0 + delta),
+            Sense::Negative => (theta0 - delta, theta0),
+        })
+    }
 }
 
 /// The inner maximisation over the velocity angle β relative to the normal.
+#[derive(Debug, Clone)]
 struct Inner {
     /// +1 for the positive sense, −1 for the negative one.
     sign: f64,
@@ -313,6 +399,7 @@ impl Inner {
 }
 
 /// G and G' on a uniform periodic grid over [0, 2π) with the cumulative Hermite integral.
+#[derive(Debug, Clone)]
 struct Table {
     h: f64,
     g: Vec<f64>,
@@ -516,8 +603,8 @@ fn optimal_path(
         let beta = inner.max(phi - psi).2;
         let heading = psi + beta;
         let slow = inner.slowness(phi + FRAC_PI_2 - heading);
-        p += unit(heading) * (inner.vt * slow * dphi);
-        t += slow * dphi;
+        p += unit(heading) * (inner.vt * slow * dphi.abs());
+        t += slow * dphi.abs();
         let mark = (next_mark as f64 * stride).round() as usize;
         if s + 1 == mark || s + 1 == steps {
             out.push(PathPoint {

@@ -36,16 +36,24 @@
 
 mod antagonistic;
 mod arena;
+mod bracket;
+pub mod clairvoyant;
 mod compare;
 mod fixed_sense;
 mod kernel;
 
-pub use antagonistic::{antagonistic, antagonistic_to_arc, Antagonistic, AntagonisticSettings};
+pub use antagonistic::{
+    antagonistic, antagonistic_seeded, antagonistic_to_arc, Antagonistic, AntagonisticSettings,
+    Seed,
+};
 pub use arena::{Arena, FreeSpace};
+pub use bracket::{BracketSettings, BracketTable, LStarBracket, Upper};
 pub use compare::{
     compare, Approach, ApproachState, CompareSettings, Comparison, LocusPair, PointComparison,
 };
-pub use fixed_sense::{fixed_sense, fixed_sense_with, FixedSense, FixedSenseSettings, PathPoint};
+pub use fixed_sense::{
+    fixed_sense, fixed_sense_with, FixedSense, FixedSenseSettings, FixedSenseSolver, PathPoint,
+};
 pub use kernel::{
     kernel, EscapeRequirement, GridWindow, Kernel, KernelProblem, KernelSettings, Observer,
     Resolution,
@@ -141,7 +149,15 @@ pub fn evaluate(
     let paper = k.paper(theta0, theta1);
     let straight = k.exact(theta0, Goal::Angle(theta1));
     let fixed = fixed_sense_with(k, theta0, delta, &settings.fixed_sense)?;
-    let anta = antagonistic(k, theta0, delta, &fixed.path, &settings.antagonistic)?;
+    let anta = if delta > 0.0 {
+        let bracket = BracketSettings {
+            fixed_sense: settings.fixed_sense.clone(),
+            antagonistic: settings.antagonistic.clone(),
+        };
+        BracketTable::new(k, &bracket)?.antagonistic(theta0, delta)?
+    } else {
+        antagonistic(k, theta0, delta, &fixed.path, &settings.antagonistic)?
+    };
     let guaranteed_upper = k.vt() * k.lss() * delta / (k.vo() - k.vt());
 
     // The kernel, in coordinates with E at the origin and the target approaching along +y

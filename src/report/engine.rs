@@ -5,7 +5,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::{human, write_csv, write_json, write_text, Column, Report};
+use super::{human, optional, write_csv, write_json, write_text, Column, Report};
 use crate::bounds::Rotation;
 use crate::plane::Sense;
 use crate::socp::ScheduleNode;
@@ -43,17 +43,73 @@ pub const TABLE_TEXT: &[Column<Row>] = &[
     Column::new("exact/paper", |r| format!("{:.4}", r.tightening)),
 ];
 
-/// The output of `vigil table`: the rows of a sweep. JSON is the array of rows.
+/// The CSV columns of the bracket on L*, after [`TABLE_CSV`] when a table has them: the
+/// fields of [`LStarColumns`](crate::table::LStarColumns), also the keys of its JSON rows.
+pub const LSTAR_CSV: &[Column<Row>] = &[
+    Column::new("lstar_lower_distance", |r| {
+        optional(r.lstar.map(|l| l.lstar_lower_distance))
+    }),
+    Column::new("lstar_upper_distance", |r| {
+        optional(r.lstar.map(|l| l.lstar_upper_distance))
+    }),
+    Column::new("lstar_upper_sense", |r| {
+        optional(r.lstar.map(|l| l.lstar_upper_sense))
+    }),
+    Column::new("paper_unsafe", |r| {
+        optional(r.lstar.map(|l| l.paper_unsafe))
+    }),
+];
+
+/// The text columns of the bracket on L*, after [`TABLE_TEXT`].
+pub const LSTAR_TEXT: &[Column<Row>] = &[
+    Column::new("L* low", |r| {
+        r.lstar
+            .map_or(String::new(), |l| human(l.lstar_lower_distance))
+    }),
+    Column::new("L* up", |r| {
+        r.lstar
+            .map_or(String::new(), |l| human(l.lstar_upper_distance))
+    }),
+    Column::new("L* sense", |r| {
+        optional(r.lstar.map(|l| l.lstar_upper_sense))
+    }),
+    Column::new("paper unsafe", |r| {
+        r.lstar.map_or(String::new(), |l| {
+            if l.paper_unsafe { "yes" } else { "no" }.into()
+        })
+    }),
+];
+
+/// The output of `vigil table`: the rows of a sweep. JSON is the array of rows. The L*
+/// columns follow when the rows carry them (all rows of a sweep do, or none).
 #[derive(Debug, Clone, Copy)]
 pub struct Table<'a>(pub &'a [Row]);
 
+impl Table<'_> {
+    /// `base`, followed by `lstar` when the rows carry the L* columns.
+    fn columns(&self, base: &[Column<Row>], lstar: &[Column<Row>]) -> Vec<Column<Row>> {
+        if self.0.first().is_some_and(|r| r.lstar.is_some()) {
+            [base, lstar].concat()
+        } else {
+            base.to_vec()
+        }
+    }
+}
+
 impl Report for Table<'_> {
     fn text(&self, out: &mut dyn Write) -> io::Result<()> {
-        write_text(out, TABLE_TEXT, self.0)
+        write_text(out, &self.columns(TABLE_TEXT, LSTAR_TEXT), self.0)?;
+        if self.0.first().is_some_and(|r| r.lstar.is_some()) {
+            writeln!(
+                out,
+                "L exact assumes a target running straight; against every target path L* lies in [L* low, L* up]: start turning at L* up (guaranteed by the maximal-rate observer in L* sense)."
+            )?;
+        }
+        Ok(())
     }
 
     fn csv(&self, out: &mut dyn Write) -> io::Result<()> {
-        write_csv(out, TABLE_CSV, self.0)
+        write_csv(out, &self.columns(TABLE_CSV, LSTAR_CSV), self.0)
     }
 
     fn json(&self, out: &mut dyn Write) -> io::Result<()> {

@@ -107,6 +107,15 @@ pub struct Column<R> {
     pub cell: fn(&R) -> String,
 }
 
+// By hand: a derive would ask R: Clone, but a column only holds a name and a function.
+impl<R> Clone for Column<R> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<R> Copy for Column<R> {}
+
 impl<R> Column<R> {
     /// A column without a unit.
     pub const fn new(name: &'static str, cell: fn(&R) -> String) -> Self {

@@ -58,6 +58,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         vo: NumberList::of(&[a.observer.vo]),
         lss: NumberList::of(&[a.observer.lss]),
         socp: a.socp.clone(),
+        no_game: true,
         ..table_cmd::Args::default()
     };
     let rows = sweep.rows()?;
