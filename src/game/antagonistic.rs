@@ -23,8 +23,8 @@
 //!   equal-duration stages, candidates in parallel, from the best of the above.
 //!
 //! Curved candidates are kept only with a relative time margin (the clairvoyant time at
-//! least (1 + margin) times the arrival), so that the engine's SOCP, a relaxation of the
-//! same observer, confirms the win at a fine N (tested at N = 2048).
+//! least (1 + margin) times the arrival, default 1e-4), so that the engine's SOCP, a
+//! relaxation of the same observer, confirms the win at a fine N (tested at N = 2048).
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
@@ -54,7 +54,9 @@ pub struct AntagonisticSettings {
     /// A seed path's steps are joined into one stage while their headings stay within this
     /// many degrees of the stage's first (default 0.5).
     pub seed_tolerance_deg: f64,
-    /// Relative time margin of a curved candidate's win (default 1e-5).
+    /// Relative time margin of a curved candidate's win (default 1e-4: the engine's SOCP at
+    /// N = 2048, a relaxation of the same observer, falls up to 1e-5 below the exact time
+    /// on these polylines, so a win by 1e-4 is confirmed there too).
     pub margin: f64,
     /// The search stops when a candidate comes within this relative distance of the
     /// smallest distance a seed gives (a fixed-sense distance, which no path beats in its
@@ -70,7 +72,7 @@ impl Default for AntagonisticSettings {
             initial_step_deg: 16.0,
             bisection: 40,
             seed_tolerance_deg: 0.5,
-            margin: 1e-5,
+            margin: 1e-4,
             stop: 2e-4,
         }
     }
@@ -257,10 +259,9 @@ impl Search<'_> {
             })
             .collect();
         let mut candidates = 1 + scored.len();
-        let best =
-            scored
-                .into_iter()
-                .fold(straight, |a, b| if b.distance > a.distance { b } else { a });
+        let best = scored
+            .into_iter()
+            .fold(straight, |a, b| if b.distance > a.distance { b } else { a });
         let ceiling = seeds
             .iter()
             .filter_map(|s| s.distance)

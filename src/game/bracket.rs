@@ -162,3 +162,119 @@ fn rotations(theta0: f64, theta1: f64) -> Result<Option<(f64, f64)>> {
     let delta = ccw_delta(theta0, theta1);
     Ok((delta > 0.0).then_some((delta, TAU - delta)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::game::fixed_sense_with;
+    use crate::path::TargetPath;
+    use crate::plane::Vec2;
+    use crate::socp::{self, RotationProblem, SenseChoice, SocpOutcome, SocpSettings};
+    use std::f64::consts::PI;
+
+    /// Coarse search settings: the tests check orderings and certificates, not tightness.
+    fn coarse() -> BracketSettings {
+        BracketSettings {
+            antagonistic: AntagonisticSettings {
+                stages: 4,
+                rounds: 3,
+                bisection: 24,
+                ..AntagonisticSettings::default()
+            },
+            ..BracketSettings::default()
+        }
+    }
+
+    /// Over a grid of Vt/Vo, θ₀, θ₁: straight ≤ lower ≤ upper, and the upper end is the
+    /// smaller of the two senses' fixed-sense distances, the positive one equal to
+    /// [`fixed_sense_with`] and the negative one to its mirror image.
+    #[test]
+    fn straight_below_lower_below_upper_on_a_grid() {
+        let s = coarse();
+        for ratio in [0.25, 0.6, 0.9] {
+            let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+            let table = BracketTable::new(&k, &s).unwrap();
+            for t0 in [-120.0, 0.0, 90.0, 170.0] {
+                for t1 in [t0 + 40.0, t0 + 135.0, t0 + 200.0, t0 + 330.0] {
+                    let (a, b): (f64, f64) = (f64::to_radians(t0), f64::to_radians(t1));
+                    let bracket = table.bracket(a, b).unwrap();
+                    let straight = k.exact(a, Goal::Angle(b)).distance;
+                    let at = format!("{ratio} {t0} {t1}: {bracket:?}, straight {straight}");
+                    assert!(bracket.lower >= straight, "{at}");
+                    assert!(bracket.lower <= bracket.upper.distance, "{at}");
+                    let delta = ccw_delta(a, b);
+                    let pos = fixed_sense_with(&k, a, delta, &s.fixed_sense).unwrap();
+                    let neg = fixed_sense_with(&k, PI - a, TAU - delta, &s.fixed_sense).unwrap();
+                    let (want, sense) = if neg.distance < pos.distance {
+                        (neg.distance, Sense::Negative)
+                    } else {
+                        (pos.distance, Sense::Positive)
+                    };
+                    assert!((bracket.upper.distance - want).abs() <= 1e-9, "{at}");
+                    assert_eq!(bracket.upper.sense, sense, "{at}");
+                }
+            }
+        }
+    }
+
+    /// The two cases where the old SOCP-certified bound fell below the straight
+    /// line: the straight candidate's time is exact, so the bound is at least the straight
+    /// distance.
+    #[test]
+    fn antagonistic_never_below_the_straight_line() {
+        for (vt, vo, lss, t0, t1) in [(0.75, 1.0, 1.0, 90.0, 270.0), (1.0, 2.5, 0.7, -30.0, 150.0)]
+        {
+            let k = Kinematics::new(vt, vo, lss).unwrap();
+            let (a, b): (f64, f64) = (f64::to_radians(t0), f64::to_radians(t1));
+            let table = BracketTable::new(&k, &coarse()).unwrap();
+            let anta = table.antagonistic(a, ccw_delta(a, b)).unwrap();
+            let straight = k.exact(a, Goal::Angle(b)).distance;
+            assert!(anta.lower >= straight, "{} < {straight}", anta.lower);
+        }
+    }
+
+    /// Independently of the search: the returned worst path, run at full speed and solved
+    /// by the engine's SOCP (both senses) at a fine N, still beats the observer that knows
+    /// it — the certified lower bound on the rotation time exceeds the arrival time.
+    #[test]
+    fn worst_path_still_wins_in_the_socp_at_fine_n() {
+        for (ratio, t0, d) in [(0.5, 0.0, 90.0), (0.75, -85.0, 170.0), (0.9, 60.0, 120.0)] {
+            let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+            let (t0, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
+            let table = BracketTable::new(&k, &coarse()).unwrap();
+            let anta = table.antagonistic(t0, d).unwrap();
+            if anta.path.len() == 2 {
+                // The straight run: its distance is the closed form's, no SOCP needed.
+                let straight = k.exact(t0, Goal::Angle(t0 + d)).distance;
+                assert!((anta.lower - straight).abs() <= 1e-12 * straight);
+                continue;
+            }
+            let pts: Vec<Vec2> = anta.path.iter().map(|p| Vec2::new(p[0], p[1])).collect();
+            let length: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+            let end = pts[pts.len() - 1];
+            assert!((end.x.abs() + (end.y - anta.lower).abs()) < 1e-9 * anta.lower);
+            let problem = RotationProblem {
+                kinematics: k,
+                path: TargetPath::polyline(&pts, k.vt()).unwrap(),
+                phi_start: t0,
+                goal: Goal::Angle(t0 + d),
+                sense: SenseChoice::Fastest,
+                windows: None,
+            };
+            let fine = SocpSettings {
+                headings: 2048,
+                ..SocpSettings::default()
+            };
+            let arrival = length / k.vt();
+            let lower = match socp::solve_with(&problem, &fine).unwrap() {
+                SocpOutcome::Bracket(b) => b.lower.time,
+                SocpOutcome::Undetermined { lower, .. } => lower.time,
+                SocpOutcome::Escapes { .. } => f64::INFINITY,
+            };
+            assert!(
+                lower > arrival,
+                "{ratio}: SOCP {lower} vs arrival {arrival}"
+            );
+        }
+    }
+}

@@ -119,7 +119,7 @@ const HEADER: &str = "vt,vo,lss,theta0_deg,theta1_deg,paper_distance,exact_dista
 
 #[test]
 fn default_table_csv() {
-    let o = vigil(&["table", "--format", "csv", "--headings", "64"]);
+    let o = vigil(&["table", "--format", "csv", "--headings", "64", "--no-game"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     let mut lines = text.lines();
@@ -145,6 +145,80 @@ fn default_table_csv() {
         }
         assert!(r[7] == "positive" || r[7] == "negative");
     }
+}
+
+/// The L* columns: the header is today's followed by the bracket's four columns, and
+/// every row satisfies exact ≤ lower ≤ upper, with paper_unsafe = paper < lower and the
+/// upper end equal to `vigil game`'s fixed-sense distance in the sense it names (the
+/// negative sense is the positive one of the mirrored requirement θ ↦ 180° − θ).
+#[test]
+fn table_lstar_columns() {
+    let args = [
+        "table",
+        "--ratio",
+        "0.5,0.75",
+        "--theta0-deg",
+        "-85,30",
+        "--theta1-deg",
+        "85,200",
+        "--headings",
+        "32",
+        "--format",
+        "csv",
+    ];
+    let o = vigil(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let lstar = ",lstar_lower_distance,lstar_upper_distance,lstar_upper_sense,paper_unsafe";
+    assert_eq!(lines.next(), Some(format!("{HEADER}{lstar}").as_str()));
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(rows.len(), 8);
+    for r in &rows {
+        assert_eq!(r.len(), 15);
+        let f = |i: usize| r[i].parse::<f64>().unwrap();
+        let (paper, exact, lower, upper) = (f(5), f(6), f(11), f(12));
+        assert!(exact <= lower && lower <= upper, "{r:?}");
+        assert_eq!(r[14] == "true", paper < lower, "{r:?}");
+        let (t0, t1) = (f(3), f(4));
+        let (a, b) = match r[13].as_str() {
+            "positive" => (t0, t1),
+            "negative" => (180.0 - t0, 180.0 - t1),
+            other => panic!("sense {other}"),
+        };
+        let game = vigil(&[
+            "game",
+            "--vt",
+            &r[0],
+            "--vo",
+            &r[1],
+            "--lss",
+            &r[2],
+            "--theta0-deg",
+            &a.to_string(),
+            "--theta1-deg",
+            &b.to_string(),
+            "--grid",
+            "11",
+            "--format",
+            "json",
+        ]);
+        let fixed = json(&game)["fixed_sense"]["distance"].as_f64().unwrap();
+        assert!((fixed - upper).abs() <= 1e-9, "{r:?}: game {fixed}");
+    }
+    // The JSON rows carry the same keys; --no-game drops them.
+    let mut json_args = args.to_vec();
+    let last = json_args.len() - 1;
+    json_args[last] = "json";
+    let v = json(&vigil(&json_args));
+    for key in lstar.split(',').skip(1) {
+        assert!(v[0].get(key).is_some(), "{key}");
+    }
+    json_args.push("--no-game");
+    let v = json(&vigil(&json_args));
+    assert!(v[0].get("lstar_lower_distance").is_none());
 }
 
 #[test]
