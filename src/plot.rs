@@ -97,7 +97,9 @@ enum Axis {
 
 /// The chart of an escape-distance table: L against θ₁ (or θ₀ when θ₁ is fixed) for each
 /// combination of the other parameters, with the paper's bound dashed, the exact minimum
-/// solid and the SOCP bracket shaded. `title` heads the figure.
+/// solid and a shaded band: the bracket on L* (any target path) with its upper edge, the
+/// safe number, drawn as a thin line, when the rows carry the L* columns, else the SOCP
+/// bracket. `title` heads the figure.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] when there are no rows; [`Error::Render`] if
@@ -187,7 +189,10 @@ pub fn table_chart(rows: &[Row], title: &str) -> Result<String> {
     };
     let ymax = rows
         .iter()
-        .map(|r| r.paper_distance.max(r.socp_upper_distance))
+        .map(|r| {
+            let lstar = r.lstar.map_or(0.0, |l| l.lstar_upper_distance);
+            r.paper_distance.max(r.socp_upper_distance).max(lstar)
+        })
         .fold(0.0, f64::max);
     let ymax = if ymax > 0.0 { ymax * 1.08 } else { 1.0 };
 
@@ -234,13 +239,20 @@ fn draw_table_chart(
         .draw()
         .map_err(draw_err)?;
 
+    let lstar = series
+        .iter()
+        .all(|(_, pts)| pts.iter().all(|r| r.lstar.is_some()));
+    // The band: the L* bracket when every row has it, else the SOCP bracket.
+    let band_of = |r: &Row| match r.lstar {
+        Some(l) if lstar => (l.lstar_lower_distance, l.lstar_upper_distance),
+        _ => (r.socp_lower_distance, r.socp_upper_distance),
+    };
     for (i, (_, pts)) in series.iter().enumerate() {
         let c = colour(i);
-        // SOCP bracket: the band between lower and upper bounds.
         let band: Vec<(f64, f64)> = pts
             .iter()
-            .map(|r| (x_of(r), r.socp_upper_distance))
-            .chain(pts.iter().rev().map(|r| (x_of(r), r.socp_lower_distance)))
+            .map(|r| (x_of(r), band_of(r).1))
+            .chain(pts.iter().rev().map(|r| (x_of(r), band_of(r).0)))
             .collect();
         chart
             .draw_series(std::iter::once(Polygon::new(
@@ -248,6 +260,15 @@ fn draw_table_chart(
                 c.mix(BAND_OPACITY).filled(),
             )))
             .map_err(draw_err)?;
+        if lstar {
+            // The safe number: the bracket's upper edge.
+            chart
+                .draw_series(LineSeries::new(
+                    pts.iter().map(|r| (x_of(r), band_of(r).1)),
+                    c.stroke_width(1),
+                ))
+                .map_err(draw_err)?;
+        }
         chart
             .draw_series(DashedLineSeries::new(
                 pts.iter().map(|r| (x_of(r), r.paper_distance)),
@@ -280,7 +301,11 @@ fn draw_table_chart(
     chart
         .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
         .map_err(draw_err)?
-        .label("band: SOCP bracket (lower to upper)")
+        .label(if lstar {
+            "band: L* bracket, any target path; its top edge is the safe number"
+        } else {
+            "band: SOCP bracket (lower to upper)"
+        })
         .legend(move |(x, y)| {
             Rectangle::new(
                 [(x, y - 5), (x + 24, y + 5)],

@@ -445,6 +445,10 @@ pub enum Quantity {
     Paper,
     /// exact / paper.
     Tightening,
+    /// lstar_lower / paper: above 1 where a curving or straight target beats the paper's
+    /// number, by that factor ([`BracketTable`] with default settings; not a closed form:
+    /// about a tenth of a second per cell).
+    Unsafe,
 }
 
 impl Quantity {
@@ -454,12 +458,13 @@ impl Quantity {
             Quantity::Distance => "exact escape distance L (length units)",
             Quantity::Paper => "paper escape distance L (length units)",
             Quantity::Tightening => "tightening: exact / paper",
+            Quantity::Unsafe => "L* lower / paper (> 1: the paper's number is beaten)",
         }
     }
 }
 
-/// The closed-form `quantity` over the grid θ₀ × θ₁ (degrees): `values[i][j]` at
-/// (θ₀ = `theta0_deg[i]`, θ₁ = `theta1_deg[j]`).
+/// `quantity` over the grid θ₀ × θ₁ (degrees): `values[i][j]` at
+/// (θ₀ = `theta0_deg[i]`, θ₁ = `theta1_deg[j]`), the rows of θ₀ in parallel.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] for bad kinematics or non-finite angles.
@@ -475,8 +480,12 @@ pub fn heat_map(
     for &b in theta1_deg {
         crate::error::require_finite(Parameter::Theta1Deg, b)?;
     }
-    Ok(theta0_deg
-        .iter()
+    let lstar = match quantity {
+        Quantity::Unsafe => Some(BracketTable::new(kinematics, &BracketSettings::default())?),
+        _ => None,
+    };
+    theta0_deg
+        .par_iter()
         .map(|&a| {
             theta1_deg
                 .iter()
@@ -484,15 +493,18 @@ pub fn heat_map(
                     let (t0, t1) = (a.to_radians(), b.to_radians());
                     let paper = kinematics.paper(t0, t1).distance;
                     let exact = kinematics.exact(t0, Goal::Angle(t1)).distance;
-                    match quantity {
-                        Quantity::Distance => exact,
-                        Quantity::Paper => paper,
-                        Quantity::Tightening => tightening(exact, paper),
-                    }
+                    Ok(match (quantity, &lstar) {
+                        (Quantity::Distance, _) => exact,
+                        (Quantity::Paper, _) => paper,
+                        (Quantity::Unsafe, Some(table)) => {
+                            tightening(table.bracket(t0, t1)?.lower, paper)
+                        }
+                        (Quantity::Tightening | Quantity::Unsafe, _) => tightening(exact, paper),
+                    })
                 })
                 .collect()
         })
-        .collect())
+        .collect()
 }
 
 #[cfg(test)]

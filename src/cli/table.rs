@@ -163,8 +163,15 @@ fn chart_title(rows: &[Row], n: usize) -> String {
     .into_iter()
     .flatten()
     .collect();
-    format!(
-        "Escape distance, target running straight — {}, SOCP N = {n}",
-        fixed.join(", ")
-    )
+    if rows.iter().all(|r| r.lstar.is_some()) {
+        format!(
+            "Escape distance — {}; safe against every target path: the band's top",
+            fixed.join(", ")
+        )
+    } else {
+        format!(
+            "Escape distance, target running straight — {}, SOCP N = {n}",
+            fixed.join(", ")
+        )
+    }
 }

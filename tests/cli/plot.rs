@@ -51,6 +51,9 @@ fn plot_all_is_deterministic_and_matches_the_committed_figures() {
         .collect();
     names.sort();
     assert!(names.len() >= 5, "{names:?}");
+    for main in ["escape-distance.svg", "unsafe.svg"] {
+        assert!(names.iter().any(|n| n == main), "{main} missing: {names:?}");
+    }
     for name in &names {
         let (x, y) = (read(&a.join(name)), read(&b.join(name)));
         assert_eq!(x, y, "{name} differs between two runs");

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use vigil::plane::Vec2;
 
-use super::super::args::{Adversary, RunArgs};
+use super::super::args::{Adversary, NumberList, RunArgs};
 use super::super::table::{self as table_cmd, chart};
 use super::super::{write_figure, Failure};
 use super::table::QuantityArg;
@@ -55,6 +55,15 @@ pub fn run(a: &Args) -> Result<(), Failure> {
             ..table::Args::default()
         })?;
     }
+    // Where the paper's number is beaten (lstar_lower / paper), on a 30° grid: each cell
+    // is an antagonistic search, about a tenth of a second.
+    table::run(&table::Args {
+        quantity: QuantityArg::Unsafe,
+        theta0_deg: NumberList::range(-180.0, 180.0, 30.0),
+        theta1_deg: NumberList::range(-180.0, 180.0, 30.0),
+        out: Some(out("unsafe.svg")),
+        ..table::Args::default()
+    })?;
     convergence::run(&convergence::Args {
         out: out("convergence.svg"),
         ..convergence::Args::default()

@@ -20,6 +20,8 @@ pub enum QuantityArg {
     Paper,
     /// exact / paper.
     Tightening,
+    /// L* lower / paper (the bracket's lower end: where the paper's number is beaten).
+    Unsafe,
 }
 
 impl QuantityArg {
@@ -29,6 +31,7 @@ impl QuantityArg {
             QuantityArg::Distance => Quantity::Distance,
             QuantityArg::Paper => Quantity::Paper,
             QuantityArg::Tightening => Quantity::Tightening,
+            QuantityArg::Unsafe => Quantity::Unsafe,
         }
     }
 
@@ -38,6 +41,15 @@ impl QuantityArg {
             QuantityArg::Distance => "distance",
             QuantityArg::Paper => "paper",
             QuantityArg::Tightening => "tightening",
+            QuantityArg::Unsafe => "unsafe",
+        }
+    }
+
+    /// The targets the quantity is about, for the figure's title.
+    fn targets(self) -> &'static str {
+        match self {
+            QuantityArg::Unsafe => "any target path",
+            _ => "target running straight",
         }
     }
 
@@ -47,6 +59,7 @@ impl QuantityArg {
             QuantityArg::Distance => "Exact escape distance",
             QuantityArg::Paper => "Paper escape distance",
             QuantityArg::Tightening => "Tightening exact/paper",
+            QuantityArg::Unsafe => "Where the paper is beaten: L* lower/paper",
         }
     }
 }
@@ -99,11 +112,12 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     let quantity = a.quantity.quantity();
     let values = table::heat_map(&k, t0, t1, quantity)?;
     let title = format!(
-        "{} — Vt/Vo = {}, Vo = {}, Lss = {}, target running straight",
+        "{} — Vt/Vo = {}, Vo = {}, Lss = {}, {}",
         a.quantity.title(),
         plot::fmt_short(a.ratio),
         plot::fmt_short(vo),
-        plot::fmt_short(lss)
+        plot::fmt_short(lss),
+        a.quantity.targets()
     );
     let svg = plot::heat_map_chart(
         t0,
