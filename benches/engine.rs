@@ -4,7 +4,10 @@
 //! * closed-form evaluations per second on one core (paper bound and exact minimum);
 //! * SOCP bracket (lower + upper programme) solve time for N = 64 … 16384, with the fitted
 //!   growth exponent of time against N;
-//! * a 10,000-row table at N = 256 on all cores.
+//! * a 10,000-row table at N = 256 on all cores;
+//! * the default table (96 rows) with the L* columns on all cores, and the
+//!   `lstar_upper_distance` column alone in rows per second (one `BracketTable` per speed
+//!   ratio, reused across rows).
 //!
 //! Set `VIGIL_BENCH_QUICK=1` for a short smoke run.
 
@@ -15,6 +18,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use vigil::bounds::{Goal, Kinematics};
+use vigil::game::{BracketSettings, BracketTable};
 use vigil::socp::{self, LinearSolver, SenseChoice, SocpSettings};
 use vigil::table::{self, RowInput};
 
@@ -139,9 +143,65 @@ fn big_table() {
     );
 }
 
+/// The main job's default sweep: θ₀ = 0°, θ₁ = 15°…360°, four ratios.
+fn default_inputs() -> Vec<RowInput> {
+    [0.25, 0.5, 0.75, 0.9]
+        .iter()
+        .flat_map(|&r| {
+            (1..=24).map(move |i| RowInput {
+                vt: r,
+                vo: 1.0,
+                lss: 1.0,
+                theta0_deg: 0.0,
+                theta1_deg: 15.0 * i as f64,
+            })
+        })
+        .collect()
+}
+
+fn lstar_table() {
+    let inputs = default_inputs();
+    let start = Instant::now();
+    let rows = table::compute_lstar(
+        &inputs,
+        &SocpSettings::default(),
+        &BracketSettings::default(),
+        None,
+    )
+    .expect("table with the L* columns");
+    let secs = start.elapsed().as_secs_f64();
+    black_box(rows);
+    println!(
+        "default table with the L* columns: {} rows at N = 256 on {} threads in {:.2} s (target < 30 s)",
+        inputs.len(),
+        rayon::current_num_threads(),
+        secs
+    );
+
+    let rows_wanted = if quick() { 2_000 } else { 100_000 };
+    let per_ratio = rows_wanted / 4;
+    let start = Instant::now();
+    let mut done = 0;
+    for ratio in [0.25, 0.5, 0.75, 0.9] {
+        let k = Kinematics::new(ratio, 1.0, 1.0).expect("valid kinematics");
+        let t = BracketTable::new(&k, &BracketSettings::default()).expect("bracket table");
+        for i in 0..per_ratio {
+            let theta1 = (0.5 + 359.0 * i as f64 / per_ratio as f64).to_radians();
+            black_box(t.upper(0.0, black_box(theta1)).expect("upper"));
+            done += 1;
+        }
+    }
+    let secs = start.elapsed().as_secs_f64();
+    println!(
+        "lstar_upper column alone, one core: {done} rows (4 ratios, tables included) in {secs:.2} s = {:.0} rows/s (target ≥ 10,000)",
+        done as f64 / secs
+    );
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; ignore arguments.
     closed_forms();
     socp_scaling();
     big_table();
+    lstar_table();
 }

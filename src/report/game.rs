@@ -161,7 +161,7 @@ impl Report for Game {
         )?;
         writeln!(
             out,
-            "antagonistic bound certified for the SOCP's segment assignment only; paper bound {}",
+            "antagonistic bound certified against every observer (the path-knowing observer's time is exact); paper bound {}",
             if g.paper_unsafe {
                 "UNSAFE: a curving target beats the seed's own strategy from farther away"
             } else {

@@ -1,0 +1,53 @@
+//! The L* bracket's relative width (upper − lower)/upper over Vt/Vo × θ₀ × Δ, as in
+//! docs/game.md: `cargo run --release --example widths [RATIO ...]` (default: 0.25, 0.5,
+//! 0.75, 0.9). Δ is the positive-sense rotation θ₁ − θ₀; Δ ∈ (0°, 180°] over every θ₀
+//! covers every requirement (the mirror x ↦ −x maps (θ₀, Δ) to (180° − θ₀, 360° − Δ)).
+
+use std::time::Instant;
+
+use vigil::bounds::Kinematics;
+use vigil::game::{BracketSettings, BracketTable};
+
+const THETA0_DEG: [f64; 8] = [-135.0, -90.0, -45.0, 0.0, 45.0, 90.0, 135.0, 180.0];
+const DELTA_DEG: [f64; 6] = [30.0, 60.0, 90.0, 120.0, 150.0, 180.0];
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut ratios = std::env::args()
+        .skip(1)
+        .map(|a| a.parse::<f64>())
+        .collect::<Result<Vec<f64>, _>>()?;
+    if ratios.is_empty() {
+        ratios = vec![0.25, 0.5, 0.75, 0.9];
+    }
+    for ratio in ratios {
+        let start = Instant::now();
+        let k = Kinematics::from_ratio(ratio, 1.0, 1.0)?;
+        let table = BracketTable::new(&k, &BracketSettings::default())?;
+        let head: Vec<String> = DELTA_DEG.iter().map(|d| format!("Δ = {d}°")).collect();
+        println!("\nVt/Vo = {ratio}\n\n| θ₀ | {} |", head.join(" | "));
+        println!("|---|{}", "---|".repeat(DELTA_DEG.len()));
+        let mut worst = (0.0f64, 0.0f64);
+        for t0 in THETA0_DEG {
+            let mut cells = Vec::new();
+            for d in DELTA_DEG {
+                let b = table.bracket(t0.to_radians(), (t0 + d).to_radians())?;
+                let width = (b.upper.distance - b.lower) / b.upper.distance;
+                let w = if d <= 120.0 {
+                    &mut worst.0
+                } else {
+                    &mut worst.1
+                };
+                *w = w.max(width);
+                cells.push(format!("{width:.1e}"));
+            }
+            println!("| {t0}° | {} |", cells.join(" | "));
+        }
+        println!(
+            "\nlargest width: {:.2e} for Δ ≤ 120°, {:.2e} beyond; {:.1} s",
+            worst.0,
+            worst.1,
+            start.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
