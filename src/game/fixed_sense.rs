@@ -244,7 +244,7 @@ impl FixedSenseSolver {
         Ok(if delta == 0.0 {
             0.0
         } else {
-            self.fine.radial(lo, hi, FRAC_PI_2).0
+            self.fine.radial_scanned(lo, hi, FRAC_PI_2, DISTANCE_SCAN).0
         })
     }
 
@@ -398,6 +398,15 @@ impl Inner {
     }
 }
 
+/// Normals scanned by [`FixedSenseSolver::solve`] (and `vigil game`) before the
+/// golden-section refinement of the radial function.
+const RADIAL_SCAN: usize = 1440;
+
+/// Normals scanned by [`FixedSenseSolver::distance`], the table's `lstar_upper_distance`
+/// column: enough to land in the quasi-convex ratio's basin (the result agrees with
+/// [`RADIAL_SCAN`] to 1e-12, tested), 15 times fewer support evaluations.
+const DISTANCE_SCAN: usize = 96;
+
 /// G and G' on a uniform periodic grid over [0, 2π) with the cumulative Hermite integral.
 #[derive(Debug, Clone)]
 struct Table {
@@ -463,14 +472,21 @@ impl Table {
         self.antiderivative(phi1 - psi) - self.antiderivative(phi0 - psi)
     }
 
-    /// (D*, ψ*): the radial function towards `heading` and the optimal normal.
+    /// (D*, ψ*): the radial function towards `heading` and the optimal normal, the normals
+    /// scanned at [`RADIAL_SCAN`] angles before the golden-section refinement.
     fn radial(&self, phi0: f64, phi1: f64, heading: f64) -> (f64, f64) {
+        self.radial_scanned(phi0, phi1, heading, RADIAL_SCAN)
+    }
+
+    /// [`Table::radial`] with `scan` samples of the normal over the half circle facing
+    /// `heading`: the ratio h_K(u)/⟨u, ĥ⟩ is quasi-convex in ψ, so the scan only has to land
+    /// in the minimum's basin; the golden section then refines to 1e-12 rad.
+    fn radial_scanned(&self, phi0: f64, phi1: f64, heading: f64, scan: usize) -> (f64, f64) {
         let ratio = |psi: f64| self.support(phi0, phi1, psi) / (psi - heading).cos();
-        const SCAN: usize = 1440;
-        let step = PI / SCAN as f64;
+        let step = PI / scan as f64;
         let at = |i: usize| heading - FRAC_PI_2 + step * i as f64;
         let (mut best_i, mut best) = (1, f64::INFINITY);
-        for i in 1..SCAN {
+        for i in 1..scan {
             let r = ratio(at(i));
             if r < best {
                 best = r;
@@ -625,6 +641,32 @@ mod tests {
 
     fn kin(ratio: f64) -> Kinematics {
         Kinematics::new(ratio * 1.5, 1.5, 0.8).unwrap()
+    }
+
+    /// The distance alone (a coarse scan of the normals) agrees with the full computation
+    /// (the fine scan `vigil game` uses) in both senses, over a grid of starts and rotations.
+    #[test]
+    fn distance_alone_agrees_with_solve() {
+        for ratio in [0.1, 0.5, 0.75, 0.9, 0.98] {
+            let k = kin(ratio);
+            for sense in [Sense::Positive, Sense::Negative] {
+                let solver = FixedSenseSolver::new(&k, sense, &FixedSenseSettings::default())
+                    .expect("valid settings");
+                for i in 0..24 {
+                    let t0 = -PI + TAU * i as f64 / 24.0;
+                    for j in 1..=24 {
+                        let d = TAU * j as f64 / 24.0 - 1e-3;
+                        let fast = solver.distance(t0, d).unwrap();
+                        let (lo, hi) = solver.span(t0, d).unwrap();
+                        let full = solver.fine.radial(lo, hi, FRAC_PI_2).0;
+                        assert!(
+                            (fast - full).abs() <= 1e-12 * full,
+                            "{ratio} {sense} {t0} {d}: {fast} vs {full}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]
