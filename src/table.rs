@@ -180,8 +180,8 @@ pub struct Row {
 /// path ([`BracketTable`]), and whether the paper's number is beaten.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LStarColumns {
-    /// max(exact straight-line distance, antagonistic bound): a target wins from any
-    /// nearer start.
+    /// max(exact straight-line distance, antagonistic bound): a target is shown to win
+    /// from this distance against every observer, so L* is at least it.
     pub lstar_lower_distance: f64,
     /// The smallest distance vigil guarantees against every target path: the exact
     /// fixed-sense distance in the better sense.
@@ -261,14 +261,7 @@ pub fn compute(
     settings: &SocpSettings,
     progress: Option<&dyn Progress>,
 ) -> Result<Vec<Row>> {
-    if inputs.len() > MAX_ROWS {
-        return Err(Error::invalid(
-            Parameter::Rows,
-            format!("must not exceed {MAX_ROWS} (narrow the sweep)"),
-            inputs.len(),
-        ));
-    }
-    settings.validate()?;
+    check_sweep(inputs, settings)?;
     let steps = Steps::new(progress, inputs.len());
     inputs
         .par_iter()
@@ -278,6 +271,18 @@ pub fn compute(
             row
         })
         .collect()
+}
+
+/// The checks every sweep starts with: at most [`MAX_ROWS`] rows, valid SOCP settings.
+fn check_sweep(inputs: &[RowInput], settings: &SocpSettings) -> Result<()> {
+    if inputs.len() > MAX_ROWS {
+        return Err(Error::invalid(
+            Parameter::Rows,
+            format!("must not exceed {MAX_ROWS} (narrow the sweep)"),
+            inputs.len(),
+        ));
+    }
+    settings.validate()
 }
 
 /// [`compute`] with the L* columns: one [`BracketTable`] per speed ratio (the
@@ -292,14 +297,7 @@ pub fn compute_lstar(
     lstar: &BracketSettings,
     progress: Option<&dyn Progress>,
 ) -> Result<Vec<Row>> {
-    if inputs.len() > MAX_ROWS {
-        return Err(Error::invalid(
-            Parameter::Rows,
-            format!("must not exceed {MAX_ROWS} (narrow the sweep)"),
-            inputs.len(),
-        ));
-    }
-    settings.validate()?;
+    check_sweep(inputs, settings)?;
     let mut ratios: Vec<u64> = inputs.iter().map(|i| (i.vt / i.vo).to_bits()).collect();
     ratios.sort_unstable();
     ratios.dedup();
