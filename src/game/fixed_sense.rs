@@ -176,46 +176,132 @@ pub fn fixed_sense_with(
     delta: f64,
     settings: &FixedSenseSettings,
 ) -> Result<FixedSense> {
-    settings.validate()?;
-    crate::error::require_finite(Parameter::Theta0Deg, theta0)?;
-    if !(0.0..=TAU).contains(&delta) {
-        return Err(Error::invalid(
-            Parameter::Rotation,
-            "must lie between 0 and 360 degrees",
-            delta.to_degrees(),
-        ));
+    FixedSenseSolver::new(kinematics, Sense::Positive, settings)?.solve(theta0, delta)
+}
+
+/// The fixed-sense computation for one kinematics and one sense, tabulated once and reused
+/// across requirements: the table of G is the expensive part (milliseconds), after which
+/// each requirement costs one minimisation over ψ of the support function (tens of
+/// microseconds) and, for [`FixedSenseSolver::solve`], the optimal path.
+///
+/// In the negative sense the rod turns from φ₀ = θ₀ down to θ₀ − Δ at the maximal rate
+/// |ω₋|; everything else is as in [`fixed_sense`] (by the mirror x ↦ −x it is the positive
+/// sense from π − θ₀ through the same Δ).
+///
+/// ```
+/// use vigil::bounds::Kinematics;
+/// use vigil::game::{FixedSenseSettings, FixedSenseSolver};
+/// use vigil::plane::Sense;
+/// let k = Kinematics::new(0.5, 1.0, 1.0)?;
+/// let s = FixedSenseSettings::default();
+/// let negative = FixedSenseSolver::new(&k, Sense::Negative, &s)?;
+/// let positive = FixedSenseSolver::new(&k, Sense::Positive, &s)?;
+/// let (theta0, delta) = (0.3, 2.0);
+/// let mirrored = positive.distance(std::f64::consts::PI - theta0, delta)?;
+/// assert!((negative.distance(theta0, delta)? - mirrored).abs() < 1e-9);
+/// # Ok::<(), vigil::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct FixedSenseSolver {
+    inner: Inner,
+    fine: Table,
+    sense: Sense,
+    settings: FixedSenseSettings,
+}
+
+impl FixedSenseSolver {
+    /// Tabulates G for `kinematics` in `sense`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for bad settings.
+    pub fn new(
+        kinematics: &Kinematics,
+        sense: Sense,
+        settings: &FixedSenseSettings,
+    ) -> Result<Self> {
+        settings.validate()?;
+        let inner = Inner::new(kinematics, settings.velocity_samples, sense);
+        let fine = Table::new(&inner, settings.table);
+        Ok(FixedSenseSolver {
+            inner,
+            fine,
+            sense,
+            settings: settings.clone(),
+        })
     }
-    let heading = FRAC_PI_2;
-    let (phi0, phi1) = (theta0, theta0 + delta);
-    if delta == 0.0 {
-        return Ok(FixedSense {
-            distance: 0.0,
-            error: 0.0,
-            time: 0.0,
-            normal: heading,
-            path: vec![PathPoint {
-                t: 0.0,
-                phi: phi0,
-                position: [0.0, 0.0],
-                heading,
-            }],
-        });
+
+    /// The sense of rotation.
+    pub fn sense(&self) -> Sense {
+        self.sense
     }
-    let inner = Inner::new(kinematics, settings.velocity_samples, Sense::Positive);
-    let fine = Table::new(&inner, settings.table);
-    let (distance, normal) = fine.radial(phi0, phi1, heading);
-    let (coarse, _) = fine.every_other().radial(phi0, phi1, heading);
-    let (path, time) = optimal_path(&inner, phi0, phi1, normal, settings);
-    Ok(FixedSense {
-        distance,
-        error: (distance - coarse).abs(),
-        time,
-        normal,
-        path,
-    })
+
+    /// The escape distance D* alone (no error estimate, no path).
+    ///
+    /// # Errors
+    /// As [`fixed_sense`].
+    pub fn distance(&self, theta0: f64, delta: f64) -> Result<f64> {
+        let (lo, hi) = self.span(theta0, delta)?;
+        Ok(if delta == 0.0 {
+            0.0
+        } else {
+            self.fine.radial_scanned(lo, hi, FRAC_PI_2, DISTANCE_SCAN).0
+        })
+    }
+
+    /// The escape distance with its error estimate, the optimal normal and the target's
+    /// optimal path.
+    ///
+    /// # Errors
+    /// As [`fixed_sense`].
+    pub fn solve(&self, theta0: f64, delta: f64) -> Result<FixedSense> {
+        let (lo, hi) = self.span(theta0, delta)?;
+        let heading = FRAC_PI_2;
+        let (phi0, phi1) = (theta0, theta0 + self.sense.sign() * delta);
+        if delta == 0.0 {
+            return Ok(FixedSense {
+                distance: 0.0,
+                error: 0.0,
+                time: 0.0,
+                normal: heading,
+                path: vec![PathPoint {
+                    t: 0.0,
+                    phi: phi0,
+                    position: [0.0, 0.0],
+                    heading,
+                }],
+            });
+        }
+        let (distance, normal) = self.fine.radial(lo, hi, heading);
+        let (coarse, _) = self.fine.every_other().radial(lo, hi, heading);
+        let (path, time) = optimal_path(&self.inner, phi0, phi1, normal, &self.settings);
+        Ok(FixedSense {
+            distance,
+            error: (distance - coarse).abs(),
+            time,
+            normal,
+            path,
+        })
+    }
+
+    /// The rod angles [lo, hi] the rotation sweeps, after checking the input.
+    fn span(&self, theta0: f64, delta: f64) -> Result<(f64, f64)> {
+        crate::error::require_finite(Parameter::Theta0Deg, theta0)?;
+        if !(0.0..=TAU).contains(&delta) {
+            return Err(Error::invalid(
+                Parameter::Rotation,
+                "must lie between 0 and 360 degrees",
+                delta.to_degrees(),
+            ));
+        }
+        Ok(match self.sense {
+            Sense::Positive => (theta0, theta0 + delta),
+            Sense::Negative => (theta0 - delta, theta0),
+        })
+    }
 }
 
 /// The inner maximisation over the velocity angle β relative to the normal.
+#[derive(Debug, Clone)]
 struct Inner {
     /// +1 for the positive sense, −1 for the negative one.
     sign: f64,
@@ -312,7 +398,17 @@ impl Inner {
     }
 }
 
+/// Normals scanned by [`FixedSenseSolver::solve`] (and `vigil game`) before the
+/// golden-section refinement of the radial function.
+const RADIAL_SCAN: usize = 1440;
+
+/// Normals scanned by [`FixedSenseSolver::distance`], the table's `lstar_upper_distance`
+/// column: enough to land in the quasi-convex ratio's basin (the result agrees with
+/// [`RADIAL_SCAN`] to 1e-12, tested), 15 times fewer support evaluations.
+const DISTANCE_SCAN: usize = 96;
+
 /// G and G' on a uniform periodic grid over [0, 2π) with the cumulative Hermite integral.
+#[derive(Debug, Clone)]
 struct Table {
     h: f64,
     g: Vec<f64>,
@@ -376,14 +472,21 @@ impl Table {
         self.antiderivative(phi1 - psi) - self.antiderivative(phi0 - psi)
     }
 
-    /// (D*, ψ*): the radial function towards `heading` and the optimal normal.
+    /// (D*, ψ*): the radial function towards `heading` and the optimal normal, the normals
+    /// scanned at [`RADIAL_SCAN`] angles before the golden-section refinement.
     fn radial(&self, phi0: f64, phi1: f64, heading: f64) -> (f64, f64) {
+        self.radial_scanned(phi0, phi1, heading, RADIAL_SCAN)
+    }
+
+    /// [`Table::radial`] with `scan` samples of the normal over the half circle facing
+    /// `heading`: the ratio h_K(u)/⟨u, ĥ⟩ is quasi-convex in ψ, so the scan only has to land
+    /// in the minimum's basin; the golden section then refines to 1e-12 rad.
+    fn radial_scanned(&self, phi0: f64, phi1: f64, heading: f64, scan: usize) -> (f64, f64) {
         let ratio = |psi: f64| self.support(phi0, phi1, psi) / (psi - heading).cos();
-        const SCAN: usize = 1440;
-        let step = PI / SCAN as f64;
+        let step = PI / scan as f64;
         let at = |i: usize| heading - FRAC_PI_2 + step * i as f64;
         let (mut best_i, mut best) = (1, f64::INFINITY);
-        for i in 1..SCAN {
+        for i in 1..scan {
             let r = ratio(at(i));
             if r < best {
                 best = r;
@@ -516,8 +619,8 @@ fn optimal_path(
         let beta = inner.max(phi - psi).2;
         let heading = psi + beta;
         let slow = inner.slowness(phi + FRAC_PI_2 - heading);
-        p += unit(heading) * (inner.vt * slow * dphi);
-        t += slow * dphi;
+        p += unit(heading) * (inner.vt * slow * dphi.abs());
+        t += slow * dphi.abs();
         let mark = (next_mark as f64 * stride).round() as usize;
         if s + 1 == mark || s + 1 == steps {
             out.push(PathPoint {
@@ -538,6 +641,32 @@ mod tests {
 
     fn kin(ratio: f64) -> Kinematics {
         Kinematics::new(ratio * 1.5, 1.5, 0.8).unwrap()
+    }
+
+    /// The distance alone (a coarse scan of the normals) agrees with the full computation
+    /// (the fine scan `vigil game` uses) in both senses, over a grid of starts and rotations.
+    #[test]
+    fn distance_alone_agrees_with_solve() {
+        for ratio in [0.1, 0.5, 0.75, 0.9, 0.98] {
+            let k = kin(ratio);
+            for sense in [Sense::Positive, Sense::Negative] {
+                let solver = FixedSenseSolver::new(&k, sense, &FixedSenseSettings::default())
+                    .expect("valid settings");
+                for i in 0..24 {
+                    let t0 = -PI + TAU * i as f64 / 24.0;
+                    for j in 1..=24 {
+                        let d = TAU * j as f64 / 24.0 - 1e-3;
+                        let fast = solver.distance(t0, d).unwrap();
+                        let (lo, hi) = solver.span(t0, d).unwrap();
+                        let full = solver.fine.radial(lo, hi, FRAC_PI_2).0;
+                        assert!(
+                            (fast - full).abs() <= 1e-12 * full,
+                            "{ratio} {sense} {t0} {d}: {fast} vs {full}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

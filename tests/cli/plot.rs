@@ -61,6 +61,9 @@ fn plot_all_is_deterministic_and_matches_the_committed_figures() {
         names, kept,
         "`vigil plot all` writes these figures, plots/ holds those"
     );
+    for main in ["escape-distance.svg", "unsafe.svg"] {
+        assert!(names.iter().any(|n| n == main), "{main} missing: {names:?}");
+    }
     for name in &names {
         let (x, y) = (read(&a.join(name)), read(&b.join(name)));
         assert_eq!(x, y, "{name} differs between two runs");
