@@ -49,7 +49,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use serde::Serialize;
 
-use crate::error::{require_finite, Error, Parameter, Result};
+use crate::error::{require_finite, require_magnitude, Error, Parameter, Result};
 use crate::plane::{ccw_delta, wrap_pi, SafeArc, Sense};
 
 /// What the rotation must achieve: one final angle (mod 2π) or any angle of a safe arc.
@@ -170,7 +170,8 @@ impl Kinematics {
     /// # Errors
     /// [`Error::InvalidParameter`] (naming `vt`, `vo` or `lss`) when a value is not finite,
     /// when Vt ≤ 0, when Vo ≤ Vt (the observer could not turn the rod against an
-    /// antagonistic target) or when Lss ≤ 0.
+    /// antagonistic target), when Lss ≤ 0 or when a value lies outside
+    /// [`MAGNITUDES`](crate::error::MAGNITUDES) (its products would overflow).
     pub fn new(vt: f64, vo: f64, lss: f64) -> Result<Self> {
         require_finite(Parameter::Vt, vt)?;
         require_finite(Parameter::Vo, vo)?;
@@ -187,6 +188,13 @@ impl Kinematics {
         }
         if lss <= 0.0 {
             return Err(Error::invalid(Parameter::Lss, "must be positive", lss));
+        }
+        for (p, v) in [
+            (Parameter::Vt, vt),
+            (Parameter::Vo, vo),
+            (Parameter::Lss, lss),
+        ] {
+            require_magnitude(p, v)?;
         }
         let k = vt / vo;
         let m = k * k;

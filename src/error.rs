@@ -416,6 +416,36 @@ pub fn require_finite(parameter: Parameter, value: f64) -> Result<f64> {
     }
 }
 
+/// The magnitudes of a speed or a length that vigil computes with: their products, squares
+/// and quotients (Lss·Vt/(Vo − Vt), Lss², the kernel's cells) stay finite and normal in
+/// `f64` (whose range is about 1e±308). Outside, the problem overflows or underflows before
+/// any tolerance can see it, and is refused up front.
+pub const MAGNITUDES: std::ops::RangeInclusive<f64> = 1e-100..=1e100;
+
+/// `value` if it is a finite, positive magnitude in [`MAGNITUDES`].
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `parameter` when `value` is not finite, not positive
+/// or outside [`MAGNITUDES`] (the rule says the range).
+pub fn require_magnitude(parameter: Parameter, value: f64) -> Result<f64> {
+    require_finite(parameter, value)?;
+    if value <= 0.0 {
+        return Err(Error::invalid(parameter, "must be positive", value));
+    }
+    if !MAGNITUDES.contains(&value) {
+        return Err(Error::invalid(
+            parameter,
+            format!(
+                "must lie between {:e} and {:e} (beyond, products of speeds and lengths overflow or underflow)",
+                MAGNITUDES.start(),
+                MAGNITUDES.end()
+            ),
+            value,
+        ));
+    }
+    Ok(value)
+}
+
 /// How a conic solve ended, when it ended in an [`Error::Solver`]: Clarabel's statuses
 /// mirrored (the conversion is in `socp`, the only module that talks to Clarabel), plus a
 /// programme the solver refused to set up.

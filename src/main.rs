@@ -7,7 +7,7 @@ mod cli;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 use cli::Failure;
 
@@ -70,8 +70,20 @@ fn run(command: Command) -> Result<(), Failure> {
     }
 }
 
+/// `command` and every subcommand under it taking a negative number such as `-1` as a
+/// flag's value (vigil has no short flags that are digits), so that `--dt -1` reaches the
+/// validator of `--dt` instead of being read as an unknown flag.
+fn negative_numbers_as_values(command: clap::Command) -> clap::Command {
+    command
+        .allow_negative_numbers(true)
+        .mut_subcommands(negative_numbers_as_values)
+}
+
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let parsed = negative_numbers_as_values(Cli::command())
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => return cli::failure::parse_error(&e),
     };

@@ -214,7 +214,7 @@ pub fn evaluate(input: &RowInput, settings: &SocpSettings) -> Result<Evaluation>
         SocpOutcome::Bracket(b) => b,
         other => {
             return Err(Error::Verification(format!(
-                "free-space SOCP gave no bracket ({other:?}): the relaxation of an unconstrained rotation cannot be infeasible"
+                "free-space SOCP gave no bracket ({other}): the relaxation of an unconstrained rotation cannot be infeasible"
             )))
         }
     };

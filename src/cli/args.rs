@@ -445,7 +445,7 @@ pub fn parse_sweep(s: &str) -> Result<NumberList, String> {
                 if step == 0.0 {
                     return Err(format!("range `{item}` has a zero step"));
                 }
-                let span = (stop - start) / step;
+                let span = steps_between(start, stop, step);
                 if span < -1e-9 {
                     return Err(format!(
                         "range `{item}` is empty (STOP lies before START in the direction of STEP)"
@@ -468,25 +468,51 @@ pub fn parse_sweep(s: &str) -> Result<NumberList, String> {
     })
 }
 
-/// The number of values of the range `start:stop:step`, STOP included up to rounding.
+/// The number of values of the range `start:stop:step`, STOP included up to rounding; the
+/// span is measured in steps (stop/step − start/step), so that it does not overflow where
+/// stop − start would (`-1e308:1e308:1e307` has 21 values).
 fn range_count(start: f64, stop: f64, step: f64) -> f64 {
-    ((stop - start) / step + 1e-9).floor() + 1.0
+    (steps_between(start, stop, step) + 1e-9).floor() + 1.0
 }
 
-/// The values of the range `start:stop:step`, with rounding noise snapped
-/// (0.1 + 2·0.1 → 0.3).
+/// (stop − start)/step, computed without overflow.
+fn steps_between(start: f64, stop: f64, step: f64) -> f64 {
+    let direct = (stop - start) / step;
+    if direct.is_finite() {
+        direct
+    } else {
+        stop / step - start / step
+    }
+}
+
+/// The values of the range `start:stop:step`, with rounding noise snapped relative to the
+/// step (0.1 + 2·0.1 → 0.3; `0:1e-9:1e-11` keeps its 101 distinct values), never beyond
+/// STOP.
 fn expand(start: f64, stop: f64, step: f64) -> Vec<f64> {
     (0..range_count(start, stop, step) as usize)
         .map(|k| {
             let v = start + step * k as f64;
-            let snapped = (v * 1e9).round() / 1e9;
-            if v.abs() < 1e6 {
-                snapped
+            let v = if (v - stop) * step.signum() > 0.0 || !v.is_finite() {
+                stop
             } else {
                 v
-            }
+            };
+            snap(v, step)
         })
         .collect()
+}
+
+/// `v` rounded to the decimal digits that resolve a billionth of `step` (at most the 17
+/// significant digits of an `f64`; 0 below that): the rounding noise of start + k·step
+/// goes, the values stay distinct.
+fn snap(v: f64, step: f64) -> f64 {
+    let resolution = step.abs() * 1e-9;
+    if v.abs() < resolution {
+        return 0.0;
+    }
+    let resolution = resolution.log10().floor();
+    let digits = (v.abs().log10().floor() - resolution).clamp(0.0, 16.0) as usize;
+    format!("{v:.digits$e}").parse().unwrap_or(v)
 }
 
 #[cfg(test)]
@@ -512,6 +538,19 @@ mod tests {
             vec![360.0, 180.0, 0.0]
         );
         assert_eq!(parse_sweep("-30").unwrap().values, vec![-30.0]);
+        // Spans that overflow, steps far below a billionth, tiny values (issue 12).
+        let wide = parse_sweep("-1e308:1e308:1e307").unwrap().values;
+        assert_eq!(wide.len(), 21);
+        assert!(wide.iter().all(|v| v.is_finite()));
+        assert_eq!((wide[0], wide[10], wide[20]), (-1e308, 0.0, 1e308));
+        let fine = parse_sweep("0:1e-9:1e-11").unwrap().values;
+        assert_eq!(fine.len(), 101);
+        assert!(fine.windows(2).all(|w| w[0] < w[1]), "{fine:?}");
+        assert_eq!(fine[100], 1e-9);
+        assert_eq!(
+            parse_sweep("1e-10:5e-10:1e-10").unwrap().values,
+            vec![1e-10, 2e-10, 3e-10, 4e-10, 5e-10]
+        );
         for bad in [
             "",
             "a",

@@ -43,20 +43,37 @@ impl Failure {
     pub fn report(self) -> ExitCode {
         match self {
             Failure::Vigil(e) => {
-                eprintln!("vigil: {}", describe(&e));
+                eprintln!("vigil: {}", escape_controls(&describe(&e)));
                 ExitCode::from(if e.is_input_error() { 2 } else { 1 })
             }
             Failure::Usage(msg) => {
-                eprintln!("vigil: {msg}");
+                eprintln!("vigil: {}", escape_controls(&msg));
                 ExitCode::from(2)
             }
             Failure::Output(e) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
             Failure::Output(e) => {
-                eprintln!("vigil: writing output failed: {e}");
+                eprintln!(
+                    "vigil: writing output failed: {}",
+                    escape_controls(&e.to_string())
+                );
                 ExitCode::from(1)
             }
         }
     }
+}
+
+/// `text` with its control characters (newlines, tabs, escapes: from a TOML key, a path or
+/// a solver's message) written as Rust escapes (`\\n`, `\\u{1b}`), so that an error is one line.
+pub fn escape_controls(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// One-line message for an error of the library, pointing at the flag of the parameter
@@ -182,7 +199,10 @@ pub fn parse_error(e: &clap::Error) -> ExitCode {
             ExitCode::from(2)
         }
         _ => {
-            eprintln!("vigil: {}", one_line(&e.render().to_string()));
+            eprintln!(
+                "vigil: {}",
+                escape_controls(&one_line(&e.render().to_string()))
+            );
             ExitCode::from(2)
         }
     }
@@ -222,5 +242,11 @@ mod tests {
         );
         let e = Error::invalid(Parameter::Rows, "must not exceed 3", 4);
         assert_eq!(describe(&e), "rows must not exceed 3 (got 4)");
+    }
+
+    #[test]
+    fn control_characters_are_escaped_into_one_line() {
+        assert_eq!(escape_controls("a\nb\tc\u{1b}d é"), "a\\nb\\tc\\u{1b}d é");
+        assert_eq!(escape_controls("plain"), "plain");
     }
 }

@@ -96,7 +96,8 @@ pub struct KernelDistance {
     /// L* read off the kernel's boundary along the approach ray (`None` if the target wins
     /// all the way to the window's edge).
     pub distance: Option<f64>,
-    /// The grid it was read from.
+    /// The grid it was read from (for a zero rotation, answered L* = 0 without a grid: no
+    /// cell, time step or sweep).
     pub resolution: Resolution,
 }
 
@@ -143,27 +144,14 @@ pub fn evaluate(
     let fixed = fixed_sense_with(k, theta0, delta, &settings.fixed_sense)?;
     let anta = antagonistic(k, theta0, delta, &fixed.path, &settings.antagonistic)?;
     let guaranteed_upper = k.vt() * k.lss() * delta / (k.vo() - k.vt());
-
-    // The kernel, in coordinates with E at the origin and the target approaching along +y
-    // (as fixed_sense: target at the origin, E at (0, D)).
-    let half = settings.window_factor * reach(&fixed).max(k.lss() * 1e-3);
-    let mut ks = settings.kernel.clone();
-    ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
-    let goal = theta0 + delta;
-    let problem = KernelProblem {
-        kinematics: *k,
-        arena: &FreeSpace,
-        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), goal)?),
-        window: GridWindow {
-            center: [0.0, 0.0],
-            half_width: half,
-        },
-    };
-    let grid = kernel(&problem, &ks)?;
-    let distance = if delta == 0.0 {
-        Some(0.0)
+    let kernel = if delta == 0.0 {
+        // No rotation: L* = 0 at once, without a grid (whose window would shrink to nothing).
+        KernelDistance {
+            distance: Some(0.0),
+            resolution: no_grid(&settings.kernel),
+        }
     } else {
-        grid.escape_distance(Vec2::new(0.0, 1.0), theta0)
+        free_space_kernel(k, theta0, delta, &fixed, settings)?
     };
     Ok(GameReport {
         paper_unsafe: paper.distance < fixed.distance,
@@ -171,12 +159,63 @@ pub fn evaluate(
         paper,
         fixed_sense: fixed,
         antagonistic: anta,
-        kernel: KernelDistance {
-            distance,
-            resolution: grid.resolution().clone(),
-        },
+        kernel,
         guaranteed_upper,
     })
+}
+
+/// L* from the kernel of the free-space requirement of [`evaluate`] (Δ > 0), in
+/// coordinates with E at the origin and the target approaching along +y (as fixed_sense:
+/// target at the origin, E at (0, D)).
+fn free_space_kernel(
+    k: &Kinematics,
+    theta0: f64,
+    delta: f64,
+    fixed: &FixedSense,
+    settings: &GameSettings,
+) -> Result<KernelDistance> {
+    let half = settings.window_factor * reach(fixed).max(k.lss() * 1e-3);
+    let mut ks = settings.kernel.clone();
+    ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
+    let problem = KernelProblem {
+        kinematics: *k,
+        arena: &FreeSpace,
+        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), theta0 + delta)?),
+        window: GridWindow {
+            center: [0.0, 0.0],
+            half_width: half,
+        },
+    };
+    let grid = kernel(&problem, &ks)?;
+    Ok(KernelDistance {
+        distance: grid.escape_distance(Vec2::new(0.0, 1.0), theta0),
+        resolution: grid.resolution().clone(),
+    })
+}
+
+/// The resolution reported for a zero rotation, answered without a grid: the settings'
+/// node counts, no cell, no time step, no sweep (converged at once).
+fn no_grid(settings: &KernelSettings) -> Resolution {
+    Resolution {
+        nodes: settings.nodes,
+        angles: settings.angles,
+        cell: 0.0,
+        angle_cell_deg: 0.0,
+        time_step: 0.0,
+        headings: settings.headings,
+        rates: settings.rates,
+        hold: settings.hold,
+        obstacles: false,
+        safe_arc_nodes: 0,
+        safe_arc_width_deg: 0.0,
+        window: GridWindow {
+            center: [0.0, 0.0],
+            half_width: 0.0,
+        },
+        sweeps: 0,
+        column_updates: 0,
+        converged: true,
+    }
 }
 
 /// The farthest the fixed-sense optimal path gets from the escape point (at least the

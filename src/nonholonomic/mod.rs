@@ -75,7 +75,7 @@ use std::f64::consts::PI;
 use nalgebra::Matrix2;
 use serde::Serialize;
 
-use crate::error::{require_finite, Error, Parameter, Result};
+use crate::error::{require_finite, require_magnitude, Error, Parameter, Result};
 use crate::plane::wrap_pi;
 use crate::plane::{unit, unit_perp, Vec2};
 
@@ -124,11 +124,11 @@ impl Limits {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming `u1max` or `u2max` when a limit is not a positive
-    /// finite number.
+    /// finite number within [`MAGNITUDES`](crate::error::MAGNITUDES).
     pub fn new(u1_max: f64, u2_max: f64) -> Result<Self> {
         Ok(Limits {
-            u1_max: require_positive(Parameter::U1Max, u1_max)?,
-            u2_max: require_positive(Parameter::U2Max, u2_max)?,
+            u1_max: require_magnitude(Parameter::U1Max, u1_max)?,
+            u2_max: require_magnitude(Parameter::U2Max, u2_max)?,
         })
     }
 }
@@ -233,11 +233,12 @@ impl DiffDrive {
     /// The model for target speed `vt` and rod length `lss`.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming `vt` or `lss` when it is not a positive finite number.
+    /// [`Error::InvalidParameter`] naming `vt` or `lss` when it is not a positive finite number
+    /// within [`MAGNITUDES`](crate::error::MAGNITUDES).
     pub fn new(vt: f64, lss: f64) -> Result<Self> {
         Ok(DiffDrive {
-            vt: require_positive(Parameter::Vt, vt)?,
-            lss: require_positive(Parameter::Lss, lss)?,
+            vt: require_magnitude(Parameter::Vt, vt)?,
+            lss: require_magnitude(Parameter::Lss, lss)?,
         })
     }
 

@@ -10,6 +10,7 @@ use crate::bounds::Rotation;
 use crate::decomposition::EscapeKind;
 use crate::game::{
     Antagonistic, Approach, ApproachState, FixedSense, GameReport, KernelDistance, PointComparison,
+    Resolution,
 };
 use crate::plane::wrap_2pi;
 use crate::problem::Problem;
@@ -39,7 +40,7 @@ pub const GAME_CSV: &[Column<Game>] = &[
     Column::new("antagonistic_lower", |g| {
         g.report.antagonistic.lower.to_string()
     }),
-    Column::new("kernel_distance", |g| g.kernel_distance().to_string()),
+    Column::new("kernel_distance", |g| optional(g.report.kernel.distance)),
     Column::new("fixed_sense_distance", |g| {
         g.report.fixed_sense.distance.to_string()
     }),
@@ -59,17 +60,12 @@ pub const GAME_CSV: &[Column<Game>] = &[
 ];
 
 impl Game {
-    /// L* from the kernel, NaN when the target wins to the window's edge.
-    fn kernel_distance(&self) -> f64 {
-        self.report.kernel.distance.unwrap_or(f64::NAN)
-    }
-
     /// The lines of the text table.
     fn quantities(&self) -> [Quantity; 6] {
         let g = &self.report;
         let q = |name, distance, meaning| Quantity {
             name,
-            distance,
+            distance: Some(distance),
             meaning,
         };
         [
@@ -84,11 +80,11 @@ impl Game {
                 g.antagonistic.lower,
                 "lower bound on L*: worst polyline vs a path-knowing observer",
             ),
-            q(
-                "kernel L*",
-                self.kernel_distance(),
-                "game value from the grid",
-            ),
+            Quantity {
+                name: "kernel L*",
+                distance: g.kernel.distance,
+                meaning: "game value from the grid",
+            },
             q(
                 "fixed sense",
                 g.fixed_sense.distance,
@@ -103,18 +99,25 @@ impl Game {
     }
 }
 
-/// One line of the text table of [`Game`]: a number and what it means.
+/// One line of the text table of [`Game`]: a number (`None`: the kernel's target wins to
+/// the grid's edge) and what it means.
 struct Quantity {
     name: &'static str,
-    distance: f64,
+    distance: Option<f64>,
     meaning: &'static str,
 }
 
 const QUANTITY_TEXT: &[Column<Quantity>] = &[
     Column::new("", |q| q.name.to_string()),
-    Column::new("distance", |q| human(q.distance)),
+    Column::new("distance", |q| {
+        q.distance
+            .map_or_else(|| NO_KERNEL_DISTANCE.to_string(), human)
+    }),
     Column::new("meaning", |q| q.meaning.to_string()),
 ];
+
+/// Said for the kernel's L* when the target wins all the way to the window's edge.
+const NO_KERNEL_DISTANCE: &str = "none: the target wins to the grid's edge";
 
 /// The document of `vigil game`: the input beside the report's numbers.
 #[derive(Serialize)]
@@ -125,6 +128,9 @@ struct GameJson<'a> {
     fixed_sense: &'a FixedSense,
     antagonistic: &'a Antagonistic,
     kernel: &'a KernelDistance,
+    /// Why `kernel.distance` is null, when it is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kernel_distance_reason: Option<&'static str>,
     guaranteed: Guaranteed,
     paper_unsafe: bool,
 }
@@ -146,19 +152,11 @@ impl Report for Game {
         )?;
         write_text(out, QUANTITY_TEXT, &self.quantities())?;
         let r = &g.kernel.resolution;
-        writeln!(
-            out,
-            "kernel grid {}×{}×{} (cell {}, φ cell {:.3}°, Δt {}, {} headings + standing, {} sweeps{})",
-            r.nodes,
-            r.nodes,
-            r.angles,
-            human(r.cell),
-            r.angle_cell_deg,
-            human(r.time_step),
-            r.headings,
-            r.sweeps,
-            if r.converged { "" } else { ", NOT converged" }
-        )?;
+        if r.sweeps == 0 && r.cell == 0.0 {
+            writeln!(out, "no rotation: L* = 0 at once, no kernel grid needed")?;
+        } else {
+            kernel_line(out, r)?;
+        }
         writeln!(
             out,
             "antagonistic bound certified for the SOCP's segment assignment only; paper bound {}",
@@ -183,6 +181,7 @@ impl Report for Game {
             fixed_sense: &g.fixed_sense,
             antagonistic: &g.antagonistic,
             kernel: &g.kernel,
+            kernel_distance_reason: g.kernel.distance.is_none().then_some(NO_KERNEL_DISTANCE),
             guaranteed: Guaranteed {
                 upper: g.guaranteed_upper,
                 rotation_deg: g.paper.delta.to_degrees(),
@@ -191,6 +190,23 @@ impl Report for Game {
         };
         write_json(out, &doc)
     }
+}
+
+/// The text line on the kernel's grid `r`.
+fn kernel_line(out: &mut dyn Write, r: &Resolution) -> io::Result<()> {
+    writeln!(
+        out,
+        "kernel grid {}×{}×{} (cell {}, φ cell {:.3}°, Δt {}, {} headings + standing, {} sweeps{})",
+        r.nodes,
+        r.nodes,
+        r.angles,
+        human(r.cell),
+        r.angle_cell_deg,
+        human(r.time_step),
+        r.headings,
+        r.sweeps,
+        if r.converged { "" } else { ", NOT converged" }
+    )
 }
 
 /// The output of `vigil game FILE --compare`: one row per escape point of `problem`.

@@ -88,7 +88,10 @@ struct RunJson<'a> {
     outcome: Outcome,
     #[serde(skip_serializing_if = "Option::is_none")]
     escape: Option<Escape>,
-    min_clearance: f64,
+    /// Null (with `min_clearance_reason`) when no obstacle came within reach.
+    min_clearance: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    min_clearance_reason: Option<&'static str>,
     max_observer_speed: f64,
     vo: f64,
     max_distance_error: f64,
@@ -102,6 +105,18 @@ fn motion_counts<S: Serializer>(run: &&PolicyRun, s: S) -> Result<S::Ok, S::Erro
     let mut kinds = MotionKind::ALL;
     kinds.sort_by_key(|k| k.name());
     s.collect_map(kinds.iter().map(|&k| (k, run.count(k))))
+}
+
+/// Said for the clearance when no obstacle comes within reach (it has no finite value).
+const NO_OBSTACLE: &str = "no obstacle in reach";
+
+/// The minimum clearance for people: the number, or [`NO_OBSTACLE`] when it is not finite.
+fn clearance_text(clearance: f64) -> String {
+    if clearance.is_finite() {
+        human(clearance)
+    } else {
+        format!("none ({NO_OBSTACLE})")
+    }
 }
 
 /// The text columns of the motion counts.
@@ -133,7 +148,7 @@ impl Report for Simulation<'_> {
             human(run.max_observer_speed),
             p.kinematics.vo(),
             human(run.summary.max_distance_error),
-            human(run.min_clearance)
+            clearance_text(run.min_clearance)
         )?;
         let counts: Vec<(MotionKind, usize)> =
             MotionKind::ALL.iter().map(|&k| (k, run.count(k))).collect();
@@ -154,7 +169,8 @@ impl Report for Simulation<'_> {
             steps: run.steps,
             outcome: run.outcome,
             escape: Escape::of(run.outcome),
-            min_clearance: run.min_clearance,
+            min_clearance: run.min_clearance.is_finite().then_some(run.min_clearance),
+            min_clearance_reason: (!run.min_clearance.is_finite()).then_some(NO_OBSTACLE),
             max_observer_speed: run.max_observer_speed,
             vo: p.kinematics.vo(),
             max_distance_error: run.summary.max_distance_error,

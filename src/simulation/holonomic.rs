@@ -45,7 +45,8 @@ impl SimulationSettings {
     /// Checks the settings.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming `dt`, `duration`, `headings` or `record-every`.
+    /// [`Error::InvalidParameter`] naming `dt` (also when a positive duration is shorter than
+    /// one step), `duration`, `headings` or `record-every`.
     pub fn validate(&self) -> Result<()> {
         crate::error::require_finite(Parameter::Dt, self.dt)?;
         crate::error::require_finite(Parameter::Duration, self.duration)?;
@@ -57,6 +58,13 @@ impl SimulationSettings {
                 Parameter::Duration,
                 "must not be negative",
                 self.duration,
+            ));
+        }
+        if self.duration > 0.0 && self.dt > self.duration {
+            return Err(Error::invalid(
+                Parameter::Dt,
+                format!("must not exceed the duration {}", self.duration),
+                self.dt,
             ));
         }
         if self.duration / self.dt > 1e8 {

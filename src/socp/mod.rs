@@ -372,6 +372,27 @@ pub enum SocpOutcome {
     },
 }
 
+/// One line on the outcome (without the schedules): for messages.
+impl std::fmt::Display for SocpOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SocpOutcome::Bracket(b) => write!(
+                f,
+                "bracket: distance from {} to {}",
+                b.lower.distance, b.upper.distance
+            ),
+            SocpOutcome::Undetermined { lower, .. } => write!(
+                f,
+                "undetermined: no schedule meets the sufficient conditions; lower bound on the distance {}",
+                lower.distance
+            ),
+            SocpOutcome::Escapes { .. } => {
+                write!(f, "escapes: not even the necessary conditions hold")
+            }
+        }
+    }
+}
+
 /// Result for one sense.
 enum SenseResult {
     Bracket(LowerBound, Schedule),

@@ -12,4 +12,5 @@ mod engine;
 mod free_arcs;
 mod game;
 mod plot;
+mod robust;
 mod simulate;

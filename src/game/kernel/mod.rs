@@ -241,8 +241,9 @@ impl KernelSettings {
             return Err(Error::invalid(
                 Parameter::Angles,
                 format!(
-                    "must be more than twice the largest rotation per step, {} φ cells (a step turns less than half a turn)",
-                    self.max_angle_cells
+                    "must be more than twice the largest rotation per step, {} φ cells (a step turns less than half a turn): at least {}",
+                    self.max_angle_cells,
+                    (2.0 * self.max_angle_cells).floor() as usize + 1
                 ),
                 self.angles,
             ));
@@ -394,6 +395,12 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
         require_finite(Parameter::EscapePoint, req.point.y)?;
     }
     let k = &problem.kinematics;
+    check_memory(&Grid::new(
+        &problem.window,
+        settings,
+        k,
+        problem.safe_arcs(),
+    ))?;
     let game = Game::new(problem, settings);
     let aim = (game.goal.mode == Mode::Reach).then_some(game.goal.e);
     let actions = Actions::new(&game, problem.arena, settings.headings, k.vt(), aim);
@@ -411,6 +418,36 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
         values: run.values,
         resolution,
     })
+}
+
+/// The most memory a kernel's grid may take: 4 GiB.
+pub const MAX_KERNEL_BYTES: f64 = 4.0 * (1u64 << 30) as f64;
+
+/// Bytes per grid node: the two `f32` value arrays of the sweeps and the obstacle mask.
+const BYTES_PER_NODE: f64 = 9.0;
+
+/// Refuses a grid whose nodes (the window and its ring) would take more than
+/// [`MAX_KERNEL_BYTES`], before anything is allocated.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `grid`, with the memory the grid would take.
+fn check_memory(grid: &Grid) -> Result<()> {
+    let side = grid.n as f64 + 2.0 * grid.pad as f64;
+    let bytes = side * side * grid.nphi as f64 * BYTES_PER_NODE;
+    if bytes <= MAX_KERNEL_BYTES {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        Parameter::Grid,
+        format!(
+            "and --angles must fit the kernel's memory budget of {:.0} GiB: {side}×{side}×{} nodes (the window and its ring of {} cells) would take {:.3e} bytes; lower --grid or --angles",
+            MAX_KERNEL_BYTES / f64::from(1u32 << 30),
+            grid.nphi,
+            grid.pad,
+            bytes
+        ),
+        format!("--grid {}, --angles {}", grid.n, grid.nphi),
+    ))
 }
 
 impl Resolution {

@@ -1,0 +1,327 @@
+//! Issue 12, one test per example of a hostile user's input: each returns promptly (no
+//! hang: the binary is killed after [`PATIENCE`]), without a panic or an abort, prints no
+//! inf or NaN as a result, and an error is one line on stderr with exit 2 that names the
+//! rule broken.
+
+use std::fs;
+use std::io::Read;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// How long a command may take before it counts as a hang.
+const PATIENCE: Duration = Duration::from_secs(60);
+
+/// What a run of the binary gave: exit code (`None`: killed or by a signal), stdout, stderr.
+struct Run {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+/// Runs `vigil args` from the crate's root; fails the test if it takes longer than
+/// [`PATIENCE`].
+fn run(args: &[&str]) -> Run {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vigil"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run vigil");
+    let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        out.read_to_string(&mut s).ok();
+        s
+    });
+    let err_reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        err.read_to_string(&mut s).ok();
+        s
+    });
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if start.elapsed() > PATIENCE {
+            child.kill().ok();
+            child.wait().ok();
+            panic!("vigil {args:?} did not return within {PATIENCE:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    Run {
+        code: status.code(),
+        stdout: reader.join().unwrap(),
+        stderr: err_reader.join().unwrap(),
+    }
+}
+
+/// The run must fail with exit 2 and one line on stderr containing every one of `needles`.
+fn refused(args: &[&str], needles: &[&str]) -> String {
+    let r = run(args);
+    assert_eq!(r.code, Some(2), "vigil {args:?}: {}", r.stderr);
+    assert_eq!(
+        r.stderr.lines().count(),
+        1,
+        "vigil {args:?}: {:?}",
+        r.stderr
+    );
+    assert!(r.stderr.len() < 600, "vigil {args:?}: long: {}", r.stderr);
+    for n in needles {
+        assert!(
+            r.stderr.contains(n),
+            "vigil {args:?}: no {n:?} in {}",
+            r.stderr
+        );
+    }
+    r.stderr
+}
+
+/// The run must succeed and print no inf or NaN; gives stdout.
+fn finite(args: &[&str]) -> String {
+    let r = run(args);
+    assert_eq!(r.code, Some(0), "vigil {args:?}: {}", r.stderr);
+    for word in r.stdout.split(|c: char| !c.is_alphanumeric()) {
+        let w = word.to_ascii_lowercase();
+        assert!(
+            w != "inf" && w != "nan" && w != "infinity",
+            "vigil {args:?} printed {word}: {}",
+            r.stdout
+        );
+    }
+    r.stdout
+}
+
+/// A problem file with `text` in the test's own temporary directory.
+fn problem_file(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vigil-robust-{}", std::process::id()));
+    fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    fs::write(&path, text).unwrap();
+    path
+}
+
+const FREE: [&str; 8] = [
+    "--vt",
+    "0.5",
+    "--vo",
+    "1",
+    "--lss",
+    "1",
+    "--theta0-deg",
+    "0",
+];
+
+#[test]
+fn a_tiny_rod_is_refused_at_once_with_the_rule() {
+    let args = [
+        "bound",
+        "--vt",
+        "0.75",
+        "--vo",
+        "1",
+        "--lss",
+        "1e-200",
+        "--theta0-deg",
+        "0",
+        "--theta1-deg",
+        "270",
+    ];
+    refused(&args, &["--lss", "must lie between"]);
+}
+
+#[test]
+fn game_answers_a_zero_rotation_at_once() {
+    for t1 in ["0", "360"] {
+        let mut args = vec!["game"];
+        args.extend(FREE);
+        args.extend(["--theta1-deg", t1]);
+        let out = finite(&args);
+        assert!(out.contains("no rotation: L* = 0"), "{out}");
+        args.extend(["--format", "json"]);
+        let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+        assert_eq!(doc["kernel"]["distance"], 0.0, "{doc}");
+    }
+}
+
+#[test]
+fn a_kernel_too_large_for_memory_is_refused_before_allocating() {
+    let mut args = vec!["game"];
+    args.extend(FREE);
+    args.extend(["--theta1-deg", "90", "--grid", "2001", "--angles", "4096"]);
+    refused(&args, &["--grid", "--angles", "bytes", "memory"]);
+}
+
+#[test]
+fn an_undetermined_socp_is_one_short_line_not_a_debug_dump() {
+    let args = [
+        "bound",
+        "--vt",
+        "0.9999999999999999",
+        "--vo",
+        "1",
+        "--lss",
+        "1",
+        "--theta0-deg",
+        "0",
+        "--theta1-deg",
+        "90",
+    ];
+    let r = run(&args);
+    assert_ne!(r.code, Some(0));
+    assert!(matches!(r.code, Some(1 | 2)), "{:?}", r.code);
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(r.stderr.len() < 400, "{}", r.stderr);
+    assert!(!r.stderr.contains("ScheduleNode"), "{}", r.stderr);
+}
+
+#[test]
+fn no_obstacle_in_reach_is_said_in_words() {
+    let args = [
+        "simulate",
+        "problems/diffdrive-open.toml",
+        "--adversary",
+        "random",
+        "--duration",
+        "1",
+    ];
+    let out = finite(&args);
+    assert!(
+        out.contains("min clearance none (no obstacle in reach)"),
+        "{out}"
+    );
+    let mut json = args.to_vec();
+    json.extend(["--format", "json"]);
+    let doc: serde_json::Value = serde_json::from_str(&finite(&json)).unwrap();
+    assert!(doc["min_clearance"].is_null(), "{doc}");
+    assert_eq!(doc["min_clearance_reason"], "no obstacle in reach");
+}
+
+#[test]
+fn overflowing_speeds_and_lengths_are_refused_up_front() {
+    let mut args = vec!["game", "--vt", "0.5", "--vo", "1", "--lss", "1e-300"];
+    args.extend(["--theta0-deg", "0", "--theta1-deg", "90"]);
+    refused(&args, &["--lss", "must lie between"]);
+    let args = [
+        "diffdrive",
+        "bounds",
+        "--vt",
+        "1e300",
+        "--lss",
+        "1",
+        "--relative-deg",
+        "30",
+        "--cross-check",
+    ];
+    refused(&args, &["--vt", "must lie between"]);
+    let huge = problem_file(
+        "huge-vo.toml",
+        "name = \"huge\"\nvt = 1.0\nvo = 1.7976931348623157e308\nlss = 1.0\n\
+         [[obstacles]]\nvertices = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]\n",
+    );
+    let out = huge.with_extension("svg");
+    let args = [
+        "plot",
+        "environment",
+        huge.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    refused(&args, &["vo"]);
+}
+
+#[test]
+fn control_characters_in_keys_and_paths_stay_on_one_line() {
+    let key = problem_file(
+        "key.toml",
+        "name = \"k\"\nvt = 1.0\nvo = 2.0\nlss = 1.0\n\"bad\\nkey\" = 3\n",
+    );
+    refused(&["decompose", key.to_str().unwrap()], &["bad\\nkey"]);
+    let path = std::env::temp_dir().join("vigil-no\nsuch-file.toml");
+    refused(&["decompose", path.to_str().unwrap()], &["\\n"]);
+}
+
+#[test]
+fn a_time_step_beyond_the_duration_is_refused() {
+    refused(
+        &[
+            "simulate",
+            "problems/pillar.toml",
+            "--duration",
+            "1",
+            "--dt",
+            "1e300",
+        ],
+        &["--dt", "must not exceed the duration"],
+    );
+}
+
+#[test]
+fn negative_numbers_reach_the_validator_and_name_the_flag() {
+    refused(
+        &[
+            "simulate",
+            "problems/pillar.toml",
+            "--duration",
+            "1",
+            "--dt",
+            "-1",
+        ],
+        &["--dt", "must be positive"],
+    );
+    refused(
+        &["simulate", "problems/pillar.toml", "--duration", "-1"],
+        &["--duration", "must not be negative"],
+    );
+}
+
+/// The θ₁ column of `vigil table … --format csv`.
+fn theta1_column(args: &[&str]) -> Vec<f64> {
+    let mut all = vec!["table", "--ratio", "0.5", "--format", "csv"];
+    all.extend(args);
+    let out = finite(&all);
+    let mut lines = out.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| h.starts_with("theta1")).unwrap();
+    lines
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn ranges_do_not_overflow_nor_round_to_a_fixed_grid() {
+    let wide = theta1_column(&["--theta1-deg", "-1e308:1e308:1e307"]);
+    assert_eq!(wide.len(), 21);
+    let fine = theta1_column(&["--theta1-deg", "0:1e-9:1e-11"]);
+    assert_eq!(fine.len(), 101);
+    assert!(fine.windows(2).all(|w| w[0] < w[1]), "{fine:?}");
+    let out = finite(&[
+        "table",
+        "--ratio",
+        "0.5",
+        "--theta1-deg",
+        "90",
+        "--lss",
+        "1e-10:5e-10:1e-10",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(out.lines().count(), 6, "{out}");
+}
+
+#[test]
+fn the_least_number_of_angles_that_works_is_stated() {
+    refused(
+        &[
+            "game",
+            "problems/pillar.toml",
+            "--compare",
+            "--angles",
+            "32",
+        ],
+        &["--angles", "at least 49"],
+    );
+}
