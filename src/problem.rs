@@ -610,7 +610,7 @@ impl Checker<'_> {
     /// `initial.rod_angle_deg` in radians: finite, and a free rod at `target`.
     fn rod_angle(&self, a: &Spanned<f64>, env: &Environment, target: Vec2) -> Result<f64> {
         let deg = self.finite(a, "initial.rod_angle_deg")?;
-        let phi = deg.to_radians();
+        let phi = crate::plane::radians(deg);
         let arcs = env.free_arcs(target);
         if arcs.contains(phi) {
             return Ok(phi);

@@ -22,7 +22,7 @@ use serde::Serialize;
 
 use crate::bounds::{Goal, Kinematics, Rotation};
 use crate::error::{Error, Parameter, Result};
-use crate::plane::Sense;
+use crate::plane::{radians, Sense};
 use crate::progress::{Progress, Steps};
 use crate::socp::{self, Bracket, SocpOutcome, SocpSettings};
 
@@ -206,8 +206,8 @@ pub fn tightening(exact: f64, paper: f64) -> f64 {
 /// [`Error::Solver`] or [`Error::Verification`] from the SOCP layer.
 pub fn evaluate(input: &RowInput, settings: &SocpSettings) -> Result<Evaluation> {
     let k = Kinematics::new(input.vt, input.vo, input.lss)?;
-    let t0 = crate::error::require_finite(Parameter::Theta0Deg, input.theta0_deg)?.to_radians();
-    let t1 = crate::error::require_finite(Parameter::Theta1Deg, input.theta1_deg)?.to_radians();
+    let t0 = crate::error::require_finite(Parameter::Theta0Deg, input.theta0_deg).map(radians)?;
+    let t1 = crate::error::require_finite(Parameter::Theta1Deg, input.theta1_deg).map(radians)?;
     let paper = k.paper(t0, t1);
     let exact = k.exact(t0, Goal::Angle(t1));
     let socp = match socp::free_space(&k, t0, Goal::Angle(t1), exact.sense.into(), settings)? {

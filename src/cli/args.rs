@@ -236,7 +236,7 @@ impl RodArgs {
     /// # Errors
     /// A usage error naming `--rod-angle-deg` when the rod is not free.
     pub fn free(env: &Environment, p: Vec2, deg: f64) -> Result<RodConfig, Failure> {
-        let phi = deg.to_radians();
+        let phi = vigil::plane::radians(deg);
         if env.is_free(p, phi) {
             Ok(RodConfig::new(p, phi))
         } else {

@@ -8,7 +8,7 @@ use clap::ValueEnum;
 use vigil::bounds::Kinematics;
 use vigil::game::{self, Approach, CompareSettings, GameSettings, KernelSettings};
 use vigil::geometry::RodConfig;
-use vigil::plane::wrap_2pi;
+use vigil::plane::{radians, wrap_2pi};
 use vigil::plot;
 use vigil::problem::Problem;
 use vigil::report::{self, game::Comparison, game::Game};
@@ -125,7 +125,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     };
     // A spinner while the kernel and the searches run (drawn only on a terminal).
     let spinner = spinner("vigil game: fixed sense, antagonistic search, kernel");
-    let g = game::evaluate(&k, t0.to_radians(), t1.to_radians(), &settings);
+    let g = game::evaluate(&k, radians(t0), radians(t1), &settings);
     spinner.finish_and_clear();
     let g = g?;
     let game = Game {
@@ -220,7 +220,7 @@ fn draw(path: &Path, problem: &Problem, c: &game::Comparison, a: &Args) -> Resul
         })?,
     };
     let phi = match a.phi_deg {
-        Some(d) => d.to_radians(),
+        Some(d) => radians(d),
         None => c.points[point].approach.map_or(0.0, |s| s.rod_angle),
     };
     let loci = c.loci(

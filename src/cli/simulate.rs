@@ -89,7 +89,7 @@ impl<'p> Simulated<'p> {
             problem.initial,
             path_start,
             a.start,
-            a.rod_angle_deg.map(f64::to_radians),
+            a.rod_angle_deg.map(vigil::plane::radians),
         )?;
         let settings = a.settings();
         let run = simulation::simulate(&policy, &model, start, &settings)?;

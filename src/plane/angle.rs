@@ -11,6 +11,19 @@ use std::f64::consts::TAU;
 /// anything a rod can resolve (1e-12 rad at Lss = 1 km is a nanometre).
 pub const ANGLE_EPS: f64 = 1e-12;
 
+/// `deg` degrees in radians, whole turns taken off first when |deg| > 360: `deg % 360` is
+/// exact in floating point, whereas π/180 times a huge angle is not, so that
+/// 1.000000000000002e18° lands on the angle it names (40°), not on whatever the rounding of
+/// the product leaves. Angles of at most one turn convert as `to_radians` does.
+#[inline]
+pub fn radians(deg: f64) -> f64 {
+    if deg.abs() <= 360.0 {
+        deg.to_radians()
+    } else {
+        (deg % 360.0).to_radians()
+    }
+}
+
 /// Wraps `a` into [0, 2π).
 #[inline]
 pub fn wrap_2pi(a: f64) -> f64 {
@@ -67,6 +80,9 @@ mod tests {
 
     #[test]
     fn full_turns_read_as_none() {
+        assert_eq!(radians(90.0), 90f64.to_radians());
+        assert_eq!(radians(1.000000000000002e18), 168f64.to_radians());
+        assert_eq!(radians(-370.0), (-10f64).to_radians());
         let a = (-350f64).to_radians();
         let b = 10f64.to_radians();
         assert_eq!(ccw_delta(a, b), 0.0);

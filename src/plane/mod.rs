@@ -9,7 +9,7 @@ pub mod angle;
 pub mod arc;
 pub mod degrees;
 
-pub use angle::{ccw_delta, on_arc, wrap_2pi, wrap_pi, ANGLE_EPS};
+pub use angle::{ccw_delta, on_arc, radians, wrap_2pi, wrap_pi, ANGLE_EPS};
 pub use arc::{SafeArc, Sense};
 
 /// A point or vector in the plane.

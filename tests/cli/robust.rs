@@ -325,3 +325,21 @@ fn the_least_number_of_angles_that_works_is_stated() {
         &["--angles", "at least 49"],
     );
 }
+
+#[test]
+fn a_huge_rod_angle_lands_on_the_angle_it_names() {
+    // 1.000000000000002e18 (the nearest double) is 168° mod 360, exactly.
+    let run_at = |deg: &str| {
+        finite(&[
+            "simulate",
+            "problems/pillar.toml",
+            "--rod-angle-deg",
+            deg,
+            "--duration",
+            "0.05",
+            "--format",
+            "json",
+        ])
+    };
+    assert_eq!(run_at("1.000000000000002e18"), run_at("168"));
+}

@@ -58,7 +58,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     let d = decomposition::decompose_with(env, &a.decomposition.settings())?;
     let points = decomposition::escape_points(env, &d, &problem.escape_points);
     let rod = match a.rod {
-        Some((p, deg)) if !env.is_free(p, deg.to_radians()) => {
+        Some((p, deg)) if !env.is_free(p, vigil::plane::radians(deg)) => {
             return Err(Failure::bad_flag(
                 "rod",
                 format!(
@@ -68,12 +68,12 @@ pub fn run(a: &Args) -> Result<(), Failure> {
                 format!("{},{},{}", p.x, p.y, deg),
             ))
         }
-        Some((p, deg)) => Some(RodConfig::new(p, deg.to_radians())),
+        Some((p, deg)) => Some(RodConfig::new(p, vigil::plane::radians(deg))),
         None => None,
     };
     let phi = a
         .locus_rod_deg
-        .map(f64::to_radians)
+        .map(vigil::plane::radians)
         .or(rod.map(|r| r.phi))
         .or(problem.initial.and_then(|i| i.rod_angle));
     let conditions = ConditionSettings {
