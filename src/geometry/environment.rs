@@ -6,8 +6,8 @@ use std::f64::consts::{PI, TAU};
 use serde::Serialize;
 
 use super::{
-    check_layout, check_polygon, curves, sweep, validate, Contact, CriticalCurve, GeometrySettings,
-    PointLocation, RodConfig, SweepOutcome, BOUNDARY,
+    check_layout, check_polygon, curves, sweep, validate, Contact, CriticalCurve, Frame,
+    GeometrySettings, PointLocation, RodConfig, SweepOutcome, BOUNDARY,
 };
 use crate::error::{require_finite, Error, Parameter, Result};
 use crate::plane::{wrap_2pi, Vec2};
@@ -192,7 +192,8 @@ pub struct Environment {
     pub(super) settings: GeometrySettings,
     /// Absolute on-boundary tolerance.
     pub(super) tol: f64,
-    scale: f64,
+    /// The vertices' bounding box (origin, length scale, coordinate magnitude).
+    frame: Frame,
     pub(super) edges: Vec<EdgeData>,
     pub(super) polys: Vec<PolyData>,
     pub(super) vertices: Vec<VertexData>,
@@ -271,19 +272,19 @@ impl Environment {
             .into_iter()
             .map(|vertices| Polygon { vertices })
             .collect();
-        let mut scale = lss;
-        for p in boundary.iter().chain(&obstacles) {
-            for v in &p.vertices {
-                scale = scale.max(v.x.abs()).max(v.y.abs());
-            }
-        }
+        let vertices = boundary.iter().chain(&obstacles).flat_map(|p| &p.vertices);
+        let frame = Frame::of(vertices).unwrap_or(Frame {
+            origin: Vec2::zeros(),
+            length: lss,
+            magnitude: 0.0,
+        });
         let mut env = Environment {
             lss,
             boundary,
             obstacles,
             settings,
-            tol: settings.on_boundary * scale,
-            scale,
+            tol: frame.tolerance(settings.on_boundary),
+            frame,
             edges: Vec::new(),
             polys: Vec::new(),
             vertices: Vec::new(),
@@ -381,9 +382,18 @@ impl Environment {
         &self.settings
     }
 
-    /// The largest of Lss and the coordinates' magnitudes: the scale of the tolerances.
+    /// The environment's length scale, that of its relative tolerances: the largest side of
+    /// its vertices' bounding box (Lss when it has none). It follows a change of units and
+    /// ignores the origin; the on-boundary tolerance is
+    /// [`on_boundary`](GeometrySettings::on_boundary) times it, plus the rounding of the
+    /// coordinates (64 ε times their largest magnitude).
     pub fn scale(&self) -> f64 {
-        self.scale
+        self.frame.length
+    }
+
+    /// The frame of the vertices (see [`scale`](Self::scale)).
+    pub(crate) fn frame(&self) -> &Frame {
+        &self.frame
     }
 
     /// Number of edges of all polygons.

@@ -48,6 +48,7 @@ mod arcs;
 mod clearance;
 mod curves;
 mod environment;
+mod frame;
 mod sweep;
 mod validate;
 
@@ -62,6 +63,7 @@ pub(crate) use arcs::intersect_arcs;
 pub use arcs::{FreeArc, FreeArcs};
 pub use curves::{CriticalCurve, CurveKind};
 pub use environment::{Environment, Polygon, ReflexVertex};
+pub(crate) use frame::Frame;
 pub use sweep::{RodConfig, SweepOutcome};
 pub use validate::{check_layout, check_polygon, LayoutIssue, PolygonIssue};
 
@@ -72,7 +74,8 @@ pub const BOUNDARY: usize = 0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeometrySettings {
     /// A target closer than this to an edge or vertex is *on* it, relative to the
-    /// environment's scale (the largest of Lss and the coordinates' magnitudes). Default
+    /// environment's scale (the largest side of its vertices' bounding box, Lss without
+    /// vertices; plus the rounding of the coordinates, see [`Environment::scale`]). Default
     /// 1e-10: far below any physical size, far above rounding.
     pub on_boundary: f64,
     /// Two blocked arcs whose gap is at most this many radians are merged (default

@@ -6,7 +6,8 @@ use std::fmt;
 use parry2d_f64::shape::SegmentPointLocation;
 use parry2d_f64::utils::{point_in_poly2d, segments_intersection2d, SegmentsIntersection};
 
-use super::{pv, Environment, GeometrySettings, PointLocation};
+use super::frame::ROUNDING;
+use super::{pv, Environment, Frame, GeometrySettings, PointLocation};
 use crate::plane::Vec2;
 
 /// Why a polygon is not a valid simple polygon.
@@ -104,22 +105,33 @@ impl fmt::Display for LayoutIssue {
     }
 }
 
-fn scale_of(v: &[Vec2]) -> f64 {
-    v.iter()
-        .fold(f64::MIN_POSITIVE, |m, p| m.max(p.x.abs()).max(p.y.abs()))
+/// `polygons` in the unit frame of all their vertices (translated to the lower corner of
+/// their bounding box, divided by its largest side), with the rounding of their coordinates
+/// in that frame: the checks then see O(1) numbers whatever the file's units and origin.
+fn normalised(polygons: &[&[Vec2]]) -> (Vec<Vec<Vec2>>, f64) {
+    let Some(frame) = Frame::of(polygons.iter().flat_map(|p| p.iter())) else {
+        return (Vec::new(), 0.0);
+    };
+    let unit = polygons
+        .iter()
+        .map(|p| p.iter().map(|&v| frame.to_unit(v)).collect())
+        .collect();
+    (unit, ROUNDING * frame.magnitude / frame.length)
 }
 
 /// Checks that `v` is a simple polygon: at least three vertices, no repeated vertex, no
 /// vertex collinear with its neighbours, no two non-adjacent edges meeting. Coordinates must
-/// be finite (the caller checks).
+/// be finite (the caller checks). The tolerances are relative to the polygon's size (the
+/// checks run in its unit frame), so the answer does not depend on the units or the origin.
 pub fn check_polygon(v: &[Vec2], settings: &GeometrySettings) -> Option<PolygonIssue> {
     let n = v.len();
     if n < 3 {
         return Some(PolygonIssue::TooFewVertices { count: n });
     }
-    let scale = scale_of(v);
+    let (unit, rounding) = normalised(&[v]);
+    let v = unit[0].as_slice();
     // Well above the on-boundary tolerance, so that a target is never "on" two vertices.
-    let same = 1e3 * settings.on_boundary.max(1e-15) * scale;
+    let same = 1e3 * settings.on_boundary.max(1e-15) + rounding;
     for j in 1..n {
         for i in 0..j {
             if (v[i] - v[j]).norm() <= same {
@@ -138,7 +150,7 @@ pub fn check_polygon(v: &[Vec2], settings: &GeometrySettings) -> Option<PolygonI
             return Some(PolygonIssue::Collinear { vertex: j });
         }
     }
-    let eps = 1e-14 * scale * scale;
+    let eps = 1e-14 + rounding;
     for j in 2..n {
         for i in 0..j - 1 {
             if i == 0 && j == n - 1 {
@@ -172,16 +184,17 @@ fn inside(poly: &[Vec2], p: Vec2) -> bool {
 /// Checks the layout of valid polygons: every obstacle strictly inside the boundary (no
 /// shared point), obstacles pairwise disjoint (no shared point, neither inside the other).
 /// Keeping obstacles apart from each other and from the boundary keeps the free space
-/// connected.
+/// connected. The checks run in the unit frame of all the polygons (relative tolerances).
 pub fn check_layout(boundary: Option<&[Vec2]>, obstacles: &[Vec<Vec2>]) -> Option<LayoutIssue> {
-    let scale = boundary
-        .iter()
-        .copied()
+    let all: Vec<&[Vec2]> = boundary
+        .into_iter()
         .chain(obstacles.iter().map(Vec::as_slice))
-        .map(scale_of)
-        .fold(f64::MIN_POSITIVE, f64::max);
-    let eps = 1e-14 * scale * scale;
-    if let Some(b) = boundary {
+        .collect();
+    let (mut unit, rounding) = normalised(&all);
+    let eps = 1e-14 + rounding;
+    let boundary = boundary.map(|_| unit.remove(0));
+    let obstacles = unit;
+    if let Some(b) = &boundary {
         for (i, o) in obstacles.iter().enumerate() {
             if polygons_meet(b, o, eps) || !inside(b, o[0]) {
                 return Some(LayoutIssue::OutsideBoundary { obstacle: i });
@@ -217,11 +230,15 @@ pub(crate) fn segment_in_closure(env: &Environment, a: Vec2, b: Vec2) -> bool {
     if env.locate(a) == PointLocation::Forbidden || env.locate(b) == PointLocation::Forbidden {
         return false;
     }
-    let eps = 1e-14 * env.scale() * env.scale();
+    // In the environment's unit frame, where parry's absolute tolerances are relative ones.
+    let frame = env.frame();
+    let (a1, b1) = (frame.to_unit(a), frame.to_unit(b));
+    let eps = 1e-14 + ROUNDING * frame.magnitude / frame.length.max(f64::MIN_POSITIVE);
     let mut ts = vec![0.0, 1.0];
     for (_, poly) in env.polygons() {
         for (c, d) in edges(poly.vertices()) {
-            match segments_intersection2d(pv(a), pv(b), pv(c), pv(d), eps) {
+            let (c, d) = (frame.to_unit(c), frame.to_unit(d));
+            match segments_intersection2d(pv(a1), pv(b1), pv(c), pv(d), eps) {
                 Some(SegmentsIntersection::Point { loc1, .. }) => ts.push(location_param(&loc1)),
                 Some(SegmentsIntersection::Segment {
                     first_loc1,

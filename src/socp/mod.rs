@@ -486,16 +486,78 @@ pub fn free_space(
     sense: SenseChoice,
     settings: &SocpSettings,
 ) -> Result<SocpOutcome> {
-    let path = TargetPath::straight(Vec2::zeros(), FRAC_PI_2, kinematics.vt())?;
+    // Solved in units of Lss (lengths) and Lss/Vo (times), where the programmes' data and
+    // tolerances are O(1) whatever the units of the input; the results are scaled back.
+    let (length, time) = (kinematics.lss(), kinematics.lss() / kinematics.vo());
+    let unit = Kinematics::new(kinematics.vt() / kinematics.vo(), 1.0, 1.0)?;
+    let path = TargetPath::straight(Vec2::zeros(), FRAC_PI_2, unit.vt())?;
     let problem = RotationProblem {
-        kinematics: *kinematics,
+        kinematics: unit,
         path,
         phi_start: theta0,
         goal,
         sense,
         windows: None,
     };
-    solve_with(&problem, settings)
+    Ok(solve_with(&problem, settings)?.rescaled(time, length))
+}
+
+impl SocpOutcome {
+    /// The outcome in other units: times and slownesses × `time`, distances × `length`.
+    fn rescaled(self, time: f64, length: f64) -> Self {
+        match self {
+            SocpOutcome::Bracket(b) => SocpOutcome::Bracket(Bracket {
+                lower: b.lower.rescaled(time, length),
+                upper: b.upper.rescaled(time, length),
+                ..b
+            }),
+            SocpOutcome::Undetermined {
+                lower,
+                solve_seconds,
+            } => SocpOutcome::Undetermined {
+                lower: lower.rescaled(time, length),
+                solve_seconds,
+            },
+            escapes @ SocpOutcome::Escapes { .. } => escapes,
+        }
+    }
+}
+
+impl LowerBound {
+    /// As [`SocpOutcome::rescaled`].
+    fn rescaled(self, time: f64, length: f64) -> Self {
+        LowerBound {
+            time: self.time * time,
+            distance: self.distance * length,
+            nodes: rescaled_nodes(self.nodes, time),
+            ..self
+        }
+    }
+}
+
+impl Schedule {
+    /// As [`SocpOutcome::rescaled`].
+    fn rescaled(self, time: f64, length: f64) -> Self {
+        Schedule {
+            time: self.time * time,
+            distance: self.distance * length,
+            nodes: rescaled_nodes(self.nodes, time),
+            slowness: self.slowness.iter().map(|s| s * time).collect(),
+            ..self
+        }
+    }
+}
+
+/// `nodes` with their arrival and departure times × `time`.
+fn rescaled_nodes(nodes: Vec<ScheduleNode>, time: f64) -> Vec<ScheduleNode> {
+    nodes
+        .into_iter()
+        .map(|n| ScheduleNode {
+            arrive: n.arrive * time,
+            depart: n.depart * time,
+            ..n
+        })
+        .collect()
 }
 
 /// Both bounds for one sense of rotation.
