@@ -50,7 +50,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use serde::Serialize;
 
 use crate::error::{require_finite, Error, Parameter, Result};
-use crate::plane::{ccw_delta, wrap_pi, SafeArc, Sense};
+use crate::plane::{ccw_delta, wrap_pi, SafeArc, Sense, Vec2};
 
 /// What the rotation must achieve: one final angle (mod 2π) or any angle of a safe arc.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -251,6 +251,22 @@ impl Kinematics {
         match sense {
             Sense::Positive => (root - self.vt * c) / self.lss,
             Sense::Negative => (root + self.vt * c) / self.lss,
+        }
+    }
+
+    /// The maximal angular rate |ω| (rad per time unit) in `sense` with the rod at absolute
+    /// angle `phi` and the target moving at any velocity `v` with |v| ≤ Vo: the end of the
+    /// feasible interval |v + Lss φ̇ u⊥(φ)| ≤ Vo, `(√(Vo² − (v·u(φ))²) ∓ v·u⊥(φ)) / Lss`
+    /// (for |v| = Vt this is [`Kinematics::max_rate`] at θ = φ + π/2 − heading).
+    #[inline]
+    pub fn max_rate_for(&self, v: Vec2, phi: f64, sense: Sense) -> f64 {
+        let (s, c) = phi.sin_cos();
+        let along = v.x * c + v.y * s;
+        let across = -v.x * s + v.y * c;
+        let root = (self.vo * self.vo - along * along).max(0.0).sqrt();
+        match sense {
+            Sense::Positive => (root - across) / self.lss,
+            Sense::Negative => (root + across) / self.lss,
         }
     }
 

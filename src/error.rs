@@ -239,6 +239,16 @@ pub enum Parameter {
     PhiDeg,
     /// An escape point of a comparison (`point`).
     Point,
+    /// Cell size of the surveillance kernel (`cell`).
+    Cell,
+    /// A fixed time step of the surveillance kernel (`time-step`).
+    TimeStep,
+    /// The surveillance kernel's clearance cap (`cap`).
+    Cap,
+    /// A surveillance kernel file (`kernel`).
+    Kernel,
+    /// The surveillance game's horizon (`horizon`).
+    Horizon,
 
     // Simulation and the observer's policy (`simulation`, `strategy`, `nonholonomic`).
     /// Time step (`dt`).
@@ -355,6 +365,11 @@ impl fmt::Display for Parameter {
             P::ApproachMargin => "approach margin",
             P::PhiDeg => "phi-deg",
             P::Point => "point",
+            P::Cell => "cell",
+            P::TimeStep => "time-step",
+            P::Cap => "cap",
+            P::Kernel => "kernel",
+            P::Horizon => "horizon",
             P::Dt => "dt",
             P::Duration => "duration",
             P::RecordEvery => "record-every",

@@ -44,6 +44,9 @@ enum Command {
     /// Simulates the observer's policy (reactive, rotational and compliant motion) against a
     /// scripted or antagonistic target, checking speed, distance and rod freedom every step.
     Simulate(cli::simulate::Args),
+    /// The surveillance kernel of a problem file: from which rod configurations the observer
+    /// keeps the target against any target, with the margin the kernel policy climbs.
+    Synthesize(cli::synthesize::Args),
     /// The differential-drive (nonholonomic) observer: speed bounds α and β, admissible
     /// wheel–rod angles, the corner rule and simulations of the strategy u2 = u3.
     Diffdrive(cli::diffdrive::Args),
@@ -64,6 +67,7 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Plot(a) => cli::plot::run(&a),
         Command::Game(a) => cli::game::run(&a),
         Command::Simulate(a) => cli::simulate::run(&a),
+        Command::Synthesize(a) => cli::synthesize::run(&a),
         Command::Diffdrive(a) => cli::diffdrive::run(&a),
         Command::Arcs(a) => cli::arcs::run(&a),
         Command::Decompose(a) => cli::decompose::run(&a),

@@ -8,8 +8,10 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use vigil::decomposition::DecompositionSettings;
+use vigil::game::{Surveillance, SurveillanceSettings};
 use vigil::geometry::{Environment, RodConfig};
 use vigil::plane::Vec2;
+use vigil::problem::Problem;
 use vigil::report::Format;
 use vigil::simulation::SimulationSettings;
 use vigil::socp::{LinearSolver, SocpSettings, MAX_HEADINGS};
@@ -249,6 +251,55 @@ impl RodArgs {
                 deg,
             ))
         }
+    }
+}
+
+/// The resolution of a surveillance kernel: `--cell H --angles M`.
+#[derive(Debug, Clone, Default, Args)]
+pub struct KernelArgs {
+    /// Cell size of the surveillance kernel's grid in x and y (default Lss/8).
+    #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub cell: Option<f64>,
+    /// Rod-angle nodes of the surveillance kernel's grid over one turn.
+    #[arg(long, default_value_t = SurveillanceSettings::default().angles)]
+    pub angles: usize,
+}
+
+impl KernelArgs {
+    /// The library's settings.
+    pub fn settings(&self) -> SurveillanceSettings {
+        SurveillanceSettings {
+            cell: self.cell,
+            angles: self.angles,
+            ..SurveillanceSettings::default()
+        }
+    }
+
+    /// The kernel of `problem`: read from `file` (refused when it was computed for another
+    /// problem, or at another resolution than `--cell`/`--angles` ask for when given), or
+    /// computed at this resolution with a spinner on stderr.
+    ///
+    /// # Errors
+    /// As [`Surveillance::load`] and [`vigil::game::surveillance`].
+    pub fn kernel(
+        &self,
+        problem: &Problem,
+        file: Option<&std::path::Path>,
+    ) -> Result<Surveillance, Failure> {
+        let settings = self.settings();
+        let asked = self.cell.is_some() || self.angles != SurveillanceSettings::default().angles;
+        let env = &problem.environment;
+        Ok(match file {
+            Some(path) => {
+                Surveillance::load(path, env, problem.kinematics, asked.then_some(&settings))?
+            }
+            None => {
+                let spinner = super::progress::spinner("computing the surveillance kernel");
+                let kernel = vigil::game::surveillance(env, problem.kinematics, &settings, None);
+                spinner.finish_and_clear();
+                kernel?
+            }
+        })
     }
 }
 

@@ -105,6 +105,8 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         P::QDeg => Some("q-deg"),
         P::GammaIDeg => Some("gamma-i-deg"),
         P::GammaFDeg => Some("gamma-f-deg"),
+        P::Cell => Some("cell"),
+        P::Kernel => Some("kernel"),
         // Parameters the command line does not set.
         P::Theta0
         | P::Delta
@@ -164,7 +166,10 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         | P::DistanceTolerance
         | P::Bias
         | P::Rows
-        | P::HeatMapGrid => None,
+        | P::HeatMapGrid
+        | P::TimeStep
+        | P::Cap
+        | P::Horizon => None,
     }
 }
 

@@ -13,6 +13,7 @@ pub mod diffdrive;
 pub mod game;
 pub mod plot;
 pub mod simulate;
+pub mod synthesize;
 pub mod table;
 
 use std::fs;

@@ -13,6 +13,9 @@
 //! * [`evaluate`] — all of them, with the paper's bound, the exact straight-line distance
 //!   and the guaranteed bound Vt·Lss·Δ/(Vo − Vt), for the free-space requirement of
 //!   `vigil bound` (`vigil game`).
+//! * [`surveillance()`] — the surveillance kernel of a whole room: the largest clearance the
+//!   observer keeps from each rod configuration against any target, the margin the kernel
+//!   policy climbs (`vigil synthesize`).
 //! * [`compare`] — every escape point of a problem file: the straight-line numbers beside
 //!   L* from the kernel with the file's obstacles, flagged where they fall below it
 //!   (`vigil game FILE --compare`).
@@ -39,6 +42,7 @@ mod arena;
 mod compare;
 mod fixed_sense;
 mod kernel;
+mod surveillance;
 
 pub use antagonistic::{antagonistic, antagonistic_to_arc, Antagonistic, AntagonisticSettings};
 pub use arena::{Arena, FreeSpace};
@@ -49,6 +53,10 @@ pub use fixed_sense::{fixed_sense, fixed_sense_with, FixedSense, FixedSenseSetti
 pub use kernel::{
     kernel, EscapeRequirement, GridWindow, Kernel, KernelProblem, KernelSettings, Observer,
     Resolution,
+};
+pub use surveillance::{
+    surveillance, Fingerprint, KernelStart, Rule, Surveillance, SurveillanceResolution,
+    SurveillanceSettings, KERNEL_FILE_VERSION, MAX_NODES,
 };
 
 use std::f64::consts::TAU;

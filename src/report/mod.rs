@@ -28,6 +28,7 @@ pub mod engine;
 pub mod game;
 pub mod nonholonomic;
 pub mod simulation;
+pub mod synthesis;
 
 use std::io::{self, Write};
 

@@ -13,3 +13,4 @@ mod free_arcs;
 mod game;
 mod plot;
 mod simulate;
+mod synthesize;

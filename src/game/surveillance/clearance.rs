@@ -1,0 +1,230 @@
+//! The rod's clearance c on the lattice: how far a configuration is from every blocked one.
+//!
+//! # Definition
+//!
+//! A configuration (T, φ) is blocked when T is a target position (in the free space or on
+//! its boundary) and the rod there is not free. The clearance is the distance to the
+//! nearest blocked configuration in the metric √(|ΔT|² + (Lss Δφ)²), capped:
+//!
+//! ```text
+//! c(T, φ) = min(cap, min over blocked (T', φ') of √(|T − T'|² + Lss² d(φ, φ')²))
+//! ```
+//!
+//! with d the angular distance. It is 0 exactly on the blocked set, 1-Lipschitz, and, unlike
+//! the Euclidean distance from the rod to the walls, positive for a target standing on a
+//! wall with its rod pointing away (that configuration is free: the target wins only when
+//! the rod is not free).
+//!
+//! # Computation
+//!
+//! Per column T' the blocked rod angles are the complement of the exact free arcs
+//! ([`Arena::free_angles`]), so g(T', φⱼ) = Lss · (angular distance from φⱼ to them) is
+//! exact at every node (∞ when every angle is free; columns that are not target positions
+//! hold no configuration, ∞ too). Minimising over T' on the lattice is then, per φ node, a
+//! two-dimensional squared Euclidean distance transform of g², done exactly and separably
+//! (Felzenszwalb and Huttenlocher's lower envelope of parabolas, along x then along y): the
+//! blocked set is taken at the lattice's columns, so c is exact to within half a cell's
+//! diagonal in T.
+
+use rayon::prelude::*;
+
+use super::lattice::Lattice;
+use crate::game::arena::Arena;
+use crate::plane::{wrap_2pi, SafeArc, ANGLE_EPS};
+
+/// The clearance field: per column whether it is a target position, per node c (f32).
+pub(super) struct Field {
+    /// Per column: a target position (free space or its boundary).
+    pub allowed: Vec<bool>,
+    /// Per node: the clearance c, capped.
+    pub clearance: Vec<f32>,
+}
+
+/// The clearance of every node of `lattice` in `arena` for rod length `lss`, capped at
+/// `cap` (see the module docs).
+pub(super) fn field(arena: &dyn Arena, lattice: &Lattice, lss: f64, cap: f64) -> Field {
+    let nphi = lattice.nphi;
+    let scale = lss / lattice.h;
+    let columns: Vec<(bool, Vec<f64>)> = (0..lattice.columns())
+        .into_par_iter()
+        .map(|c| match arena.free_angles(lattice.point(c)) {
+            None => (false, vec![f64::INFINITY; nphi]),
+            Some(arcs) => (true, angular_gaps(&arcs, lattice, scale)),
+        })
+        .collect();
+    let allowed = columns.iter().map(|c| c.0).collect();
+    let squared: Vec<f64> = columns
+        .into_iter()
+        .flat_map(|c| c.1.into_iter().map(|g| g * g))
+        .collect();
+    let along_x = transform_rows(&squared, lattice);
+    let both = transform_columns(&along_x, lattice);
+    let h = lattice.h;
+    let clearance = both
+        .into_par_iter()
+        .map(|d2| (h * d2.sqrt()).min(cap) as f32)
+        .collect();
+    Field { allowed, clearance }
+}
+
+/// Per φ node of one column with free arcs `arcs`: the angular distance to the nearest
+/// blocked angle times `scale` (in cells), ∞ when every angle is free.
+fn angular_gaps(arcs: &[SafeArc], lattice: &Lattice, scale: f64) -> Vec<f64> {
+    (0..lattice.nphi)
+        .map(|j| {
+            let phi = lattice.angle(j);
+            arcs.iter().find(|a| a.contains(phi)).map_or(0.0, |a| {
+                if a.len() >= std::f64::consts::TAU - ANGLE_EPS {
+                    f64::INFINITY
+                } else {
+                    let from = wrap_2pi(phi - a.start()).min(a.len());
+                    scale * from.min(a.len() - from)
+                }
+            })
+        })
+        .collect()
+}
+
+/// The squared distance transform along x of every row and φ node of `f` (node layout).
+fn transform_rows(f: &[f64], lattice: &Lattice) -> Vec<f64> {
+    let (nx, nphi) = (lattice.nx, lattice.nphi);
+    f.par_chunks(nx * nphi)
+        .flat_map_iter(|row| {
+            let mut out = vec![0.0; nx * nphi];
+            let mut line = Envelope::new(nx);
+            for j in 0..nphi {
+                let input: Vec<f64> = (0..nx).map(|ix| row[ix * nphi + j]).collect();
+                for (ix, d) in line.transform(&input).iter().enumerate() {
+                    out[ix * nphi + j] = *d;
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// The squared distance transform along y of every column line and φ node of `f`.
+fn transform_columns(f: &[f64], lattice: &Lattice) -> Vec<f64> {
+    let (nx, ny, nphi) = (lattice.nx, lattice.ny, lattice.nphi);
+    let lines: Vec<Vec<f64>> = (0..nx)
+        .into_par_iter()
+        .map(|ix| {
+            let mut out = vec![0.0; ny * nphi];
+            let mut line = Envelope::new(ny);
+            for j in 0..nphi {
+                let input: Vec<f64> = (0..ny).map(|iy| f[(iy * nx + ix) * nphi + j]).collect();
+                for (iy, d) in line.transform(&input).iter().enumerate() {
+                    out[iy * nphi + j] = *d;
+                }
+            }
+            out
+        })
+        .collect();
+    let mut out = vec![0.0; f.len()];
+    for (ix, line) in lines.iter().enumerate() {
+        for iy in 0..ny {
+            let c = iy * nx + ix;
+            out[c * nphi..(c + 1) * nphi].copy_from_slice(&line[iy * nphi..(iy + 1) * nphi]);
+        }
+    }
+    out
+}
+
+/// The one-dimensional squared distance transform d(q) = min over p of (q − p)² + f(p), by
+/// the lower envelope of the parabolas rooted at the finite f(p), with its scratch space.
+struct Envelope {
+    /// Roots of the envelope's parabolas.
+    roots: Vec<usize>,
+    /// Where each parabola starts to be the lowest.
+    from: Vec<f64>,
+    /// The transform.
+    out: Vec<f64>,
+}
+
+impl Envelope {
+    /// Scratch for lines of `n` samples.
+    fn new(n: usize) -> Self {
+        Envelope {
+            roots: vec![0; n],
+            from: vec![0.0; n + 1],
+            out: vec![0.0; n],
+        }
+    }
+
+    /// The transform of `f` (∞ entries hold no parabola; all ∞ gives ∞).
+    fn transform(&mut self, f: &[f64]) -> &[f64] {
+        let n = f.len();
+        let mut k = 0usize;
+        let mut any = false;
+        for q in 0..n {
+            if !f[q].is_finite() {
+                continue;
+            }
+            if !any {
+                any = true;
+                self.roots[0] = q;
+                self.from[0] = f64::NEG_INFINITY;
+                self.from[1] = f64::INFINITY;
+                continue;
+            }
+            let meet = |p: usize| {
+                let (qf, pf) = (q as f64, p as f64);
+                ((f[q] + qf * qf) - (f[p] + pf * pf)) / (2.0 * (qf - pf))
+            };
+            let mut s = meet(self.roots[k]);
+            while s <= self.from[k] {
+                k -= 1;
+                s = meet(self.roots[k]);
+            }
+            k += 1;
+            self.roots[k] = q;
+            self.from[k] = s;
+            self.from[k + 1] = f64::INFINITY;
+        }
+        if !any {
+            self.out.fill(f64::INFINITY);
+            return &self.out;
+        }
+        let mut k = 0;
+        for q in 0..n {
+            while self.from[k + 1] < q as f64 {
+                k += 1;
+            }
+            let d = q as f64 - self.roots[k] as f64;
+            self.out[q] = d * d + f[self.roots[k]];
+        }
+        &self.out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The envelope against brute force on lines with gaps (∞) and zeros.
+    #[test]
+    fn envelope_matches_brute_force() {
+        let inf = f64::INFINITY;
+        let lines: [Vec<f64>; 4] = [
+            vec![inf, 0.0, inf, inf, 4.0, inf, 0.25, inf],
+            vec![inf; 5],
+            vec![9.0, 1.0, 0.0, 16.0, 2.5],
+            vec![0.0],
+        ];
+        for f in &lines {
+            let mut e = Envelope::new(f.len());
+            let got = e.transform(f).to_vec();
+            for (q, g) in got.iter().enumerate() {
+                let want = f
+                    .iter()
+                    .enumerate()
+                    .map(|(p, v)| (q as f64 - p as f64).powi(2) + v)
+                    .fold(inf, f64::min);
+                assert!(
+                    (g - want).abs() < 1e-12 || (g.is_infinite() && want.is_infinite()),
+                    "{f:?} at {q}: {g} vs {want}"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,621 @@
+//! The surveillance kernel of a whole room: from which rod configurations the observer keeps
+//! the rod free forever, against any target, with a margin a policy can climb.
+//!
+//! # The game
+//!
+//! The state is the rod configuration s = (T, φ). The target picks its velocity v, |v| ≤ Vt
+//! (`headings` directions at full speed, or standing; never into an obstacle); the observer
+//! answers knowing v with a [`Rule`] (a fraction of its maximal rate in either sense, or
+//! holding the rod), keeping its speed ≤ Vo. The target wins when the rod is not free, ever
+//! — the viability game of [`crate::game::kernel`], over the problem's whole workspace at its
+//! own Vt, Vo and Lss.
+//!
+//! # The value
+//!
+//! V(s) is the largest clearance the observer can keep from s forever: with c the distance
+//! from s to the nearest blocked configuration (module `clearance`: the rod not free, in the
+//! metric √(|ΔT|² + (Lss Δφ)²), capped at `cap`·Lss),
+//!
+//! ```text
+//! V = min( c, min over v of max over rules of Ṽ(s′) )       s′ the state after Δt
+//! ```
+//!
+//! computed as the limit of V₀ = c, Vₙ₊₁ = min(Vₙ, T Vₙ) (V only decreases; module `sweep`).
+//! It is continuous, 0 on the blocked set and at every state the target can drive there,
+//! and the observer's best answer to every v keeps it from decreasing over a step (up to
+//! interpolation): a policy climbs it ([`crate::strategy::KernelPolicy`]). Along each step
+//! the option's value is also held below the least clearance of the rod angles the rule
+//! sweeps at the start position (a rod that would turn through a blocked angle between two
+//! samples counts as blocked).
+//!
+//! The kernel is {V > τ}, τ = h/√2 (half a cell's diagonal): the clearance takes the
+//! blocked set at the lattice's columns, which can overstate it by up to τ.
+//!
+//! # Horizon
+//!
+//! The iteration stops at its fixed point or after ⌈H/Δt⌉ sweeps (`horizon` H, default 10
+//! time units), whichever comes first: V is then the largest clearance the observer keeps
+//! over the horizon H. The bilinear reading of V at the target's landing lowers it a little
+//! at its ridges at every step, and over an unbounded horizon these losses add up: in the
+//! 6 × 5 room (cell 0.2, 48 angles) the best margin falls from 0.79 after 20 sweeps to
+//! 0.50, 0.38, 0.30, 0.23 and 0.19 after 50, 100, 200, 400 and 800 sweeps, without end,
+//! while the kept fraction stays at 0.91–0.90; at the default grid nothing is kept after
+//! 3,670 sweeps (367 time units). Real losses come fast (a target reaches any wall of these
+//! rooms in a few time units), so a horizon of 10 keeps the kernel's shape and stops the
+//! drift. In the open plane the iteration reaches its fixed point first.
+//!
+//! # Decisions
+//!
+//! * **Grid.** Rectangular over the room's bounding box (module `lattice`): cell h (default
+//!   Lss/8), `angles` φ nodes (default 96), time step Δt = h/Vt (the target moves one cell,
+//!   `cfl` = 1) unless the rod would turn more than `max_angle_cells` φ cells.
+//! * **Open plane.** Without a boundary, farther than Lss + cap from every obstacle the
+//!   clearance is the cap at every angle: the lattice covers the obstacles' box grown by that
+//!   and a step, and beyond it the value is the cap (a target walking off the grid has not
+//!   won; it can only come back, which the grid resolves).
+//! * **Target moves** that would cross a wall are not allowed (standing always is); landings
+//!   interpolate over the cell's corners that are target positions.
+//!
+//! ```
+//! use vigil::bounds::Kinematics;
+//! use vigil::game::{surveillance, SurveillanceSettings};
+//! use vigil::geometry::{Environment, RodConfig};
+//! use vigil::plane::Vec2;
+//! // A 4 × 4 room, Lss = 1, the target at half the observer's speed.
+//! let room = [(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)].map(|(x, y)| Vec2::new(x, y));
+//! let env = Environment::new(1.0, Some(room.to_vec()), vec![])?;
+//! let k = Kinematics::new(1.0, 2.0, 1.0)?;
+//! let settings = SurveillanceSettings { cell: Some(0.25), angles: 48, ..SurveillanceSettings::default() };
+//! let kernel = surveillance(&env, k, &settings, None)?;
+//! // In the middle of the room with the rod along it, the observer keeps the target.
+//! assert!(kernel.keeps(RodConfig::new(Vec2::new(1.5, 2.0), 0.0)));
+//! // With the rod through the wall it has lost already.
+//! assert!(!kernel.keeps(RodConfig::new(Vec2::new(3.5, 2.0), 0.0)));
+//! # Ok::<(), vigil::Error>(())
+//! ```
+
+mod clearance;
+mod file;
+mod lattice;
+mod rules;
+mod sweep;
+
+use serde::{Deserialize, Serialize};
+
+pub use self::file::{Fingerprint, KERNEL_FILE_VERSION};
+pub use self::rules::Rule;
+
+use self::lattice::Lattice;
+use self::rules::Tables;
+use crate::bounds::Kinematics;
+use crate::error::{require_finite, Error, Parameter, Result};
+use crate::geometry::{Environment, RodConfig};
+use crate::plane::Vec2;
+use crate::progress::Progress;
+
+/// Settings of the surveillance kernel, with documented defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SurveillanceSettings {
+    /// Cell size in x and y (default `None`: Lss/8).
+    pub cell: Option<f64>,
+    /// Nodes in φ over one turn (default 96, at least 8).
+    pub angles: usize,
+    /// Target headings at full speed (default 16, at least 4), plus standing still.
+    pub headings: usize,
+    /// Observer rate fractions per sense, k/`rates` of the maximal rate (default 2, at most
+    /// 16).
+    pub rates: usize,
+    /// Let the observer hold the rod (default true: needed to follow a wall).
+    pub hold: bool,
+    /// Target displacement per time step, in cells (default 1).
+    pub cfl: f64,
+    /// Largest rod rotation per time step, in φ cells (default 12).
+    pub max_angle_cells: f64,
+    /// A fixed time step instead of the one from `cfl` (default `None`; fix it to compare
+    /// kernels at different speeds).
+    pub time_step: Option<f64>,
+    /// The clearance's cap, in units of Lss (default 1).
+    pub cap: f64,
+    /// A value change smaller than this times the cell is no change (default 1e-4).
+    pub tolerance: f64,
+    /// The game's horizon H (default 10, in time units): the iteration stops after ⌈H/Δt⌉
+    /// sweeps when it has not reached its fixed point before (module docs, *Horizon*).
+    pub horizon: f64,
+}
+
+impl Default for SurveillanceSettings {
+    fn default() -> Self {
+        SurveillanceSettings {
+            cell: None,
+            angles: 96,
+            headings: 16,
+            rates: 2,
+            hold: true,
+            cfl: 1.0,
+            max_angle_cells: 12.0,
+            time_step: None,
+            cap: 1.0,
+            tolerance: 1e-4,
+            horizon: 10.0,
+        }
+    }
+}
+
+/// Most lattice nodes a kernel may have (2·10⁸, 1.6 GB of values).
+pub const MAX_NODES: usize = 200_000_000;
+
+impl SurveillanceSettings {
+    /// The cell size for rod length `lss`.
+    pub fn cell_for(&self, lss: f64) -> f64 {
+        self.cell.unwrap_or(0.125 * lss)
+    }
+
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `cell`, `angles` (also when not more than twice
+    /// `max_angle_cells`), `headings`, `rates`, `cfl`, `max-angle-cells`, `time-step`, `cap`
+    /// `tolerance` or `horizon` when out of range.
+    pub fn validate(&self) -> Result<()> {
+        if let Some(h) = self.cell {
+            positive(Parameter::Cell, h)?;
+        }
+        if let Some(dt) = self.time_step {
+            positive(Parameter::TimeStep, dt)?;
+        }
+        for (p, v) in [
+            (Parameter::Cfl, self.cfl),
+            (Parameter::MaxAngleCells, self.max_angle_cells),
+            (Parameter::Cap, self.cap),
+            (Parameter::Tolerance, self.tolerance),
+            (Parameter::Horizon, self.horizon),
+        ] {
+            positive(p, v)?;
+        }
+        let ranges = [
+            (Parameter::Angles, self.angles, 8, 4096),
+            (Parameter::Headings, self.headings, 4, 4096),
+            (Parameter::Rates, self.rates, 1, 16),
+        ];
+        for (p, v, lo, hi) in ranges {
+            if !(lo..=hi).contains(&v) {
+                return Err(Error::invalid(
+                    p,
+                    format!("must be between {lo} and {hi}"),
+                    v,
+                ));
+            }
+        }
+        if self.max_angle_cells >= 0.5 * self.angles as f64 {
+            return Err(Error::invalid(
+                Parameter::Angles,
+                format!(
+                    "must be more than twice the largest rotation per step, {} φ cells",
+                    self.max_angle_cells
+                ),
+                self.angles,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// `v` must be a positive finite number.
+fn positive(p: Parameter, v: f64) -> Result<()> {
+    require_finite(p, v)?;
+    if v <= 0.0 {
+        return Err(Error::invalid(p, "must be positive", v));
+    }
+    Ok(())
+}
+
+/// The resolution a kernel was computed at, and its iteration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SurveillanceResolution {
+    /// Columns along x.
+    pub nx: usize,
+    /// Columns along y.
+    pub ny: usize,
+    /// Nodes in φ.
+    pub angles: usize,
+    /// Cell size in x and y.
+    pub cell: f64,
+    /// Cell size in φ (degrees).
+    pub angle_cell_deg: f64,
+    /// Time step Δt.
+    pub time_step: f64,
+    /// The lattice's first column (lower-left target position).
+    pub origin: [f64; 2],
+    /// Target headings at full speed (standing still comes on top).
+    pub headings: usize,
+    /// The observer's rules per step.
+    pub rules: usize,
+    /// The clearance's cap (length).
+    pub cap: f64,
+    /// The kernel's threshold τ on V (length).
+    pub threshold: f64,
+    /// Sweeps to the fixed point.
+    pub sweeps: usize,
+    /// Column updates summed over the sweeps.
+    pub column_updates: u64,
+    /// True when the iteration reached its fixed point within the horizon.
+    pub converged: bool,
+}
+
+/// The surveillance kernel of a room: the value V on the lattice and what it was computed
+/// for.
+#[derive(Clone)]
+pub struct Surveillance {
+    lattice: Lattice,
+    kinematics: Kinematics,
+    settings: SurveillanceSettings,
+    rules: Vec<Rule>,
+    allowed: Vec<bool>,
+    clearance: Vec<f32>,
+    values: Vec<f32>,
+    resolution: SurveillanceResolution,
+    fingerprint: Fingerprint,
+}
+
+impl std::fmt::Debug for Surveillance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Surveillance")
+            .field("resolution", &self.resolution)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A rod configuration with its kernel margin (the kept state with the largest one, or a
+/// start to assess). Its output form is `x`, `y`, `rod_angle_deg`, `margin`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KernelStart {
+    /// The rod configuration.
+    pub config: RodConfig,
+    /// Its value V (length).
+    pub margin: f64,
+}
+
+impl Serialize for KernelStart {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("KernelStart", 4)?;
+        st.serialize_field("x", &self.config.target.x)?;
+        st.serialize_field("y", &self.config.target.y)?;
+        st.serialize_field("rod_angle_deg", &self.config.phi.to_degrees())?;
+        st.serialize_field("margin", &self.margin)?;
+        st.end()
+    }
+}
+
+/// Computes the surveillance kernel of `env` at `kinematics` (whose Lss is the
+/// environment's); `progress` hears of every sweep.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for bad settings, a rod length other than the environment's
+/// (`lss`), or a lattice of more than [`MAX_NODES`] nodes (`cell`).
+pub fn surveillance(
+    env: &Environment,
+    kinematics: Kinematics,
+    settings: &SurveillanceSettings,
+    progress: Option<&dyn Progress>,
+) -> Result<Surveillance> {
+    settings.validate()?;
+    env.require_lss(kinematics.lss())?;
+    let lattice = lattice_for(env, &kinematics, settings)?;
+    let rules = Rule::all(settings.rates, settings.hold);
+    let tables = Tables::new(&lattice, &kinematics, settings.headings);
+    let field = clearance::field(
+        env,
+        &lattice,
+        kinematics.lss(),
+        cap_of(settings, &kinematics),
+    );
+    let moves = sweep::allowed_moves(env, &lattice, &tables, &field.allowed);
+    let s = sweep::Sweep {
+        lattice: &lattice,
+        tables: &tables,
+        allowed: &field.allowed,
+        moves: &moves,
+        clearance: &field.clearance,
+        beyond: beyond(&lattice, settings, &kinematics),
+    };
+    let tol = (settings.tolerance * lattice.h) as f32;
+    let sweeps = (settings.horizon / lattice.dt).ceil().max(1.0) as usize;
+    let run = sweep::iterate(&s, tol, sweeps, progress);
+    let resolution = resolution(&lattice, settings, &kinematics, rules.len(), &run);
+    Ok(Surveillance {
+        lattice,
+        kinematics,
+        settings: settings.clone(),
+        rules,
+        allowed: field.allowed,
+        clearance: field.clearance,
+        values: run.values,
+        resolution,
+        fingerprint: Fingerprint::of(env, &kinematics),
+    })
+}
+
+/// The lattice of `settings` over `env`.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] (`cell`) for more than [`MAX_NODES`] nodes.
+fn lattice_for(
+    env: &Environment,
+    k: &Kinematics,
+    settings: &SurveillanceSettings,
+) -> Result<Lattice> {
+    let h = settings.cell_for(k.lss());
+    let dt = settings.time_step.unwrap_or_else(|| {
+        Lattice::time_step(
+            k,
+            h,
+            settings.angles,
+            settings.cfl,
+            settings.max_angle_cells,
+        )
+    });
+    let lattice = Lattice::new(env, k, h, settings.angles, cap_of(settings, k), dt);
+    if lattice.nodes() > MAX_NODES {
+        return Err(Error::invalid(
+            Parameter::Cell,
+            format!("gives more than {MAX_NODES} lattice nodes"),
+            h,
+        ));
+    }
+    Ok(lattice)
+}
+
+/// The clearance's cap (length).
+fn cap_of(settings: &SurveillanceSettings, k: &Kinematics) -> f64 {
+    settings.cap * k.lss()
+}
+
+/// The value beyond the lattice: the cap in the open plane, 0 beyond a room's box.
+fn beyond(lattice: &Lattice, settings: &SurveillanceSettings, k: &Kinematics) -> f32 {
+    if lattice.open {
+        cap_of(settings, k) as f32
+    } else {
+        0.0
+    }
+}
+
+/// The resolution of `lattice` after `run`.
+fn resolution(
+    lattice: &Lattice,
+    settings: &SurveillanceSettings,
+    k: &Kinematics,
+    rules: usize,
+    run: &sweep::Iteration,
+) -> SurveillanceResolution {
+    SurveillanceResolution {
+        nx: lattice.nx,
+        ny: lattice.ny,
+        angles: lattice.nphi,
+        cell: lattice.h,
+        angle_cell_deg: lattice.hphi.to_degrees(),
+        time_step: lattice.dt,
+        origin: [lattice.origin.x, lattice.origin.y],
+        headings: settings.headings,
+        rules,
+        cap: cap_of(settings, k),
+        threshold: lattice.h * std::f64::consts::FRAC_1_SQRT_2,
+        sweeps: run.sweeps,
+        column_updates: run.column_updates,
+        converged: run.converged,
+    }
+}
+
+impl Surveillance {
+    /// The resolution the kernel was computed at.
+    pub fn resolution(&self) -> &SurveillanceResolution {
+        &self.resolution
+    }
+
+    /// The settings the kernel was computed with.
+    pub fn settings(&self) -> &SurveillanceSettings {
+        &self.settings
+    }
+
+    /// The speeds and rod length.
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kinematics
+    }
+
+    /// The problem the kernel was computed for.
+    pub fn fingerprint(&self) -> &Fingerprint {
+        &self.fingerprint
+    }
+
+    /// The observer's rules.
+    pub fn rules(&self) -> &[Rule] {
+        &self.rules
+    }
+
+    /// The kernel's time step Δt.
+    pub fn time_step(&self) -> f64 {
+        self.lattice.dt
+    }
+
+    /// The threshold τ: a state is kept when V > τ.
+    pub fn threshold(&self) -> f64 {
+        self.resolution.threshold
+    }
+
+    /// The value V at `config` (trilinear between nodes over the corners that are target
+    /// positions; 0 in a cell without one; beyond the lattice the cap in the open plane,
+    /// 0 otherwise).
+    pub fn value(&self, config: RodConfig) -> f64 {
+        self.read(&self.values, config)
+    }
+
+    /// The clearance c at `config`, read as [`Surveillance::value`].
+    pub fn clearance(&self, config: RodConfig) -> f64 {
+        self.read(&self.clearance, config)
+    }
+
+    /// True when the observer keeps the target from `config`: V > τ.
+    pub fn keeps(&self, config: RodConfig) -> bool {
+        self.value(config) > self.threshold()
+    }
+
+    /// Trilinear reading of node values `f` at `config`.
+    fn read(&self, f: &[f32], config: RodConfig) -> f64 {
+        let l = &self.lattice;
+        let Some(cell) = l.cell(config.target) else {
+            return if l.open { self.resolution.cap } else { 0.0 };
+        };
+        let n = l.nphi;
+        let u = l.coord(config.phi);
+        let lo = (u.floor() as usize).min(n - 1);
+        let hi = (lo + 1) % n;
+        let fw = u - lo as f64;
+        let (mut sum, mut weight) = (0.0, 0.0);
+        for (&c, &wk) in cell.columns.iter().zip(&cell.weights) {
+            if !self.allowed[c] || wk == 0.0 {
+                continue;
+            }
+            let (a, b) = (f[c * n + lo] as f64, f[c * n + hi] as f64);
+            sum += wk * (a + fw * (b - a));
+            weight += wk;
+        }
+        if weight > 0.0 {
+            sum / weight
+        } else {
+            0.0
+        }
+    }
+
+    /// The value after one kernel step Δt from `config` with the target at velocity `v`
+    /// and the observer answering with `rule`: V at (T + vΔt, φ′), the rod turned as the
+    /// rule turns it (the kernel's own look-ahead).
+    pub fn look_ahead(&self, config: RodConfig, v: Vec2, rule: &Rule) -> f64 {
+        let dt = self.lattice.dt;
+        let (phi, _) = rule.turn(&self.kinematics, v, config.phi, dt);
+        self.value(RodConfig::new(config.target + v * dt, phi))
+    }
+
+    /// The observer's best rule against velocity `v` at `config` and its look-ahead value
+    /// (the first of the best, in rule order).
+    pub fn best_answer(&self, config: RodConfig, v: Vec2) -> (Rule, f64) {
+        self.rules
+            .iter()
+            .map(|r| (*r, self.look_ahead(config, v, r)))
+            .fold((Rule::Hold, f64::NEG_INFINITY), |best, x| {
+                if x.1 > best.1 {
+                    x
+                } else {
+                    best
+                }
+            })
+    }
+
+    /// Nodes whose rod is free (c > 0) at a target position, and of those the kept ones.
+    fn counts(&self) -> (usize, usize, usize, usize) {
+        let n = self.lattice.nphi;
+        let tau = self.threshold() as f32;
+        let (mut free, mut kept, mut positions, mut keepable) = (0, 0, 0, 0);
+        for c in (0..self.lattice.columns()).filter(|&c| self.allowed[c]) {
+            let cs = &self.clearance[c * n..(c + 1) * n];
+            let vs = &self.values[c * n..(c + 1) * n];
+            let f = cs.iter().filter(|&&x| x > 0.0).count();
+            let k = vs.iter().filter(|&&x| x > tau).count();
+            free += f;
+            kept += k;
+            positions += usize::from(f > 0);
+            keepable += usize::from(k > 0);
+        }
+        (free, kept, positions, keepable)
+    }
+
+    /// The fraction of the lattice's free states (target position, rod free) that are kept.
+    pub fn kept_fraction(&self) -> f64 {
+        let (free, kept, _, _) = self.counts();
+        ratio(kept, free)
+    }
+
+    /// The fraction of the lattice's target positions with a free rod angle that have at
+    /// least one kept rod angle.
+    pub fn keepable_fraction(&self) -> f64 {
+        let (_, _, positions, keepable) = self.counts();
+        ratio(keepable, positions)
+    }
+
+    /// The kept node with the largest value (ties: the column with the most kept angles,
+    /// then the first in lattice order); `None` when nothing is kept.
+    pub fn start(&self) -> Option<KernelStart> {
+        let n = self.lattice.nphi;
+        let tau = self.threshold() as f32;
+        let mut best: Option<(f32, usize, usize)> = None;
+        for c in (0..self.lattice.columns()).filter(|&c| self.allowed[c]) {
+            let vs = &self.values[c * n..(c + 1) * n];
+            let kept = vs.iter().filter(|&&x| x > tau).count();
+            for (j, &v) in vs.iter().enumerate() {
+                let better = best.is_none_or(|(bv, bk, _)| v > bv || (v == bv && kept > bk));
+                if v > tau && better {
+                    best = Some((v, kept, c * n + j));
+                }
+            }
+        }
+        best.map(|(v, _, idx)| KernelStart {
+            config: RodConfig::new(self.lattice.point(idx / n), self.lattice.angle(idx % n)),
+            margin: v as f64,
+        })
+    }
+
+    /// Per lattice column, row-major in y then x (`out[iy·nx + ix]` at origin + (ix, iy)·cell),
+    /// the fraction of its φ nodes that are kept; NaN where the column is not a target
+    /// position or no rod fits.
+    pub fn kept_angles(&self) -> Vec<f64> {
+        let n = self.lattice.nphi;
+        let tau = self.threshold() as f32;
+        (0..self.lattice.columns())
+            .map(|c| {
+                let free = self.clearance[c * n..(c + 1) * n].iter().any(|&x| x > 0.0);
+                if !(self.allowed[c] && free) {
+                    return f64::NAN;
+                }
+                let kept = self.values[c * n..(c + 1) * n]
+                    .iter()
+                    .filter(|&&x| x > tau)
+                    .count();
+                kept as f64 / n as f64
+            })
+            .collect()
+    }
+
+    /// Node values V at the φ node nearest `phi`, laid out as [`Surveillance::kept_angles`];
+    /// NaN where the column is not a target position.
+    pub fn slice(&self, phi: f64) -> Vec<f64> {
+        let n = self.lattice.nphi;
+        let j = (self.lattice.coord(phi).round() as usize) % n;
+        (0..self.lattice.columns())
+            .map(|c| {
+                if self.allowed[c] {
+                    self.values[c * n + j] as f64
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect()
+    }
+
+    /// The rod angle of the φ node nearest `phi` (what [`Surveillance::slice`] shows).
+    pub fn slice_angle(&self, phi: f64) -> f64 {
+        let n = self.lattice.nphi;
+        self.lattice
+            .angle((self.lattice.coord(phi).round() as usize) % n)
+    }
+}
+
+/// `a / b`, 0 when `b` is 0.
+fn ratio(a: usize, b: usize) -> f64 {
+    if b == 0 {
+        0.0
+    } else {
+        a as f64 / b as f64
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,162 @@
+//! Tests of the surveillance kernel, on coarse grids.
+
+use super::*;
+use crate::decomposition::decompose;
+use crate::problem::Problem;
+
+/// A coarse grid: cell 0.25, 48 angles.
+fn coarse() -> SurveillanceSettings {
+    SurveillanceSettings {
+        cell: Some(0.25),
+        angles: 48,
+        ..SurveillanceSettings::default()
+    }
+}
+
+/// The problem file `problems/NAME.toml`.
+fn problem(name: &str) -> Problem {
+    Problem::load(format!(
+        "{}/problems/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+/// The kernel of problem file `name` on `settings`.
+fn kernel_of(name: &str, settings: &SurveillanceSettings) -> (Problem, Surveillance) {
+    let p = problem(name);
+    let k = surveillance(&p.environment, p.kinematics, settings, None).unwrap();
+    (p, k)
+}
+
+/// Every lattice node as a rod configuration with its value.
+fn nodes(k: &Surveillance) -> impl Iterator<Item = (RodConfig, f32)> + '_ {
+    let n = k.lattice.nphi;
+    (0..k.lattice.columns())
+        .filter(|&c| k.allowed[c])
+        .flat_map(move |c| {
+            (0..n).map(move |j| {
+                let config = RodConfig::new(k.lattice.point(c), k.lattice.angle(j));
+                (config, k.values[c * n + j])
+            })
+        })
+}
+
+/// The rectangle (no strategy, by the decomposition) keeps nothing.
+#[test]
+fn rectangle_keeps_nothing() {
+    let (p, k) = kernel_of("rectangle", &coarse());
+    assert_eq!(
+        decompose(&p.environment).unwrap().decision.name(),
+        "no-strategy"
+    );
+    assert_eq!(k.kept_fraction(), 0.0);
+    assert_eq!(k.keepable_fraction(), 0.0);
+    assert!(k.start().is_none());
+}
+
+/// Zero clearance exactly where the rod is not free (checked against the geometry), and a
+/// kept state always has a free rod.
+#[test]
+fn clearance_is_zero_exactly_where_the_rod_is_blocked() {
+    let (p, k) = kernel_of("nonconvex-corner", &coarse());
+    let n = k.lattice.nphi;
+    let mut blocked = 0;
+    for c in (0..k.lattice.columns()).filter(|&c| k.allowed[c]) {
+        for j in 0..n {
+            let config = RodConfig::new(k.lattice.point(c), k.lattice.angle(j));
+            let free = p.environment.is_free(config.target, config.phi);
+            let cl = k.clearance[c * n + j];
+            // c is the distance to the blocked set: 0 on it and on its closure (a free
+            // arc's ends), positive elsewhere.
+            assert!(free || cl == 0.0, "{config:?}: blocked, clearance {cl}");
+            assert!(cl == 0.0 || free, "{config:?}: clearance {cl} but not free");
+            blocked += usize::from(!free);
+            if k.values[c * n + j] > k.threshold() as f32 {
+                assert!(free);
+            }
+        }
+    }
+    assert!(blocked > 0);
+    // The middle of the room with the rod along the long side is kept, the file's start too.
+    assert!(k.keeps(RodConfig::new(Vec2::new(3.0, 2.5), 0.0)));
+    assert!(k.kept_fraction() > 0.5 && k.kept_fraction() < 1.0);
+}
+
+/// No kept node lies in a cell the decomposition eliminated (stronger than "robustly
+/// inside": no node of such a cell at all), and such nodes exist to check. The room's
+/// eliminated cells are the small diagonal-rod cells in its corners.
+#[test]
+fn kept_states_avoid_eliminated_cells() {
+    let finer = SurveillanceSettings {
+        cell: Some(0.125),
+        ..coarse()
+    };
+    let (p, k) = kernel_of("nonconvex-corner", &finer);
+    let env = &p.environment;
+    let d = decompose(env).unwrap();
+    let mut checked = 0;
+    for (config, v) in nodes(&k) {
+        let Some(cell) = d.cell_of(env, config.target, config.phi) else {
+            continue;
+        };
+        if !d.cells[cell].alive {
+            checked += 1;
+            assert!(
+                v <= k.threshold() as f32,
+                "{config:?} kept (V = {v}) in eliminated cell {cell}"
+            );
+        }
+    }
+    assert!(checked >= 8, "only {checked} nodes in eliminated cells");
+    assert!(k.kept_fraction() > 0.0);
+}
+
+/// The kernel grows with Vo (at one fixed time step): the values are monotone node by
+/// node, and the kept fraction grows strictly from 1.2 to 3.
+#[test]
+fn kernel_grows_with_the_observer_speed() {
+    let p = problem("nonconvex-corner");
+    let settings = SurveillanceSettings {
+        time_step: Some(0.25),
+        ..coarse()
+    };
+    let kernels: Vec<Surveillance> = [1.2, 2.0, 3.0]
+        .iter()
+        .map(|&vo| {
+            let k = Kinematics::new(1.0, vo, 1.0).unwrap();
+            surveillance(&p.environment, k, &settings, None).unwrap()
+        })
+        .collect();
+    for pair in kernels.windows(2) {
+        let (slow, fast) = (&pair[0], &pair[1]);
+        assert!(slow.values.iter().zip(&fast.values).all(|(a, b)| a <= b));
+        assert!(slow.kept_fraction() < fast.kept_fraction());
+    }
+}
+
+/// A kernel file reads back identically, and is refused for other speeds, another
+/// workspace or other settings.
+#[test]
+fn kernel_files_round_trip_and_refuse_other_problems() {
+    let settings = coarse();
+    let (p, k) = kernel_of("nonconvex-corner", &settings);
+    let dir = std::env::temp_dir().join(format!("vigil-kernel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("room.kernel");
+    k.save(&path, &p.name).unwrap();
+    let back = Surveillance::load(&path, &p.environment, p.kinematics, Some(&settings)).unwrap();
+    assert_eq!(back.values, k.values);
+    assert_eq!(back.start(), k.start());
+    let faster = Kinematics::new(1.0, 2.5, 1.0).unwrap();
+    let err = Surveillance::load(&path, &p.environment, faster, None).unwrap_err();
+    assert!(err.to_string().contains("vo = 2"), "{err}");
+    let other = problem("pillar");
+    assert!(Surveillance::load(&path, &other.environment, other.kinematics, None).is_err());
+    let finer = SurveillanceSettings {
+        angles: 64,
+        ..settings
+    };
+    assert!(Surveillance::load(&path, &p.environment, p.kinematics, Some(&finer)).is_err());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

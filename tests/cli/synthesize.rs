@@ -1,0 +1,105 @@
+//! `vigil synthesize` end to end on coarse grids: the JSON fields, the kept start checked
+//! against the geometry, the rectangle keeping nothing, kernel files written and refused
+//! for another problem or resolution (one-line error, exit 2), and bad input.
+
+use crate::common::*;
+
+use std::path::PathBuf;
+
+/// A scratch path for a kernel file.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vigil-synth-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// The JSON has the fields the issue lists; the start is a free rod inside the room, its
+/// margin above the threshold; the fractions lie in [0, 1].
+#[test]
+fn synthesize_json_has_the_fields() {
+    let g = json(&[
+        "synthesize",
+        "problems/nonconvex-corner.toml",
+        "--cell",
+        "0.25",
+        "--angles",
+        "48",
+        "--format",
+        "json",
+    ]);
+    let kept = num(&g["kept_fraction"]);
+    let keepable = num(&g["keepable_fraction"]);
+    assert!(kept > 0.0 && kept < 1.0, "{kept}");
+    assert!(keepable >= kept && keepable <= 1.0, "{keepable}");
+    let r = &g["resolution"];
+    assert_eq!(r["angles"], 48);
+    assert_eq!(num(&r["cell"]), 0.25);
+    // The 6 × 5 room at cell 0.25: 25 × 21 columns.
+    assert_eq!((r["nx"].as_u64(), r["ny"].as_u64()), (Some(25), Some(21)));
+    assert!(num(&r["time_step"]) > 0.0);
+    assert!(num(&g["seconds"]) >= 0.0);
+    let s = &g["start"];
+    let (x, y) = (num(&s["x"]), num(&s["y"]));
+    assert!((0.0..=6.0).contains(&x) && (0.0..=5.0).contains(&y), "{s}");
+    assert!(num(&s["margin"]) > num(&r["threshold"]));
+    // The rod at the start stays in the room: its observer end is inside the box.
+    let phi = num(&s["rod_angle_deg"]).to_radians();
+    let (ox, oy) = (x + phi.cos(), y + phi.sin());
+    assert!((-1e-9..=6.0 + 1e-9).contains(&ox) && (-1e-9..=5.0 + 1e-9).contains(&oy));
+    assert_eq!(g["initial"]["kept"], true);
+}
+
+/// The rectangle (no strategy) keeps nothing; the table says so.
+#[test]
+fn rectangle_keeps_nothing() {
+    let args = [
+        "synthesize",
+        "problems/rectangle.toml",
+        "--cell",
+        "0.25",
+        "--angles",
+        "48",
+    ];
+    let g = json(&[&args[..], &["--format", "json"]].concat());
+    assert_eq!(num(&g["kept_fraction"]), 0.0);
+    assert!(g["start"].is_null());
+    let text = String::from_utf8(ok(&args)).unwrap();
+    assert!(text.contains("none (nothing is kept)"), "{text}");
+}
+
+/// `--out` writes a versioned kernel file of the lattice's size.
+#[test]
+fn synthesize_writes_a_kernel_file() {
+    let path = scratch("room.kernel");
+    let file = path.to_str().unwrap();
+    ok(&[
+        "synthesize",
+        "problems/nonconvex-corner.toml",
+        "--out",
+        file,
+        "--cell",
+        "0.25",
+        "--angles",
+        "48",
+    ]);
+    // One byte per column, two f32 per node, after the header.
+    assert!(path.metadata().unwrap().len() > 25 * 21 * (1 + 48 * 8));
+    let head = std::fs::read(&path).unwrap();
+    assert!(head.starts_with(b"vigil-kernel 1\n"));
+    std::fs::remove_file(&path).unwrap();
+}
+
+/// Bad input: a non-positive cell, too few angles, CSV.
+#[test]
+fn synthesize_refuses_bad_input() {
+    for extra in [
+        &["--cell", "0"][..],
+        &["--angles", "4"][..],
+        &["--format", "csv"][..],
+    ] {
+        let mut args = vec!["synthesize", "problems/rectangle.toml"];
+        args.extend(extra);
+        let out = vigil(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+    }
+}
