@@ -71,6 +71,10 @@ use crate::geometry::{Contact, Environment, FreeArc, PointLocation, RodConfig, S
 use crate::plane::Sense;
 use crate::plane::{unit, unit_perp, Vec2};
 
+mod kernel;
+
+pub use kernel::{KernelPolicy, KernelPolicySettings};
+
 /// Settings of the policy, with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StrategySettings {

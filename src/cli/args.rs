@@ -347,6 +347,35 @@ pub struct RunArgs {
     /// Headings the greedy and straight targets consider.
     #[arg(long, default_value_t = SimulationSettings::default().headings)]
     pub headings: usize,
+    /// The observer's policy.
+    #[arg(long, value_enum, default_value_t = PolicyName::Seed)]
+    pub policy: PolicyName,
+    /// A kernel file from `vigil synthesize --out` (default: the kernel is computed at
+    /// `--cell`/`--angles` when the kernel policy or the kernel adversary needs it).
+    #[arg(long, value_name = "KERNEL")]
+    pub kernel: Option<PathBuf>,
+    /// The kernel's resolution.
+    #[command(flatten)]
+    pub grid: KernelArgs,
+}
+
+/// The observer's policies of `vigil simulate`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PolicyName {
+    /// The seed paper's reactive, rotational and compliant motion.
+    Seed,
+    /// Climb the surveillance kernel's margin (`vigil synthesize`).
+    Kernel,
+}
+
+impl PolicyName {
+    /// `seed` or `kernel`, as in the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            PolicyName::Seed => "seed",
+            PolicyName::Kernel => "kernel",
+        }
+    }
 }
 
 impl RunArgs {
@@ -363,6 +392,9 @@ impl RunArgs {
             start: None,
             rod_angle_deg: None,
             headings: settings.headings,
+            policy: PolicyName::Seed,
+            kernel: None,
+            grid: KernelArgs::default(),
         }
     }
 

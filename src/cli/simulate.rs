@@ -5,10 +5,10 @@ use vigil::plot;
 use vigil::problem::Problem;
 use vigil::report::{self, simulation::Simulation};
 use vigil::simulation::{self, SimulationSettings, TargetModel};
-use vigil::strategy::Policy;
+use vigil::strategy::{KernelPolicy, KernelPolicySettings, Policy};
 use vigil::Error;
 
-use super::args::{Adversary, OutputArgs, RunArgs, SvgArgs};
+use super::args::{Adversary, OutputArgs, PolicyName, RunArgs, SvgArgs};
 use super::{to_stdout, write_file, Failure};
 
 /// Arguments of `vigil simulate`.
@@ -46,6 +46,8 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         target: &s.label,
         settings: &s.settings,
         run: &s.run,
+        policy: a.run.policy.name(),
+        start_kept: s.start_kept,
     };
     to_stdout(|out| report::write(out, &simulation, a.output.format()))
 }
@@ -62,6 +64,8 @@ pub struct Simulated<'p> {
     pub run: simulation::PolicyRun,
     /// The target path's name or the model's.
     pub label: String,
+    /// Whether the start lies in the surveillance kernel, when one was at hand.
+    pub start_kept: Option<bool>,
 }
 
 impl<'p> Simulated<'p> {
@@ -69,8 +73,9 @@ impl<'p> Simulated<'p> {
     /// runs the simulation.
     ///
     /// # Errors
-    /// The library's errors: an unknown target path, a bad start, bad settings.
-    pub fn new(a: &RunArgs, problem: &'p Problem) -> Result<Self, Error> {
+    /// The library's errors: an unknown target path, a bad start, bad settings, a kernel
+    /// file for another problem or resolution.
+    pub fn new(a: &RunArgs, problem: &'p Problem) -> Result<Self, Failure> {
         let policy = problem.policy()?;
         let (model, path_start) = match (&a.target_path, a.adversary) {
             (Some(name), _) => {
@@ -92,7 +97,22 @@ impl<'p> Simulated<'p> {
             a.rod_angle_deg.map(f64::to_radians),
         )?;
         let settings = a.settings();
-        let run = simulation::simulate(&policy, &model, start, &settings)?;
+        let needs_kernel = a.policy == PolicyName::Kernel || a.kernel.is_some();
+        let kernel = match needs_kernel {
+            true => Some(a.grid.kernel(problem, a.kernel.as_deref())?),
+            false => None,
+        };
+        let start_kept = kernel.as_ref().map(|k| k.keeps(start));
+        let kernel_policy = match (&kernel, a.policy) {
+            (Some(k), PolicyName::Kernel) => Some(KernelPolicy::new(
+                &problem.environment,
+                k,
+                KernelPolicySettings::default(),
+            )?),
+            _ => None,
+        };
+        let run =
+            simulation::simulate_with(&policy, kernel_policy.as_ref(), &model, start, &settings)?;
         let label = a
             .target_path
             .clone()
@@ -103,6 +123,7 @@ impl<'p> Simulated<'p> {
             settings,
             run,
             label,
+            start_kept,
         })
     }
 

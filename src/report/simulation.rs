@@ -74,12 +74,19 @@ pub struct Simulation<'a> {
     pub settings: &'a SimulationSettings,
     /// The run.
     pub run: &'a PolicyRun,
+    /// The observer's policy: `seed` or `kernel`.
+    pub policy: &'a str,
+    /// Whether the start lies in the surveillance kernel, when one was at hand.
+    pub start_kept: Option<bool>,
 }
 
 /// The document of `vigil simulate`.
 #[derive(Serialize)]
 struct RunJson<'a> {
     problem: &'a str,
+    policy: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    start_kept: Option<bool>,
     target: &'a str,
     dt: f64,
     duration: f64,
@@ -148,6 +155,8 @@ impl Report for Simulation<'_> {
         let (p, run) = (self.problem, self.run);
         let doc = RunJson {
             problem: &p.name,
+            policy: self.policy,
+            start_kept: self.start_kept,
             target: self.target,
             dt: self.settings.dt,
             duration: self.settings.duration,

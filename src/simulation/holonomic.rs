@@ -10,7 +10,7 @@ use super::{
 use crate::error::{Error, Parameter, Result};
 use crate::geometry::{Environment, PointLocation, RodConfig};
 use crate::plane::{unit, Vec2};
-use crate::strategy::{MotionKind, Plan, Policy};
+use crate::strategy::{KernelPolicy, MotionKind, Plan, Policy};
 
 /// Settings of a simulation, with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,6 +124,33 @@ pub fn simulate(
     start: RodConfig,
     settings: &SimulationSettings,
 ) -> Result<PolicyRun> {
+    simulate_with(policy, None, target, start, settings)
+}
+
+/// Runs the observer against `target` from `start`: `kernel` decides every step when given
+/// ([`KernelPolicy`]), else `policy`; the targets that read the observer's plan read
+/// `policy`'s.
+///
+/// # Errors
+/// As [`simulate`]; [`Error::InvalidParameter`] (`kernel`) when the kernel policy's speeds
+/// are not `policy`'s.
+pub fn simulate_with(
+    policy: &Policy,
+    kernel: Option<&KernelPolicy>,
+    target: &TargetModel,
+    start: RodConfig,
+    settings: &SimulationSettings,
+) -> Result<PolicyRun> {
+    if let Some(k) = kernel {
+        let (a, b) = (k.kinematics(), policy.kinematics());
+        if (a.vt(), a.vo(), a.lss()) != (b.vt(), b.vo(), b.lss()) {
+            return Err(Error::invalid(
+                Parameter::Kernel,
+                "must be computed for the policy's speeds",
+                format!("vt = {}, vo = {}", a.vt(), a.vo()),
+            ));
+        }
+    }
     settings.validate()?;
     target.validate()?;
     let env = policy.environment();
@@ -147,9 +174,12 @@ pub fn simulate(
         headings: settings.headings,
         random_turn: settings.random_turn,
     };
-    let mut target = Target::new(target, env, vt, start.target, search);
+    let model = target;
+    let mut target = Target::new(model, env, vt, start.target, search);
     let observer = Holonomic {
         policy,
+        kernel,
+        plans: kernel.is_none() || matches!(model, TargetModel::Greedy),
         phi: start.phi,
         position: start.observer(lss),
         plan: None,
@@ -176,6 +206,10 @@ pub fn simulate(
 /// advanced by its own displacements.
 struct Holonomic<'a, 'p> {
     policy: &'a Policy<'p>,
+    /// The kernel policy, deciding every step instead of `policy` when given.
+    kernel: Option<&'a KernelPolicy<'p>>,
+    /// Whether anyone reads `policy`'s plan: its policy, or the greedy target.
+    plans: bool,
     /// The rod angle φ.
     phi: f64,
     /// The observer's position, advanced by its own displacements.
@@ -196,7 +230,10 @@ impl Observer for Holonomic<'_, '_> {
 
     fn sight(&mut self, target: Vec2) -> Result<Sight<'_>> {
         let config = RodConfig::new(target, self.phi);
-        let plan = self.plan.insert(self.policy.plan(config)?);
+        let plan = self.plan.insert(match self.plans {
+            true => self.policy.plan(config)?,
+            false => Plan::Reactive,
+        });
         Ok(Sight::Policy {
             policy: self.policy,
             plan,
@@ -217,7 +254,10 @@ impl Observer for Holonomic<'_, '_> {
             Some(plan) => plan,
             None => self.policy.plan(config)?,
         };
-        let d = self.policy.step(&plan, config, v, step.h)?;
+        let d = match self.kernel {
+            Some(k) => k.decide(config, v, step.h)?,
+            None => self.policy.step(&plan, config, v, step.h)?,
+        };
         let sample = PolicySample { motion: d.motion };
         let next = match d.next {
             Ok(next) => next,

@@ -103,3 +103,67 @@ fn synthesize_refuses_bad_input() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
     }
 }
+
+/// `simulate --policy kernel` reads a kernel file: JSON `policy` and `start_kept`, the
+/// simulator's invariants kept; the file is refused for another problem or resolution
+/// with one line and exit 2.
+#[test]
+fn simulate_reads_kernel_files_and_refuses_others() {
+    let path = scratch("sim.kernel");
+    let file = path.to_str().unwrap();
+    let coarse = ["--cell", "0.25", "--angles", "48"];
+    let mut args = vec![
+        "synthesize",
+        "problems/nonconvex-corner.toml",
+        "--out",
+        file,
+    ];
+    args.extend(coarse);
+    ok(&args);
+    let mut sim = vec![
+        "simulate",
+        "problems/nonconvex-corner.toml",
+        "--policy",
+        "kernel",
+        "--kernel",
+        file,
+        "--adversary",
+        "random",
+        "--duration",
+        "5",
+        "--format",
+        "json",
+    ];
+    sim.extend(coarse);
+    let g = json(&sim);
+    assert_eq!(g["policy"], "kernel");
+    assert_eq!(g["start_kept"], true);
+    assert_eq!(g["rod_free"], true);
+    assert!(num(&g["max_observer_speed"]) <= 2.0 * (1.0 + 1e-9));
+    assert!(num(&g["max_distance_error"]) < 1e-9);
+    for (problem, extra) in [
+        ("problems/pillar.toml", &coarse[..]),
+        (
+            "problems/nonconvex-corner.toml",
+            &["--cell", "0.2", "--angles", "48"][..],
+        ),
+    ] {
+        let mut sim = vec![
+            "simulate",
+            problem,
+            "--policy",
+            "kernel",
+            "--kernel",
+            file,
+            "--duration",
+            "0.01",
+        ];
+        sim.extend(extra);
+        let out = vigil(&sim);
+        assert_eq!(out.status.code(), Some(2), "{sim:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains("kernel"), "{err}");
+    }
+    std::fs::remove_file(&path).unwrap();
+}
