@@ -14,3 +14,4 @@ mod game;
 mod plot;
 mod robust;
 mod simulate;
+mod synthesize;
