@@ -772,7 +772,7 @@ fn duals_outside_the_cone_are_projected() {
     p.cone([(&[(0, 1.0)], 0.0), (&[(1, 1.0)], 0.0), (&[], 0.0)]);
     let lb = p.certified_lower_bound(&[-2.0, 1.0, -2.0, 0.0]);
     assert!(
-        lb <= 3.0 * (1.0 + 1e-12) && lb >= 3.0 * (1.0 - 1e-12),
+        (3.0 * (1.0 - 1e-12)..=3.0 * (1.0 + 1e-12)).contains(&lb),
         "second-order cone: {lb}"
     );
 }

@@ -35,8 +35,11 @@ const STATED_COUNTS: [(&str, u64, u64, u64, u64); 3] = [
     ("nonconvex-corner", 1 + 4 + 4 * 2, 1 + 4 + 4 * 3, 4, 1),
 ];
 
+/// A polygon's vertices.
+type Ring = Vec<[f64; 2]>;
+
 /// Vertices of a problem file's boundary (if any) and obstacles, read from the TOML here.
-fn rings(name: &str) -> (Option<Vec<[f64; 2]>>, Vec<Vec<[f64; 2]>>) {
+fn rings(name: &str) -> (Option<Ring>, Vec<Ring>) {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("problems/{name}.toml"));
     let v: toml::Value = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
