@@ -45,7 +45,8 @@ fn config(default: u32, cost: u32) -> ProptestConfig {
 
 /// A room: a star-shaped boundary around the origin (radii 1 to 1.5 at jittered angles,
 /// so the disk of radius 0.74 lies inside) and up to four convex holes in separate
-/// quadrants (centres at radius 0.2 to 0.5, radii up to 0.1: inside that disk, apart).
+/// quadrants (centres at radius 0.25 to 0.5, at most ±0.15 of a quadrant off its middle,
+/// radii up to 0.1: inside that disk and at least 0.26 apart).
 #[derive(Debug, Clone)]
 struct Room {
     boundary: Vec<Vec2>,

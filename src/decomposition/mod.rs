@@ -328,10 +328,15 @@ fn sample_box(env: &Environment, settings: &DecompositionSettings) -> Result<(Ve
     let step = l / settings.samples_per_lss;
     let count = ((hi.x - lo.x) / step).ceil() * ((hi.y - lo.y) / step).ceil();
     if count > settings.max_samples as f64 {
+        // The cause is the ratio of the sampled box to Lss, whichever side it comes from:
+        // say it, and the largest sampling that fits.
+        let fits = settings.samples_per_lss * (settings.max_samples as f64 / count).sqrt();
         return Err(Error::invalid(
             Parameter::SamplesPerLss,
             format!(
-                "gives {count:.0} samples, more than the limit of {}: lower it",
+                "is too fine for a sampled box {:.3e} × {:.3e} rod lengths wide: {count:.3e} samples, more than the limit of {}; use at most {fits:.3e} samples per Lss (or a longer rod)",
+                (hi.x - lo.x) / l,
+                (hi.y - lo.y) / l,
                 settings.max_samples
             ),
             settings.samples_per_lss,

@@ -42,7 +42,7 @@ impl Frame {
 
     /// `p` in the frame's units: (p − origin)/length (the box becomes a unit square at the
     /// origin); a frame of length 0 only translates.
-    pub fn to_unit(&self, p: Vec2) -> Vec2 {
+    pub fn to_unit(self, p: Vec2) -> Vec2 {
         let d = p - self.origin;
         if self.length > 0.0 {
             d / self.length

@@ -343,3 +343,83 @@ fn a_huge_rod_angle_lands_on_the_angle_it_names() {
     };
     assert_eq!(run_at("1.000000000000002e18"), run_at("168"));
 }
+
+#[test]
+fn a_rod_tiny_against_the_room_says_why_the_sampling_is_too_fine() {
+    let text = fs::read_to_string("problems/pillar.toml").unwrap();
+    let tiny = problem_file("tiny-rod.toml", &text.replace("lss = 1.0", "lss = 1e-12"));
+    let err = refused(
+        &["decompose", tiny.to_str().unwrap()],
+        &["--samples-per-lss", "rod lengths wide", "use at most"],
+    );
+    assert!(!err.contains("0000000000"), "{err}");
+}
+
+#[test]
+fn a_room_far_from_the_origin_or_in_tiny_units_is_the_same_room() {
+    let text = fs::read_to_string("problems/pillar.toml").unwrap();
+    let moved = problem_file(
+        "moved.toml",
+        &text
+            .replace(
+                "[[0.0, 0.0], [8.0, 0.0], [8.0, 6.0], [0.0, 6.0]]",
+                "[[1e8, 0.0], [100000008.0, 0.0], [100000008.0, 6.0], [1e8, 6.0]]",
+            )
+            .replace(
+                "[[3.0, 2.0], [5.0, 2.0], [5.0, 4.0], [3.0, 4.0]]",
+                "[[100000003.0, 2.0], [100000005.0, 2.0], [100000005.0, 4.0], [100000003.0, 4.0]]",
+            ),
+    );
+    let regions = |file: &str| {
+        let out = finite(&["decompose", file, "--format", "json"]);
+        let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
+        (
+            doc["regions"].clone(),
+            doc["cells"].clone(),
+            doc["decision"].clone(),
+        )
+    };
+    assert_eq!(
+        regions(moved.to_str().unwrap()),
+        regions("problems/pillar.toml")
+    );
+    let open = fs::read_to_string("problems/open-room.toml").unwrap();
+    let scaled = open
+        .lines()
+        .map(|l| {
+            if l.starts_with("vertices") || l.starts_with("lss") || l.starts_with("target =") {
+                scale_numbers(l, 1e-12)
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let tiny = problem_file("open-tiny.toml", &scaled);
+    assert_eq!(
+        regions(tiny.to_str().unwrap()),
+        regions("problems/open-room.toml")
+    );
+}
+
+/// `line` with every decimal number times `s`.
+fn scale_numbers(line: &str, s: f64) -> String {
+    let mut out = String::new();
+    let mut num = String::new();
+    for c in line.chars().chain(std::iter::once(' ')) {
+        if c.is_ascii_digit() || c == '.' || (c == '-' && num.is_empty()) || c == 'e' {
+            num.push(c);
+            continue;
+        }
+        if !num.is_empty() {
+            match num.parse::<f64>() {
+                Ok(v) => out += &format!("{:e}", v * s),
+                Err(_) => out += &num,
+            }
+            num.clear();
+        }
+        out.push(c);
+    }
+    out.pop();
+    out
+}
