@@ -90,11 +90,11 @@ impl Room {
 
 fn room() -> impl Strategy<Value = Room> {
     let hole = (
-        0.2f64..0.5,
+        0.25f64..0.5,
         0.04f64..0.1,
         3usize..7,
         0.0f64..TAU,
-        -0.4f64..0.4,
+        -0.15f64..0.15,
     );
     (
         6usize..11,

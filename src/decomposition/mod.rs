@@ -334,7 +334,7 @@ fn sample_box(env: &Environment, settings: &DecompositionSettings) -> Result<(Ve
         return Err(Error::invalid(
             Parameter::SamplesPerLss,
             format!(
-                "is too fine for a sampled box {:.3e} × {:.3e} rod lengths wide: {count:.3e} samples, more than the limit of {}; use at most {fits:.3e} samples per Lss (or a longer rod)",
+                "gives {count:.3e} samples for a sampled box {:.3e} × {:.3e} rod lengths wide, more than the limit of {}; use at most {fits:.3e} samples per Lss (or a longer rod)",
                 (hi.x - lo.x) / l,
                 (hi.y - lo.y) / l,
                 settings.max_samples
