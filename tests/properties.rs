@@ -10,7 +10,8 @@
 //!   flags, no panic, no abort and no hang; exit 0 or 2; an error is one line; results
 //!   printed are finite (no inf or NaN).
 //!
-//! Each property runs a small default number of cases (CI). `PROPTEST_CASES=N` sets the
+//! Each property runs a small default number of cases (CI), from a fixed seed so that CI
+//! is deterministic; `PROPTEST_RNG_SEED` sets another. `PROPTEST_CASES=N` (random seed) sets the
 //! cases of the cheap properties to N and of the costly ones to N divided by their cost
 //! (shown beside each), at least 1: `PROPTEST_CASES=20000 cargo test --release --test
 //! properties` runs about 100,000 cases in total.
@@ -22,6 +23,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use vigil::bounds::{Goal, Kinematics};
 use vigil::decomposition::{decompose_with, Decision, DecompositionSettings};
 use vigil::geometry::{Environment, PointLocation};
@@ -32,14 +34,21 @@ use vigil::table::{evaluate, RowInput};
 /// The configuration of a property of `cost` (cases per case of a cheap one) with `default`
 /// cases unless `PROPTEST_CASES` says otherwise.
 fn config(default: u32, cost: u32) -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES")
+    let long = std::env::var("PROPTEST_CASES")
         .ok()
-        .and_then(|v| v.parse::<u32>().ok())
-        .map_or(default, |n| (n / cost).max(1));
+        .and_then(|v| v.parse::<u32>().ok());
+    let base = ProptestConfig::default();
+    // The default (CI) run draws the same cases every time; a long run, or one given
+    // PROPTEST_RNG_SEED, draws its own.
+    let rng_seed = match (long, base.rng_seed) {
+        (None, RngSeed::Random) => RngSeed::Fixed(12),
+        (_, seed) => seed,
+    };
     ProptestConfig {
-        cases,
+        cases: long.map_or(default, |n| (n / cost).max(1)),
+        rng_seed,
         failure_persistence: None,
-        ..ProptestConfig::default()
+        ..base
     }
 }
 
