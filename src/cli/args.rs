@@ -312,6 +312,8 @@ pub enum Adversary {
     Greedy,
     /// A seeded random walk of the heading at full speed.
     Random,
+    /// The velocity that minimises the observer's best surveillance-kernel margin.
+    Kernel,
 }
 
 /// Seed of the random targets unless `--seed` is given.

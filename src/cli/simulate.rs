@@ -4,7 +4,7 @@
 use vigil::plot;
 use vigil::problem::Problem;
 use vigil::report::{self, simulation::Simulation};
-use vigil::simulation::{self, SimulationSettings, TargetModel};
+use vigil::simulation::{self, Driver, SimulationSettings, TargetModel};
 use vigil::strategy::{KernelPolicy, KernelPolicySettings, Policy};
 use vigil::Error;
 
@@ -86,6 +86,7 @@ impl<'p> Simulated<'p> {
                 )
             }
             (None, Some(Adversary::Greedy)) => (TargetModel::Greedy, None),
+            (None, Some(Adversary::Kernel)) => (TargetModel::Kernel, None),
             (None, Some(Adversary::Random)) => (TargetModel::RandomWalk { seed: a.seed }, None),
             (None, Some(Adversary::Straight) | None) => (TargetModel::Straight, None),
         };
@@ -97,22 +98,33 @@ impl<'p> Simulated<'p> {
             a.rod_angle_deg.map(f64::to_radians),
         )?;
         let settings = a.settings();
-        let needs_kernel = a.policy == PolicyName::Kernel || a.kernel.is_some();
+        let needs_kernel =
+            a.policy == PolicyName::Kernel || a.kernel.is_some() || model == TargetModel::Kernel;
         let kernel = match needs_kernel {
             true => Some(a.grid.kernel(problem, a.kernel.as_deref())?),
             false => None,
         };
         let start_kept = kernel.as_ref().map(|k| k.keeps(start));
-        let kernel_policy = match (&kernel, a.policy) {
-            (Some(k), PolicyName::Kernel) => Some(KernelPolicy::new(
+        let kernel_policy = match &kernel {
+            Some(k) => Some(KernelPolicy::new(
                 &problem.environment,
                 k,
                 KernelPolicySettings::default(),
             )?),
-            _ => None,
+            None => None,
         };
-        let run =
-            simulation::simulate_with(&policy, kernel_policy.as_ref(), &model, start, &settings)?;
+        let driver = match a.policy {
+            PolicyName::Seed => Driver::Seed,
+            PolicyName::Kernel => Driver::Kernel,
+        };
+        let run = simulation::simulate_with(
+            &policy,
+            kernel_policy.as_ref(),
+            driver,
+            &model,
+            start,
+            &settings,
+        )?;
         let label = a
             .target_path
             .clone()

@@ -124,23 +124,41 @@ pub fn simulate(
     start: RodConfig,
     settings: &SimulationSettings,
 ) -> Result<PolicyRun> {
-    simulate_with(policy, None, target, start, settings)
+    simulate_with(policy, None, Driver::Seed, target, start, settings)
 }
 
-/// Runs the observer against `target` from `start`: `kernel` decides every step when given
-/// ([`KernelPolicy`]), else `policy`; the targets that read the observer's plan read
-/// `policy`'s.
+/// Which policy decides the holonomic observer's steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Driver {
+    /// The seed's [`Policy`].
+    Seed,
+    /// The [`KernelPolicy`].
+    Kernel,
+}
+
+/// Runs the observer against `target` from `start`: `driver` decides every step, `policy`
+/// or `kernel`; the targets that read the observer's plan read `policy`'s, the kernel
+/// adversary reads `kernel`.
 ///
 /// # Errors
 /// As [`simulate`]; [`Error::InvalidParameter`] (`kernel`) when the kernel policy's speeds
-/// are not `policy`'s.
+/// are not `policy`'s, or the driver or the target needs a kernel and none is given.
 pub fn simulate_with(
     policy: &Policy,
     kernel: Option<&KernelPolicy>,
+    driver: Driver,
     target: &TargetModel,
     start: RodConfig,
     settings: &SimulationSettings,
 ) -> Result<PolicyRun> {
+    let needs = driver == Driver::Kernel || *target == TargetModel::Kernel;
+    if needs && kernel.is_none() {
+        return Err(Error::invalid(
+            Parameter::Kernel,
+            "must be given for the kernel policy and the kernel adversary",
+            "none",
+        ));
+    }
     if let Some(k) = kernel {
         let (a, b) = (k.kinematics(), policy.kinematics());
         if (a.vt(), a.vo(), a.lss()) != (b.vt(), b.vo(), b.lss()) {
@@ -179,7 +197,8 @@ pub fn simulate_with(
     let observer = Holonomic {
         policy,
         kernel,
-        plans: kernel.is_none() || matches!(model, TargetModel::Greedy),
+        driver,
+        plans: driver == Driver::Seed || matches!(model, TargetModel::Greedy),
         phi: start.phi,
         position: start.observer(lss),
         plan: None,
@@ -206,8 +225,10 @@ pub fn simulate_with(
 /// advanced by its own displacements.
 struct Holonomic<'a, 'p> {
     policy: &'a Policy<'p>,
-    /// The kernel policy, deciding every step instead of `policy` when given.
+    /// The kernel policy, if at hand.
     kernel: Option<&'a KernelPolicy<'p>>,
+    /// Who decides the steps.
+    driver: Driver,
     /// Whether anyone reads `policy`'s plan: its policy, or the greedy target.
     plans: bool,
     /// The rod angle φ.
@@ -238,6 +259,7 @@ impl Observer for Holonomic<'_, '_> {
             policy: self.policy,
             plan,
             config,
+            kernel: self.kernel,
         })
     }
 
@@ -254,9 +276,9 @@ impl Observer for Holonomic<'_, '_> {
             Some(plan) => plan,
             None => self.policy.plan(config)?,
         };
-        let d = match self.kernel {
-            Some(k) => k.decide(config, v, step.h)?,
-            None => self.policy.step(&plan, config, v, step.h)?,
+        let d = match (self.driver, self.kernel) {
+            (Driver::Kernel, Some(k)) => k.decide(config, v, step.h)?,
+            _ => self.policy.step(&plan, config, v, step.h)?,
         };
         let sample = PolicySample { motion: d.motion };
         let next = match d.next {

@@ -19,7 +19,7 @@ use crate::geometry::{Environment, RodConfig};
 use crate::nonholonomic::{Corner, Limits};
 use crate::path::TargetPath;
 use crate::plane::{unit, Vec2};
-use crate::strategy::{Plan, Policy};
+use crate::strategy::{KernelPolicy, Plan, Policy};
 
 /// How the target moves.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,6 +35,11 @@ pub enum TargetModel {
     /// distance minus distance to the escape point); once the margin is negative, the
     /// straight run that realises it (watches the holonomic observer's policy).
     Greedy,
+    /// The kernel adversary: each step the velocity that minimises the observer's best
+    /// kernel margin after the step ([`KernelPolicy::best_margin`]) among the greedy
+    /// target's headings, standing still, the straight run and full speed toward each
+    /// escape point within 2·Lss (watches the holonomic observer and its kernel).
+    Kernel,
     /// Full speed along a randomly wandering heading: a random walk of the heading with
     /// standard deviation [`SimulationSettings::random_turn`](super::SimulationSettings)·√h
     /// per step of length h, sliding along what blocks it (`vigil simulate`'s `random`).
@@ -74,6 +79,7 @@ impl TargetModel {
             TargetModel::Path(_) => "path",
             TargetModel::Straight => "straight",
             TargetModel::Greedy => "greedy",
+            TargetModel::Kernel => "kernel",
             TargetModel::RandomWalk { .. } | TargetModel::RandomHold { .. } => "random",
             TargetModel::Antagonistic => "antagonistic",
             TargetModel::Corner(_) => "corner",
@@ -97,7 +103,9 @@ impl TargetModel {
     /// The kind of observer the model watches, if it watches one.
     pub(crate) fn watches(&self) -> Option<Watched> {
         match self {
-            TargetModel::Straight | TargetModel::Greedy => Some(Watched::Policy),
+            TargetModel::Straight | TargetModel::Greedy | TargetModel::Kernel => {
+                Some(Watched::Policy)
+            }
             TargetModel::Antagonistic | TargetModel::Corner(_) => Some(Watched::Wheels),
             _ => None,
         }
@@ -153,6 +161,8 @@ pub(crate) enum Sight<'a> {
         plan: &'a Plan,
         /// The rod: target position and angle.
         config: RodConfig,
+        /// The kernel policy, if at hand (read by the kernel adversary).
+        kernel: Option<&'a KernelPolicy<'a>>,
     },
     /// A differential drive.
     Wheels(Wheels<'a>),
@@ -281,12 +291,26 @@ impl<'m> Target<'m> {
                     policy,
                     plan,
                     config,
+                    ..
                 },
             ) => {
                 // The straight run is a candidate, preferred on ties: greedy never does less.
                 let v_straight =
                     policy::straight(&mut self.memory.escape, policy, *config, vt, h, headings)?;
                 policy::greedy(policy, plan, *config, vt, h, headings, v_straight)?
+            }
+            (
+                TargetModel::Kernel,
+                Sight::Policy {
+                    policy,
+                    config,
+                    kernel: Some(kernel),
+                    ..
+                },
+            ) => {
+                let v_straight =
+                    policy::straight(&mut self.memory.escape, policy, *config, vt, h, headings)?;
+                policy::kernel(policy, kernel, *config, vt, h, headings, v_straight)
             }
             (TargetModel::Antagonistic, Sight::Wheels(w)) => {
                 stay_free(env, p, wheels::antagonist(vt, w, p), h)

@@ -157,6 +157,16 @@ impl<'a> KernelPolicy<'a> {
         ))
     }
 
+    /// The observer's best kernel margin after the look-ahead from `config` against `v`: the
+    /// largest [`KernelPolicy::look_ahead`] over its candidates for a step `dt` (what the
+    /// kernel adversary minimises).
+    pub fn best_margin(&self, config: RodConfig, v: Vec2, dt: f64) -> f64 {
+        self.candidates(config, v, dt)
+            .into_iter()
+            .map(|w| self.look_ahead(config, v, w))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// True when the rod at `config` moved for `dt` at the target's `v` and rate `omega` stays
     /// free along the whole step.
     fn free_step(&self, config: RodConfig, v: Vec2, omega: f64, dt: f64) -> bool {

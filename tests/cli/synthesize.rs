@@ -167,3 +167,47 @@ fn simulate_reads_kernel_files_and_refuses_others() {
     }
     std::fs::remove_file(&path).unwrap();
 }
+
+/// The kernel adversary: from the rectangle's start (outside the kernel, which is empty)
+/// it escapes against both policies; in the 6 × 5 room the kernel policy holds against it
+/// from the kept `[initial]` for 3 s on a coarse kernel, keeping the invariants.
+#[test]
+fn kernel_adversary_escapes_from_lost_starts() {
+    let coarse = ["--cell", "0.25", "--angles", "48"];
+    for policy in ["seed", "kernel"] {
+        let mut args = vec![
+            "simulate",
+            "problems/rectangle.toml",
+            "--policy",
+            policy,
+            "--adversary",
+            "kernel",
+            "--duration",
+            "10",
+            "--format",
+            "json",
+        ];
+        args.extend(coarse);
+        let g = json(&args);
+        assert_eq!(g["start_kept"], false);
+        assert_eq!(g["outcome"], "escaped", "{policy}");
+    }
+    let mut args = vec![
+        "simulate",
+        "problems/nonconvex-corner.toml",
+        "--policy",
+        "kernel",
+        "--adversary",
+        "kernel",
+        "--duration",
+        "3",
+        "--format",
+        "json",
+    ];
+    args.extend(coarse);
+    let g = json(&args);
+    assert_eq!(g["start_kept"], true);
+    assert_eq!(g["target"], "kernel");
+    assert_eq!(g["rod_free"], true);
+    assert!(num(&g["max_observer_speed"]) <= 2.0 * (1.0 + 1e-9));
+}

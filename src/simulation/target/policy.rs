@@ -7,7 +7,7 @@ use super::clamp;
 use crate::error::Result;
 use crate::geometry::{Environment, RodConfig};
 use crate::plane::{unit, Vec2};
-use crate::strategy::{Plan, Policy};
+use crate::strategy::{KernelPolicy, Plan, Policy};
 
 /// The seed's straight target: with the rod in an eliminated cell, straight across that
 /// cell's nearest descending escape route; otherwise straight at the nearest escape point and
@@ -195,4 +195,37 @@ pub(super) fn greedy(
         }
     }
     Ok(best.map_or(Vec2::zeros(), |b| b.1))
+}
+
+/// The kernel adversary's velocity ([`TargetModel::Kernel`](super::TargetModel)): the
+/// candidate after which the observer's best kernel margin is smallest; ties go to the
+/// straight target's velocity `v_straight`, then standing.
+pub(super) fn kernel(
+    policy: &Policy,
+    kernel: &KernelPolicy,
+    config: RodConfig,
+    vt: f64,
+    dt: f64,
+    k: usize,
+    v_straight: Vec2,
+) -> Vec2 {
+    let env = policy.environment();
+    let p = config.target;
+    let lss = policy.kinematics().lss();
+    let mut extra = vec![v_straight, Vec2::zeros()];
+    extra.extend(policy.escape_points().iter().filter_map(|e| {
+        let d = e.position - p;
+        (d.norm() > 0.0 && d.norm() <= 2.0 * lss).then(|| d * (vt / d.norm()))
+    }));
+    let mut best: Option<(f64, Vec2)> = None;
+    for (i, v) in candidates(k, vt, &extra).into_iter().enumerate() {
+        if !(i == 0 || v.norm() == 0.0 || env.segment_is_free(p, p + v * dt)) {
+            continue;
+        }
+        let margin = kernel.best_margin(config, v, dt);
+        if best.is_none_or(|(m, _)| margin < m - 1e-12) {
+            best = Some((margin, v));
+        }
+    }
+    best.map_or(Vec2::zeros(), |b| b.1)
 }
