@@ -1,0 +1,41 @@
+#!/bin/bash
+# The escapes table of docs/simulate.md: both policies against the random (seeds
+# 0..SEEDS-1), greedy and kernel adversaries on every problem file with a strategy, from the
+# kernel's `start` and from the file's `[initial]`, DURATION simulated seconds each.
+# Run by hand from the crate's root after `cargo build --release`:
+#   SEEDS=20 DURATION=30 bash benches/escapes.sh
+set -eu
+SEEDS=${SEEDS:-100}
+DURATION=${DURATION:-60}
+V=./target/release/vigil
+DIR=$(mktemp -d)
+outcome() { python3 -c "import sys,json; d=json.load(sys.stdin); print(d['outcome'])"; }
+echo "| problem | start | policy | random escapes | greedy | kernel |"
+echo "|---|---|---|---|---|---|"
+for f in convex-corner open-room pillar nonconvex-corner corridor; do
+  p=problems/$f.toml
+  k=$DIR/$f.kernel
+  start=$($V synthesize "$p" --out "$k" --format json | python3 -c "
+import sys,json; s=json.load(sys.stdin)['start']
+print('' if s is None else f\"--start {s['x']},{s['y']} --rod-angle-deg {s['rod_angle_deg']}\")")
+  for which in kernel-start initial; do
+    if [ "$which" = kernel-start ]; then
+      [ -z "$start" ] && { echo "| $f | kernel start | — | nothing kept | | |"; continue; }
+      s=$start
+    else
+      s=""
+    fi
+    for pol in seed kernel; do
+      esc=0
+      for seed in $(seq 0 $((SEEDS - 1))); do
+        o=$($V simulate "$p" $s --policy $pol --kernel "$k" --adversary random --seed $seed --duration "$DURATION" --format json | outcome)
+        [ "$o" = escaped ] && esc=$((esc + 1))
+      done
+      g=$($V simulate "$p" $s --policy $pol --kernel "$k" --adversary greedy --duration "$DURATION" --format json | outcome)
+      kk=$($V simulate "$p" $s --policy $pol --kernel "$k" --adversary kernel --duration "$DURATION" --format json | outcome)
+      kept=$($V simulate "$p" $s --policy $pol --kernel "$k" --duration 0.001 --format json | python3 -c "import sys,json; print(json.load(sys.stdin)['start_kept'])")
+      echo "| $f | $which (kept: $kept) | $pol | $esc / $SEEDS | $g | $kk |"
+    done
+  done
+done
+rm -rf "$DIR"
