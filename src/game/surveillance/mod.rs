@@ -61,16 +61,16 @@
 //! use vigil::game::{surveillance, SurveillanceSettings};
 //! use vigil::geometry::{Environment, RodConfig};
 //! use vigil::plane::Vec2;
-//! // A 4 × 4 room, Lss = 1, the target at half the observer's speed.
-//! let room = [(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)].map(|(x, y)| Vec2::new(x, y));
+//! // A 6 × 5 room, Lss = 1, the target at half the observer's speed.
+//! let room = [(0.0, 0.0), (6.0, 0.0), (6.0, 5.0), (0.0, 5.0)].map(|(x, y)| Vec2::new(x, y));
 //! let env = Environment::new(1.0, Some(room.to_vec()), vec![])?;
 //! let k = Kinematics::new(1.0, 2.0, 1.0)?;
 //! let settings = SurveillanceSettings { cell: Some(0.25), angles: 48, ..SurveillanceSettings::default() };
 //! let kernel = surveillance(&env, k, &settings, None)?;
 //! // In the middle of the room with the rod along it, the observer keeps the target.
-//! assert!(kernel.keeps(RodConfig::new(Vec2::new(1.5, 2.0), 0.0)));
+//! assert!(kernel.keeps(RodConfig::new(Vec2::new(3.0, 2.5), 0.0)));
 //! // With the rod through the wall it has lost already.
-//! assert!(!kernel.keeps(RodConfig::new(Vec2::new(3.5, 2.0), 0.0)));
+//! assert!(!kernel.keeps(RodConfig::new(Vec2::new(5.5, 2.5), 0.0)));
 //! # Ok::<(), vigil::Error>(())
 //! ```
 
