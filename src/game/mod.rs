@@ -51,7 +51,7 @@ pub use kernel::{
     Resolution,
 };
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 use serde::Serialize;
 
@@ -68,6 +68,15 @@ pub struct GameSettings {
     pub kernel: KernelSettings,
     /// At least this many φ cells across the rotation (default 24, at most 2048 nodes).
     pub min_rotation_cells: usize,
+    /// The largest rod rotation per time step, as a fraction of a turn, for rotations
+    /// Δ ≤ 120° (default 0.49: 176°): the kernel's `max_angle_cells` is raised to this
+    /// fraction of its φ nodes there, blending linearly back to `max_angle_cells` as Δ grows
+    /// to 180° (and kept beyond). A cap in φ cells made Δt shrink at high Vt/Vo, where the
+    /// fastest rate (Vo + Vt)/Lss turns the rod far within a step, and the extra steps'
+    /// interpolation diffusion tripled the kernel's error there; for the strongly curved
+    /// paths of a half turn the longer step costs more (the observer knows the target's
+    /// velocity over the whole step) than it saves (docs/game.md). Less than ½.
+    pub step_turn: f64,
     /// The window's half width, relative to the farthest the fixed-sense optimal path gets
     /// from the escape point (default 1.3; beyond it the maximal-rate observers' value is a
     /// sound lower bound).
@@ -83,6 +92,7 @@ impl Default for GameSettings {
         GameSettings {
             kernel: KernelSettings::default(),
             min_rotation_cells: 24,
+            step_turn: 0.49,
             window_factor: 1.3,
             fixed_sense: FixedSenseSettings::default(),
             antagonistic: AntagonisticSettings::default(),
@@ -144,16 +154,37 @@ pub fn evaluate(
     let anta = antagonistic(k, theta0, delta, &fixed.path, &settings.antagonistic)?;
     let guaranteed_upper = k.vt() * k.lss() * delta / (k.vo() - k.vt());
 
-    // The kernel, in coordinates with E at the origin and the target approaching along +y
-    // (as fixed_sense: target at the origin, E at (0, D)).
-    let half = settings.window_factor * reach(&fixed).max(k.lss() * 1e-3);
+    let kernel = kernel_distance(k, theta0, delta, &fixed, settings)?;
+    Ok(GameReport {
+        paper_unsafe: paper.distance < fixed.distance,
+        straight,
+        paper,
+        fixed_sense: fixed,
+        antagonistic: anta,
+        kernel,
+        guaranteed_upper,
+    })
+}
+
+/// L* from the kernel for the rotation `delta` from `theta0`, on the window that `fixed`
+/// (the fixed-sense result) calls for, in coordinates with E at the origin and the target
+/// approaching along +y (as fixed_sense: target at the origin, E at (0, D)).
+fn kernel_distance(
+    k: &Kinematics,
+    theta0: f64,
+    delta: f64,
+    fixed: &FixedSense,
+    settings: &GameSettings,
+) -> Result<KernelDistance> {
+    let half = settings.window_factor * reach(fixed).max(k.lss() * 1e-3);
     let mut ks = settings.kernel.clone();
     ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
-    let goal = theta0 + delta;
+    ks.max_angle_cells = step_cells(&ks, delta, settings.step_turn);
+    ks.validate()?;
     let problem = KernelProblem {
         kinematics: *k,
         arena: &FreeSpace,
-        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), goal)?),
+        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), theta0 + delta)?),
         window: GridWindow {
             center: [0.0, 0.0],
             half_width: half,
@@ -165,17 +196,9 @@ pub fn evaluate(
     } else {
         grid.escape_distance(Vec2::new(0.0, 1.0), theta0)
     };
-    Ok(GameReport {
-        paper_unsafe: paper.distance < fixed.distance,
-        straight,
-        paper,
-        fixed_sense: fixed,
-        antagonistic: anta,
-        kernel: KernelDistance {
-            distance,
-            resolution: grid.resolution().clone(),
-        },
-        guaranteed_upper,
+    Ok(KernelDistance {
+        distance,
+        resolution: grid.resolution().clone(),
     })
 }
 
@@ -188,6 +211,15 @@ fn reach(fixed: &FixedSense) -> f64 {
         .iter()
         .map(|p| (Vec2::new(p.position[0], p.position[1]) - e).norm())
         .fold(fixed.distance, f64::max)
+}
+
+/// The largest rod rotation per step in φ cells for a rotation `delta`: `turn` of the φ
+/// nodes up to 120°, blending linearly to the kernel's own cap at 180° (see
+/// [`GameSettings::step_turn`]), never below that cap.
+fn step_cells(ks: &KernelSettings, delta: f64, turn: f64) -> f64 {
+    let blend = ((PI - delta) / (PI / 3.0)).clamp(0.0, 1.0);
+    let raised = turn * ks.angles as f64;
+    ks.max_angle_cells + blend * (raised - ks.max_angle_cells).max(0.0)
 }
 
 /// φ nodes: at least `base`, and enough (a multiple of 8, at most 2048) for a rotation of
@@ -279,5 +311,52 @@ mod tests {
             g.straight.distance
         );
         assert!(g.paper_unsafe);
+    }
+
+    /// The kernel's accuracy (issue 15 item 6) at 41 nodes, the coarse grid of the tests
+    /// above, and one case at the default grid: L* never below the straight-line distance by
+    /// more than a quarter cell (the straight-run envelope is exact at the nodes; between
+    /// them V is interpolated, measured worst −0.03 cell), and within 1 % of fixed_sense for
+    /// rotations up to 120° (measured worst at 41 nodes 0.87 %, at 101 nodes 0.9 %, see
+    /// docs/game.md; the true L* lies between the antagonistic lower bound, within 0.5 % of
+    /// fixed_sense there, and fixed_sense).
+    #[test]
+    fn kernel_is_within_one_percent_of_fixed_sense_and_never_below_straight() {
+        let coarse = GameSettings {
+            kernel: KernelSettings {
+                nodes: 41,
+                headings: 32,
+                ..KernelSettings::default()
+            },
+            ..GameSettings::default()
+        };
+        let cases = [
+            (0.25, 0.0, 90.0, &coarse),
+            (0.5, -60.0, 30.0, &coarse),
+            (0.75, -60.0, 60.0, &coarse),
+            (0.75, 20.0, 65.0, &coarse),
+            (0.9, 0.0, 90.0, &coarse),
+            (0.5, 0.0, 90.0, &GameSettings::default()),
+        ];
+        for (ratio, t0, t1, settings) in cases {
+            let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+            let (t0, t1) = (f64::to_radians(t0), f64::to_radians(t1));
+            let delta = ccw_delta(t0, t1);
+            let fixed = fixed_sense_with(&k, t0, delta, &settings.fixed_sense).unwrap();
+            let kd = kernel_distance(&k, t0, delta, &fixed, settings).unwrap();
+            let l = kd.distance.unwrap();
+            let straight = k.exact(t0, Goal::Angle(t1)).distance;
+            let cell = kd.resolution.cell;
+            assert!(
+                l >= straight - 0.25 * cell,
+                "{ratio}: {l} vs straight {straight}"
+            );
+            let err = l / fixed.distance - 1.0;
+            assert!(
+                err.abs() <= 0.01,
+                "{ratio}: {l} vs fixed {}",
+                fixed.distance
+            );
+        }
     }
 }

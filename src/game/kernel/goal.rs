@@ -44,12 +44,14 @@ pub(super) struct Goal {
     /// The maximal-rate observer's support function in each sense the observer may use
     /// (empty unless a requirement has safe arcs).
     outer: Vec<SupportTable>,
+    /// The senses the observer may turn in.
+    senses: &'static [Sense],
 }
 
 impl Goal {
     /// The goal of escaping at `e` with the rod off `arcs` (`Mode::Reach`) or of viability.
     pub fn new(mode: Mode, e: Vec2, arcs: ArcCells, k: &Kinematics, observer: Observer) -> Self {
-        let senses: &[Sense] = match observer {
+        let senses: &'static [Sense] = match observer {
             Observer::Optimal => &[Sense::Positive, Sense::Negative],
             Observer::MaximalRate(Sense::Positive) => &[Sense::Positive],
             Observer::MaximalRate(Sense::Negative) => &[Sense::Negative],
@@ -67,7 +69,13 @@ impl Goal {
             e,
             arcs,
             outer,
+            senses,
         }
+    }
+
+    /// The senses the observer may turn in.
+    pub fn senses(&self) -> &'static [Sense] {
+        self.senses
     }
 
     /// The value used beyond the window at position `q` and φ-cell coordinate `u` of

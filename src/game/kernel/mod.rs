@@ -53,7 +53,10 @@
 //! ring of fixed nodes around the window and for landings beyond it, with obstacles too
 //! (the window must then contain every obstacle that matters: beyond it the plane is taken
 //! as empty). For a requirement the iteration starts from a lower bound (that value in free
-//! space, 0 off the safe arc with obstacles) and is monotone, V ← max(V, T V); for viability
+//! space, 0 off the safe arc with obstacles) and is monotone, V ← max(V, T V), capped by
+//! the straight-run envelope S ≥ V (`envelope`: what the target forces by running straight
+//! at E, in closed form, where that run is open to it; sound, and it removes most of the
+//! interpolation's bias towards the observer at V's kink); for viability
 //! it starts from the free nodes and removes those that fail, V ← min(V, [T V ≥ ½]), which
 //! ends after finitely many sweeps. Both are Jacobi-style (deterministic in parallel)
 //! and recompute only the columns (all φ at one (x, y)) within one step of a column that
@@ -69,6 +72,7 @@
 //!   falls in;
 //! * `arcs` — the safe arcs in φ-cell units: on-arc nodes, crossings, turns left to them;
 //! * `goal` — reach or viability, the escape point and the value beyond the window;
+//! * `envelope` — the straight-run cap on V;
 //! * `mask` — which columns are target positions and which rods are free, the swept-rod
 //!   check;
 //! * `actions` — the target's actions per column and which moves are allowed;
@@ -79,6 +83,7 @@
 mod actions;
 mod answers;
 mod arcs;
+mod envelope;
 mod goal;
 mod grid;
 mod iterate;
@@ -90,6 +95,7 @@ use serde::Serialize;
 use self::actions::Actions;
 use self::answers::Tables;
 use self::arcs::ArcCells;
+use self::envelope::Envelope;
 use self::goal::{Goal, Mode};
 use self::grid::Grid;
 use self::mask::Mask;
@@ -321,6 +327,8 @@ struct Game {
     grid: Grid,
     goal: Goal,
     mask: Mask,
+    /// The straight-run cap on V (a requirement with safe arcs).
+    envelope: Envelope,
 }
 
 impl Game {
@@ -336,7 +344,13 @@ impl Game {
         let arcs = ArcCells::new(arcs, &grid);
         let goal = Goal::new(mode, e, arcs, k, settings.observer);
         let mask = Mask::new(problem.arena, &grid);
-        Game { grid, goal, mask }
+        let envelope = Envelope::new(&grid, &goal, k, problem.arena);
+        Game {
+            grid,
+            goal,
+            mask,
+            envelope,
+        }
     }
 }
 
@@ -536,7 +550,9 @@ impl Kernel {
     /// and extrapolates to V = 0, then repeats 3 cells beyond that estimate. V is convex
     /// along the ray in free space, so the secant errs towards larger L* (the safe side);
     /// with obstacles V may flatten, so the estimate is never taken below the last state on
-    /// the ray the kernel loses ([`Kernel::keeps`]'s level). When the ray ends before V
+    /// the ray the kernel loses ([`Kernel::keeps`]'s level; under the straight-run envelope,
+    /// for a requirement with safe arcs, the last state with V = 0, which in free space is
+    /// at least the straight-line distance to within the interpolation between nodes). When the ray ends before V
     /// reaches 3 cells but some state on it is kept, L* is that last lost state (to a cell).
     ///
     /// `None` for a viability kernel, or when the last sample of the ray is lost (the
@@ -559,12 +575,20 @@ impl Kernel {
         if samples.last().is_none_or(|s| lost(s.1)) {
             return None;
         }
-        // The last lost sample up to `d`: L* is not below it.
+        // The last lost sample up to `d`: L* is not below it. Under the straight-run
+        // envelope V is 0 up to the straight-line distance and no longer smeared upwards
+        // there, so the floor is V = 0 (the kernel's level, a cell/2, would lift L* by up to
+        // half a cell).
+        let floor_level = if self.game.envelope.is_active() {
+            0.0
+        } else {
+            self.threshold()
+        };
         let last_lost = |d: f64| {
             samples
                 .iter()
                 .take_while(|s| s.0 <= d)
-                .filter(|s| lost(s.1))
+                .filter(|s| s.1 <= floor_level)
                 .last()
                 .map_or(0.0, |s| s.0 + 0.5 * step)
         };

@@ -15,8 +15,9 @@
 //! of its landing cell with weight is blocked at the φ nodes used, when the rod sweeps a
 //! blocked node of the starting column, or when no corner of the cell is allowed.
 //!
-//! The new value is V ← max(V, T V) for a requirement and V ← [V > 0 and T V ≥ ½] for
-//! viability; blocked nodes stay 0.
+//! The new value is V ← min(S, max(V, T V)) for a requirement (S the straight-run envelope
+//! of `envelope`, +∞ where that run is not open to the target) and V ← [V > 0 and T V ≥ ½] for viability;
+//! blocked nodes stay 0.
 
 use super::actions::Actions;
 use super::answers::{Answers, Tables};
@@ -150,7 +151,7 @@ impl Sweep<'_> {
                         0.0
                     }
                 } else {
-                    was.max(s.target[j])
+                    g.envelope.cap(base + j, was.max(s.target[j]))
                 };
                 if (now - was).abs() > tol {
                     changed = true;
