@@ -577,10 +577,11 @@ impl Kernel {
         }
         // The last lost sample up to `d`: L* is not below it. Under the straight-run
         // envelope V is 0 up to the straight-line distance and no longer smeared upwards
-        // there, so the floor is V = 0 (the kernel's level, a cell/2, would lift L* by up to
-        // half a cell).
+        // there, so the floor is V ≤ cell/8 (the kernel's level, a cell/2, would lift L* by
+        // up to half a cell; V = 0 itself is fragile, since S at the φ nodes either side of
+        // the ray's angle may be just above 0 short of the straight-line distance).
         let floor_level = if self.game.envelope.is_active() {
-            0.0
+            0.125 * g.h
         } else {
             self.threshold()
         };
