@@ -297,20 +297,21 @@ fn table_rows_follow_the_documented_order() {
     }
 }
 
-/// A solver failure is exit status 1, nothing on stdout and one line on stderr: Lss = 1e300
-/// is valid input (Lss/(Vo² − Vt²) does not overflow), and Clarabel stops with a numerical
-/// error on the upper programme, after its retry with robust settings.
+/// A machinery failure is exit status 1, nothing on stdout and one line on stderr: Vt/Vo =
+/// 1 − 1e-16 is valid input (Vt < Vo), but the rotation then takes ~1e16 time units and the
+/// SOCP's schedule cannot be verified against the sufficient conditions. (Lss = 1e300, which
+/// made Clarabel stop with a numerical error, is now refused up front as bad input, exit 2.)
 #[test]
 fn solver_failure_exits_1() {
     for cmd in ["bound", "table"] {
         let o = vigil(&[
             cmd,
             "--vt",
-            "0.5",
+            "0.9999999999999999",
             "--vo",
             "1",
             "--lss",
-            "1e300",
+            "1",
             "--theta0-deg",
             "0",
             "--theta1-deg",
@@ -321,7 +322,7 @@ fn solver_failure_exits_1() {
         assert!(o.stdout.is_empty(), "{cmd}");
         assert_eq!(err.lines().count(), 1, "{cmd}: {err}");
         assert!(
-            err.starts_with("vigil: conic solver failed") && err.contains("NumericalError"),
+            err.starts_with("vigil: verification failed: free-space SOCP gave no bracket"),
             "{cmd}: {err}"
         );
     }

@@ -90,7 +90,6 @@ use self::rules::Tables;
 use crate::bounds::Kinematics;
 use crate::error::{require_finite, Error, Parameter, Result};
 use crate::geometry::{Environment, RodConfig};
-use crate::plane::Vec2;
 use crate::progress::Progress;
 
 /// Settings of the surveillance kernel, with documented defaults.
@@ -484,30 +483,6 @@ impl Surveillance {
         } else {
             0.0
         }
-    }
-
-    /// The value after one kernel step Δt from `config` with the target at velocity `v`
-    /// and the observer answering with `rule`: V at (T + vΔt, φ′), the rod turned as the
-    /// rule turns it (the kernel's own look-ahead).
-    pub fn look_ahead(&self, config: RodConfig, v: Vec2, rule: &Rule) -> f64 {
-        let dt = self.lattice.dt;
-        let (phi, _) = rule.turn(&self.kinematics, v, config.phi, dt);
-        self.value(RodConfig::new(config.target + v * dt, phi))
-    }
-
-    /// The observer's best rule against velocity `v` at `config` and its look-ahead value
-    /// (the first of the best, in rule order).
-    pub fn best_answer(&self, config: RodConfig, v: Vec2) -> (Rule, f64) {
-        self.rules
-            .iter()
-            .map(|r| (*r, self.look_ahead(config, v, r)))
-            .fold((Rule::Hold, f64::NEG_INFINITY), |best, x| {
-                if x.1 > best.1 {
-                    x
-                } else {
-                    best
-                }
-            })
     }
 
     /// Nodes whose rod is free (c > 0) at a target position, and of those the kept ones.

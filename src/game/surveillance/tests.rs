@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::decomposition::decompose;
+use crate::plane::Vec2;
 use crate::problem::Problem;
 
 /// A coarse grid: cell 0.25, 48 angles.
