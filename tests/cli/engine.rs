@@ -329,7 +329,7 @@ fn solver_failure_exits_1() {
 }
 
 /// Closing stdout early is not a failure: a 800 kB table read for one byte exits 0 and
-/// says nothing on stderr.
+/// says nothing on stderr (`--no-game`: the L\* columns of 7,201 rows would take minutes).
 #[test]
 fn closed_stdout_exits_0() {
     use std::io::Read;
@@ -345,6 +345,7 @@ fn closed_stdout_exits_0() {
             "0:360:0.05",
             "--headings",
             "1",
+            "--no-game",
         ])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
