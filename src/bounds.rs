@@ -240,6 +240,23 @@ impl Kinematics {
         self.lss
     }
 
+    /// The same kinematics in unit scale: lengths in Lss, times in Lss/Vo (so Vo = Lss = 1
+    /// and Vt = Vt/Vo). A distance computed with it times Lss, or a time times Lss/Vo, is
+    /// the answer in the caller's units; the elliptic parameter is carried over unchanged,
+    /// so the closed forms see exactly the same m in every unit.
+    pub fn normalized(&self) -> Kinematics {
+        let r = self.ratio();
+        Kinematics {
+            vt: r,
+            vo: 1.0,
+            lss: 1.0,
+            m: self.m,
+            kc: self.kc,
+            e_complete: self.e_complete,
+            scale: 1.0 / ((1.0 - r) * (1.0 + r)),
+        }
+    }
+
     /// Speed ratio Vt/Vo in (0, 1).
     pub fn ratio(&self) -> f64 {
         self.vt / self.vo

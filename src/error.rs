@@ -221,6 +221,8 @@ pub enum Parameter {
     Window,
     /// Stages of the antagonistic search (`stages`).
     Stages,
+    /// Pieces, headings, durations or blends of the reactive search (`pieces`).
+    Pieces,
     /// Relative time margin of an antagonistic win (`win margin`).
     WinMargin,
     /// Heading tolerance of an antagonistic seed path (`seed tolerance`).
@@ -360,6 +362,7 @@ impl fmt::Display for Parameter {
             P::Tolerance => "tolerance",
             P::Window => "window",
             P::Stages => "stages",
+            P::Pieces => "pieces",
             P::WinMargin => "win margin",
             P::SeedTolerance => "seed tolerance",
             P::Table => "table",

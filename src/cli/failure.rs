@@ -171,6 +171,7 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         | P::Tolerance
         | P::Window
         | P::Stages
+        | P::Pieces
         | P::Table
         | P::VelocitySamples
         | P::PathPoints

@@ -211,14 +211,30 @@ pub fn antagonistic_seeded(
             candidates: 0,
         });
     }
+    // Unit scale (lengths in Lss, times in Lss/Vo): the search's tolerances and its
+    // bisection brackets are then the same in every unit, and the answer is scaled back.
+    let unit = kinematics.normalized();
+    let lss = kinematics.lss();
+    let scaled: Vec<Seed> = seeds
+        .iter()
+        .map(|s| Seed {
+            path: s.path,
+            distance: s.distance.map(|d| d / lss),
+        })
+        .collect();
     let search = Search {
-        k: kinematics,
+        k: &unit,
         theta0,
         delta,
         width,
         settings,
     };
-    Ok(search.run(seeds))
+    let mut found = search.run(&scaled);
+    found.lower *= lss;
+    for p in &mut found.path {
+        *p = [p[0] * lss, p[1] * lss];
+    }
+    Ok(found)
 }
 
 /// One requirement and the search's settings.

@@ -14,23 +14,41 @@
 //! [`BracketTable`] is built once per ratio and reused for every row of a sweep.
 
 use std::f64::consts::TAU;
+use std::sync::OnceLock;
 
 use serde::Serialize;
 
 use super::antagonistic::{antagonistic_seeded, Antagonistic, AntagonisticSettings, Seed};
 use super::fixed_sense::{FixedSenseSettings, FixedSenseSolver};
+use super::reactive::{Reactive, ReactiveSettings, ReactiveSolver};
 use crate::bounds::{Goal, Kinematics};
 use crate::error::{require_finite, Parameter, Result};
 use crate::plane::{ccw_delta, Sense};
 
 /// Settings of the bracket, with documented defaults.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BracketSettings {
     /// The fixed-sense tables (default [`FixedSenseSettings::default`]; the seeds of the
     /// lower bound are integrated at full resolution whatever `path_points` says).
     pub fixed_sense: FixedSenseSettings,
     /// The antagonistic search (default [`AntagonisticSettings::default`]).
     pub antagonistic: AntagonisticSettings,
+    /// The reactive (two-phase) search (default [`ReactiveSettings::default`]).
+    pub reactive: ReactiveSettings,
+    /// The reactive search runs only where the open-loop bracket's relative width
+    /// (upper − lower)/upper exceeds this (default 1e-3; `f64::INFINITY`: never).
+    pub reactive_above: f64,
+}
+
+impl Default for BracketSettings {
+    fn default() -> Self {
+        BracketSettings {
+            fixed_sense: FixedSenseSettings::default(),
+            antagonistic: AntagonisticSettings::default(),
+            reactive: ReactiveSettings::default(),
+            reactive_above: 1e-3,
+        }
+    }
 }
 
 /// The upper end of the bracket: the distance and the sense of the observer that
@@ -58,6 +76,7 @@ pub struct BracketTable {
     kinematics: Kinematics,
     positive: FixedSenseSolver,
     negative: FixedSenseSolver,
+    reactive: OnceLock<ReactiveSolver>,
     settings: BracketSettings,
 }
 
@@ -68,6 +87,7 @@ impl BracketTable {
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for bad settings.
     pub fn new(kinematics: &Kinematics, settings: &BracketSettings) -> Result<Self> {
         settings.antagonistic.validate()?;
+        settings.reactive.validate()?;
         let fine = FixedSenseSettings {
             path_points: settings.fixed_sense.path_steps + 1,
             ..settings.fixed_sense.clone()
@@ -80,6 +100,7 @@ impl BracketTable {
             kinematics: *kinematics,
             positive: positive?,
             negative: negative?,
+            reactive: OnceLock::new(),
             settings: settings.clone(),
         })
     }
@@ -126,10 +147,42 @@ impl BracketTable {
             None => 0.0,
             Some((delta, _)) => {
                 let straight = self.kinematics.exact(theta0, Goal::Angle(theta1)).distance;
-                straight.max(self.antagonistic(theta0, delta)?.lower)
+                let open = straight.max(self.antagonistic(theta0, delta)?.lower);
+                let width = (upper.distance - open) / upper.distance;
+                if width > self.settings.reactive_above {
+                    let reactive = self.reactive(theta0, delta, open, upper.distance)?;
+                    reactive.map_or(open, |r| r.lower.max(open))
+                } else {
+                    open
+                }
             }
         };
         Ok(LStarBracket { lower, upper })
+    }
+
+    /// The reactive (two-phase) bound for start θ₀ and positive-sense rotation Δ, searched
+    /// between `floor` (a distance already won) and `ceiling`; `None` when it does not
+    /// beat `floor`.
+    ///
+    /// # Errors
+    /// As [`ReactiveSolver::lower`], and [`Error::InvalidParameter`](crate::Error::InvalidParameter)
+    /// for bad reactive settings.
+    pub fn reactive(
+        &self,
+        theta0: f64,
+        delta: f64,
+        floor: f64,
+        ceiling: f64,
+    ) -> Result<Option<Reactive>> {
+        if self.reactive.get().is_none() {
+            let solver = ReactiveSolver::new(&self.kinematics, &self.settings.reactive)?;
+            // A racing thread may have set it first: the same table either way.
+            let _ = self.reactive.set(solver);
+        }
+        match self.reactive.get() {
+            Some(solver) => solver.lower(theta0, delta, 0.0, floor, ceiling),
+            None => Ok(None),
+        }
     }
 
     /// The antagonistic bound for start θ₀ and positive-sense rotation Δ > 0, seeded with

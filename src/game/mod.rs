@@ -44,6 +44,7 @@ pub mod clairvoyant;
 mod compare;
 mod fixed_sense;
 mod kernel;
+mod reactive;
 mod surveillance;
 
 pub use antagonistic::{
@@ -51,6 +52,7 @@ pub use antagonistic::{
     Seed,
 };
 pub use arena::{Arena, FreeSpace};
+pub use reactive::{Piece, Reactive, ReactiveSettings, ReactiveSolver};
 pub use bracket::{BracketSettings, BracketTable, LStarBracket, Upper};
 pub use compare::{
     compare, Approach, ApproachState, CompareSettings, Comparison, LocusPair, PointComparison,
@@ -172,6 +174,7 @@ pub fn evaluate(
         let bracket = BracketSettings {
             fixed_sense: settings.fixed_sense.clone(),
             antagonistic: settings.antagonistic.clone(),
+            ..BracketSettings::default()
         };
         BracketTable::new(k, &bracket)?.antagonistic(theta0, delta)?
     } else {

@@ -1,0 +1,487 @@
+//! A lower bound on L* from a target that reacts to the rod once: a two-phase target
+//! (docs/game.md, "The reactive lower bound").
+//!
+//! An open-loop path cannot threaten both senses of rotation at once: the observer that
+//! knows it turns whichever way the path favours. A target that *sees* the rod can.
+//!
+//! * **Phase 1.** A straight run at full speed, heading h₁ for a time t₁. Against it the
+//!   rod angles an observer can hold at t₁ lie in the interval [φ⁻, φ⁺] between the two
+//!   maximal-rate rotations (the comparison theorem, module
+//!   [`clairvoyant`](super::clairvoyant)), computed in closed form and rounded outwards.
+//!   Neither reaches the goal during the run (checked), so no observer does.
+//! * **Phase 2.** [φ⁻, φ⁺] is split into K pieces [a, b]; for each the target commits to
+//!   an open-loop polyline to the escape point E. The maximal-rate solutions from two
+//!   starts never cross, so from any start in [a, b] the positive sense reaches the goal
+//!   no sooner than from b, and the negative one no sooner than from a: if the clairvoyant
+//!   observer is too late from both ends (T₊(b) and T₋(a) beyond the arrival, with the
+//!   margin), it is too late from every start in the piece, whatever it did in phase 1.
+//!
+//! The target wins from D when every piece is won; D is found by bisection between the
+//! open-loop bound (a win) and the fixed-sense upper end, keeping only verified wins.
+//! Phase-2 paths are blends of the straight chord with the fixed-sense optimal path of the
+//! sense that threatens more (each verified exactly; the fixed-sense distances only screen
+//! pieces that no path can win).
+//!
+//! Everything runs in unit scale (lengths in Lss, times in Lss/Vo) and is scaled back.
+
+use std::f64::consts::FRAC_PI_2;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::clairvoyant::{advance, time_in_sense, Progress, Stage};
+use super::fixed_sense::{FixedSenseSettings, FixedSenseSolver, PathPoint};
+use crate::bounds::{Goal, Kinematics};
+use crate::error::{Error, Parameter, Result};
+use crate::plane::{unit, SafeArc, Sense, Vec2};
+
+/// Settings of the reactive lower bound, with documented defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReactiveSettings {
+    /// Pieces K of the phase-1 interval of rod angles (default 8).
+    pub pieces: usize,
+    /// Equal-length stages of a phase-2 polyline (default 16).
+    pub stages: usize,
+    /// Phase-1 headings searched, spread evenly over ±90° about the direction to E
+    /// (default 9: every 22.5°).
+    pub headings: usize,
+    /// Phase-1 durations searched: t₁ = (i/n)·D/(2 Vt), i = 1…n (default 4).
+    pub durations: usize,
+    /// Blend weights tried between the straight chord and a fixed-sense path, i/n for
+    /// i = 1…n (default 4).
+    pub blends: usize,
+    /// Bisection steps on D (default 10).
+    pub bisection: usize,
+    /// Relative time margin of every win (default 1e-4, as the antagonistic search).
+    pub margin: f64,
+}
+
+impl Default for ReactiveSettings {
+    fn default() -> Self {
+        ReactiveSettings {
+            pieces: 8,
+            stages: 16,
+            headings: 9,
+            durations: 4,
+            blends: 4,
+            bisection: 10,
+            margin: 1e-4,
+        }
+    }
+}
+
+impl ReactiveSettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for pieces, stages, headings, durations or blends
+    /// outside 1…1024, or a margin outside [0, 1).
+    pub fn validate(&self) -> Result<()> {
+        for (p, n) in [
+            (Parameter::Pieces, self.pieces),
+            (Parameter::Stages, self.stages),
+            (Parameter::Pieces, self.headings),
+            (Parameter::Pieces, self.durations),
+            (Parameter::Pieces, self.blends),
+        ] {
+            if n == 0 || n > 1024 {
+                return Err(Error::invalid(p, "must be between 1 and 1024", n));
+            }
+        }
+        if !(0.0..1.0).contains(&self.margin) {
+            return Err(Error::invalid(
+                Parameter::WinMargin,
+                "must lie in [0, 1)",
+                self.margin,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One piece of the phase-1 interval and the target's answer to it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Piece {
+    /// Rod angles [a, b] (radians, in the frame where E lies on +y from the start).
+    pub rod: [f64; 2],
+    /// Vertices of the phase-2 path, from the phase-1 end to E (caller's units).
+    pub path: Vec<[f64; 2]>,
+}
+
+/// A verified two-phase target strategy.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Reactive {
+    /// D from which the strategy beats every observer (caller's units).
+    pub lower: f64,
+    /// Phase-1 heading (radians, absolute, E on +y from the start).
+    pub heading: f64,
+    /// Phase-1 duration (caller's time unit).
+    pub duration: f64,
+    /// The pieces, in order of rod angle, covering [φ⁻, φ⁺].
+    pub pieces: Vec<Piece>,
+}
+
+/// The reactive search for one speed ratio: coarse fixed-sense solvers (their paths seed
+/// phase 2, their distances screen pieces) in unit scale.
+#[derive(Debug, Clone)]
+pub struct ReactiveSolver {
+    unit: Kinematics,
+    lss: f64,
+    time_unit: f64,
+    positive: FixedSenseSolver,
+    negative: FixedSenseSolver,
+    settings: ReactiveSettings,
+}
+
+impl ReactiveSolver {
+    /// Tabulates both senses for `kinematics` in unit scale.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for bad settings.
+    pub fn new(kinematics: &Kinematics, settings: &ReactiveSettings) -> Result<Self> {
+        settings.validate()?;
+        let unit = kinematics.normalized();
+        let coarse = FixedSenseSettings {
+            path_steps: 256,
+            path_points: 65,
+            ..FixedSenseSettings::default()
+        };
+        let (positive, negative) = rayon::join(
+            || FixedSenseSolver::new(&unit, Sense::Positive, &coarse),
+            || FixedSenseSolver::new(&unit, Sense::Negative, &coarse),
+        );
+        Ok(ReactiveSolver {
+            unit,
+            lss: kinematics.lss(),
+            time_unit: kinematics.lss() / kinematics.vo(),
+            positive: positive?,
+            negative: negative?,
+            settings: settings.clone(),
+        })
+    }
+
+    /// The largest verified D in (`floor`, `ceiling`) from which a two-phase target beats
+    /// every observer, for the start θ₀ (relative to the direction to E), the positive
+    /// rotation Δ > 0 and a goal arc of `width` (0: the single angle θ₀ + Δ). `floor` is a
+    /// distance already shown to be won (the open-loop bound), `ceiling` one the observer
+    /// is guaranteed to hold (the fixed-sense upper end); both in the caller's units.
+    /// `None` when no two-phase strategy beats `floor`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a non-finite θ₀, Δ outside (0, 2π) or a width
+    /// outside [0, 2π).
+    pub fn lower(
+        &self,
+        theta0: f64,
+        delta: f64,
+        width: f64,
+        floor: f64,
+        ceiling: f64,
+    ) -> Result<Option<Reactive>> {
+        crate::error::require_finite(Parameter::Theta0Deg, theta0)?;
+        if !(delta > 0.0 && delta < std::f64::consts::TAU) {
+            return Err(Error::invalid(
+                Parameter::Rotation,
+                "must lie strictly between 0 and 360 degrees",
+                delta.to_degrees(),
+            ));
+        }
+        if !(0.0..std::f64::consts::TAU).contains(&width) {
+            return Err(Error::invalid(
+                Parameter::ArcWidth,
+                "must lie in [0, 360) degrees",
+                width.to_degrees(),
+            ));
+        }
+        let end = theta0 + delta;
+        let goal = match SafeArc::new(end, end + width) {
+            Ok(arc) if width > 0.0 => Goal::Arc(arc),
+            _ => Goal::Angle(end),
+        };
+        let game = Game {
+            solver: self,
+            phi0: theta0,
+            goal,
+        };
+        let (lo, hi) = (floor / self.lss, ceiling / self.lss);
+        Ok(game.search(lo, hi).map(|w| self.scaled(&w)))
+    }
+
+    /// A unit-scale win in the caller's units.
+    fn scaled(&self, w: &Win) -> Reactive {
+        let s = self.lss;
+        Reactive {
+            lower: w.distance * s,
+            heading: w.stage.heading,
+            duration: w.stage.duration * self.time_unit,
+            pieces: w
+                .pieces
+                .iter()
+                .map(|p| Piece {
+                    rod: p.rod,
+                    path: p.path.iter().map(|q| [q[0] * s, q[1] * s]).collect(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A verified win in unit scale.
+#[derive(Debug, Clone)]
+struct Win {
+    distance: f64,
+    stage: Stage,
+    config: usize,
+    pieces: Vec<Piece>,
+}
+
+/// One requirement: the rod starts at φ₀ (E on +y from the target's start at the origin)
+/// and must reach `goal`.
+struct Game<'a> {
+    solver: &'a ReactiveSolver,
+    phi0: f64,
+    goal: Goal,
+}
+
+impl Game<'_> {
+    fn k(&self) -> &Kinematics {
+        &self.solver.unit
+    }
+
+    fn settings(&self) -> &ReactiveSettings {
+        &self.solver.settings
+    }
+
+    /// Bisection on D in (lo, hi), trying the last winning phase-1 configuration first.
+    fn search(&self, mut lo: f64, mut hi: f64) -> Option<Win> {
+        let configs = self.configs();
+        let mut best: Option<Win> = None;
+        for _ in 0..self.settings().bisection {
+            let mid = 0.5 * (lo + hi);
+            let last = best.as_ref().map(|w| w.config);
+            let first = last.and_then(|c| self.at(mid, c, configs[c]));
+            let found = first.or_else(|| {
+                (0..configs.len())
+                    .into_par_iter()
+                    .filter(|&c| Some(c) != last)
+                    .find_map_first(|c| self.at(mid, c, configs[c]))
+            });
+            match found {
+                Some(w) => {
+                    lo = mid;
+                    best = Some(w);
+                }
+                None => hi = mid,
+            }
+        }
+        best
+    }
+
+    /// Phase-1 configurations (heading relative to +y, fraction of D/(2 Vt)).
+    fn configs(&self) -> Vec<(f64, f64)> {
+        let s = self.settings();
+        let headings: Vec<f64> = (0..s.headings)
+            .map(|i| match s.headings {
+                1 => 0.0,
+                n => -FRAC_PI_2 + std::f64::consts::PI * i as f64 / (n - 1) as f64,
+            })
+            .collect();
+        let mut out = Vec::new();
+        for j in 1..=s.durations {
+            for &h in &headings {
+                out.push((h, 0.5 * j as f64 / s.durations as f64));
+            }
+        }
+        out
+    }
+
+    /// The two-phase strategy with phase-1 configuration `config` from distance `d`, if
+    /// every piece is won.
+    fn at(&self, d: f64, index: usize, config: (f64, f64)) -> Option<Win> {
+        let k = self.k();
+        let stage = Stage {
+            heading: FRAC_PI_2 + config.0,
+            duration: config.1 * d / k.vt(),
+        };
+        let (lo, hi) = self.interval(stage)?;
+        let x1 = unit(stage.heading) * (k.vt() * stage.duration);
+        let e = Vec2::new(0.0, d);
+        if (e - x1).norm() <= 1e-12 * d {
+            return None;
+        }
+        let n = self.settings().pieces;
+        let ends: Vec<f64> = (0..=n)
+            .map(|i| match i {
+                0 => lo,
+                i if i == n => hi,
+                i => lo + (hi - lo) * i as f64 / n as f64,
+            })
+            .collect();
+        // Middle pieces first: they are the ones that fail.
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&i| (2 * i + 1).abs_diff(n));
+        let mut pieces = vec![None; n];
+        for i in order {
+            let path = self.piece(x1, e, ends[i], ends[i + 1])?;
+            pieces[i] = Some(Piece {
+                rod: [ends[i], ends[i + 1]],
+                path,
+            });
+        }
+        Some(Win {
+            distance: d,
+            stage,
+            config: index,
+            pieces: pieces.into_iter().flatten().collect(),
+        })
+    }
+
+    /// [φ⁻, φ⁺] after the phase-1 stage (rounded outwards by the closed forms), or `None`
+    /// when an extreme rotation reaches the goal during it.
+    fn interval(&self, stage: Stage) -> Option<(f64, f64)> {
+        let k = self.k();
+        let turned = |sense: Sense| {
+            let delta = self.goal.delta_from(self.phi0, sense);
+            match advance(k, self.phi0, delta, &[stage], sense) {
+                Progress::Turning(t) if t < delta => Some(t),
+                _ => None,
+            }
+        };
+        let up = turned(Sense::Positive)?;
+        let down = turned(Sense::Negative)?;
+        Some((self.phi0 - down, self.phi0 + up))
+    }
+
+    /// A phase-2 polyline from `x1` to `e` that beats the clairvoyant observer from every
+    /// rod angle in [a, b], as its vertices.
+    fn piece(&self, x1: Vec2, e: Vec2, a: f64, b: f64) -> Option<Vec<[f64; 2]>> {
+        let chord = e - x1;
+        let d2 = chord.norm();
+        let rot = chord.y.atan2(chord.x) - FRAC_PI_2;
+        let up = self.goal.delta_from(b, Sense::Positive);
+        let down = self.goal.delta_from(a, Sense::Negative);
+        let pos = self.solver.positive.distance(b - rot, up).ok()?;
+        let neg = self.solver.negative.distance(a - rot, down).ok()?;
+        // No path beats a maximal-rate observer from beyond its fixed-sense distance.
+        if pos <= d2 || neg <= d2 {
+            return None;
+        }
+        let straight: Vec<Vec2> = vec![x1, e];
+        if self.wins(&straight, a, b) {
+            return Some(vertices(&straight));
+        }
+        // The sense whose fixed-sense distance is smaller threatens more: blend towards
+        // its optimal path first.
+        let senses = if pos <= neg {
+            [(Sense::Positive, b - rot, up), (Sense::Negative, a - rot, down)]
+        } else {
+            [(Sense::Negative, a - rot, down), (Sense::Positive, b - rot, up)]
+        };
+        let m = self.settings().stages;
+        let line = resample(&straight, m);
+        for (sense, theta, rotation) in senses {
+            let solver = match sense {
+                Sense::Positive => &self.solver.positive,
+                Sense::Negative => &self.solver.negative,
+            };
+            let fs = solver.solve(theta, rotation).ok()?;
+            let curve = resample(&placed(&fs.path, x1, e)?, m);
+            let n = self.settings().blends;
+            for i in 1..=n {
+                let w = i as f64 / n as f64;
+                let blend: Vec<Vec2> = line
+                    .iter()
+                    .zip(&curve)
+                    .map(|(p, q)| p * (1.0 - w) + q * w)
+                    .collect();
+                if self.wins(&blend, a, b) {
+                    return Some(vertices(&blend));
+                }
+            }
+        }
+        None
+    }
+
+    /// True when the polyline `pts`, run at full speed, beats the clairvoyant observer
+    /// from every rod angle in [a, b]: the positive sense from b, the negative from a,
+    /// each slower than (1 + margin) times the arrival.
+    fn wins(&self, pts: &[Vec2], a: f64, b: f64) -> bool {
+        let k = self.k();
+        let stages = stages(pts, k.vt());
+        let arrival: f64 = stages.iter().map(|s| s.duration).sum();
+        let need = (1.0 + self.settings().margin) * arrival;
+        let up = self.goal.delta_from(b, Sense::Positive);
+        let down = self.goal.delta_from(a, Sense::Negative);
+        time_in_sense(k, b, up, &stages, Sense::Positive) > need
+            && time_in_sense(k, a, down, &stages, Sense::Negative) > need
+    }
+}
+
+/// Full-speed stages along the polyline `pts` (zero-length legs dropped).
+pub(super) fn stages(pts: &[Vec2], vt: f64) -> Vec<Stage> {
+    pts.windows(2)
+        .filter_map(|w| {
+            let d = w[1] - w[0];
+            (d.norm() > 0.0).then(|| Stage {
+                heading: d.y.atan2(d.x),
+                duration: d.norm() / vt,
+            })
+        })
+        .collect()
+}
+
+/// A fixed-sense path (from the origin towards +y) rotated and scaled so that it runs
+/// from `x1` to `e`.
+fn placed(path: &[PathPoint], x1: Vec2, e: Vec2) -> Option<Vec<Vec2>> {
+    let last = path.last()?.position;
+    let end = Vec2::new(last[0], last[1]);
+    if end.norm() == 0.0 {
+        return None;
+    }
+    let chord = e - x1;
+    let turn = chord.y.atan2(chord.x) - end.y.atan2(end.x);
+    let scale = chord.norm() / end.norm();
+    let (s, c) = turn.sin_cos();
+    let mut out: Vec<Vec2> = path
+        .iter()
+        .map(|p| {
+            let (x, y) = (p.position[0], p.position[1]);
+            x1 + Vec2::new(c * x - s * y, s * x + c * y) * scale
+        })
+        .collect();
+    if let Some(l) = out.last_mut() {
+        *l = e;
+    }
+    Some(out)
+}
+
+/// `m` + 1 points equally spaced by arc length along the polyline `pts`.
+fn resample(pts: &[Vec2], m: usize) -> Vec<Vec2> {
+    let cum: Vec<f64> = std::iter::once(0.0)
+        .chain(pts.windows(2).scan(0.0, |acc, w| {
+            *acc += (w[1] - w[0]).norm();
+            Some(*acc)
+        }))
+        .collect();
+    let total = cum[cum.len() - 1];
+    let mut j = 0;
+    (0..=m)
+        .map(|i| {
+            if i == m {
+                return pts[pts.len() - 1];
+            }
+            let s = total * i as f64 / m as f64;
+            while j + 2 < cum.len() && cum[j + 1] < s {
+                j += 1;
+            }
+            let span = cum[j + 1] - cum[j];
+            let t = if span > 0.0 { (s - cum[j]) / span } else { 0.0 };
+            pts[j] + (pts[j + 1] - pts[j]) * t
+        })
+        .collect()
+}
+
+/// Points as `[x, y]` arrays.
+fn vertices(pts: &[Vec2]) -> Vec<[f64; 2]> {
+    pts.iter().map(|p| [p.x, p.y]).collect()
+}
