@@ -38,8 +38,9 @@ use crate::plane::{unit, SafeArc, Sense, Vec2};
 /// Settings of the reactive lower bound, with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReactiveSettings {
-    /// Pieces K of the phase-1 interval of rod angles (default 8).
-    pub pieces: usize,
+    /// Halvings of the phase-1 interval of rod angles: a piece that no phase-2 path wins
+    /// is split in two, at most this many times (default 4: up to 16 pieces).
+    pub depth: usize,
     /// Equal-length stages of a phase-2 polyline (default 16).
     pub stages: usize,
     /// Phase-1 headings searched, spread evenly over ±90° about the direction to E
@@ -48,7 +49,7 @@ pub struct ReactiveSettings {
     /// Phase-1 durations searched: t₁ = (i/n)·D/(2 Vt), i = 1…n (default 4).
     pub durations: usize,
     /// Blend weights tried between the straight chord and a fixed-sense path, i/n for
-    /// i = 1…n (default 4).
+    /// i = 1…n (default 8).
     pub blends: usize,
     /// Bisection steps on D (default 10).
     pub bisection: usize,
@@ -59,11 +60,11 @@ pub struct ReactiveSettings {
 impl Default for ReactiveSettings {
     fn default() -> Self {
         ReactiveSettings {
-            pieces: 8,
+            depth: 4,
             stages: 16,
             headings: 9,
             durations: 4,
-            blends: 4,
+            blends: 8,
             bisection: 10,
             margin: 1e-4,
         }
@@ -74,11 +75,13 @@ impl ReactiveSettings {
     /// Checks the settings.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for pieces, stages, headings, durations or blends
-    /// outside 1…1024, or a margin outside [0, 1).
+    /// [`Error::InvalidParameter`] for a depth above 16, stages, headings, durations or
+    /// blends outside 1…1024, or a margin outside [0, 1).
     pub fn validate(&self) -> Result<()> {
+        if self.depth > 16 {
+            return Err(Error::invalid(Parameter::Pieces, "depth must be at most 16", self.depth));
+        }
         for (p, n) in [
-            (Parameter::Pieces, self.pieces),
             (Parameter::Stages, self.stages),
             (Parameter::Pieces, self.headings),
             (Parameter::Pieces, self.durations),
@@ -309,31 +312,37 @@ impl Game<'_> {
         if (e - x1).norm() <= 1e-12 * d {
             return None;
         }
-        let n = self.settings().pieces;
-        let ends: Vec<f64> = (0..=n)
-            .map(|i| match i {
-                0 => lo,
-                i if i == n => hi,
-                i => lo + (hi - lo) * i as f64 / n as f64,
-            })
-            .collect();
-        // Middle pieces first: they are the ones that fail.
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by_key(|&i| (2 * i + 1).abs_diff(n));
-        let mut pieces = vec![None; n];
-        for i in order {
-            let path = self.piece(x1, e, ends[i], ends[i + 1])?;
-            pieces[i] = Some(Piece {
-                rod: [ends[i], ends[i + 1]],
-                path,
-            });
+        // Necessary: the observer that turned to an extreme and keeps turning that way
+        // at the maximal rate is beaten by no path from beyond its fixed-sense distance.
+        let chord = e - x1;
+        let rot = chord.y.atan2(chord.x) - FRAC_PI_2;
+        let pos = self.solver.positive.distance(hi - rot, self.goal.delta_from(hi, Sense::Positive));
+        let neg = self.solver.negative.distance(lo - rot, self.goal.delta_from(lo, Sense::Negative));
+        if pos.ok()? <= chord.norm() || neg.ok()? <= chord.norm() {
+            return None;
         }
+        let pieces = self.cover(x1, e, lo, hi, self.settings().depth)?;
         Some(Win {
             distance: d,
             stage,
             config: index,
-            pieces: pieces.into_iter().flatten().collect(),
+            pieces,
         })
+    }
+
+    /// Pieces covering [a, b], each won by one phase-2 path: [a, b] itself, or else its
+    /// two halves, down to `depth` more halvings.
+    fn cover(&self, x1: Vec2, e: Vec2, a: f64, b: f64, depth: usize) -> Option<Vec<Piece>> {
+        if let Some(path) = self.piece(x1, e, a, b) {
+            return Some(vec![Piece { rod: [a, b], path }]);
+        }
+        if depth == 0 {
+            return None;
+        }
+        let mid = 0.5 * (a + b);
+        let mut left = self.cover(x1, e, a, mid, depth - 1)?;
+        left.extend(self.cover(x1, e, mid, b, depth - 1)?);
+        Some(left)
     }
 
     /// [φ⁻, φ⁺] after the phase-1 stage (rounded outwards by the closed forms), or `None`
