@@ -234,6 +234,8 @@ mod tests {
                 bisection: 24,
                 ..AntagonisticSettings::default()
             },
+            // The reactive bound has its own tests (game::reactive, game::tests).
+            reactive_above: f64::INFINITY,
             ..BracketSettings::default()
         }
     }

@@ -52,7 +52,6 @@ pub use antagonistic::{
     Seed,
 };
 pub use arena::{Arena, FreeSpace};
-pub use reactive::{Piece, Reactive, ReactiveSettings, ReactiveSolver};
 pub use bracket::{BracketSettings, BracketTable, LStarBracket, Upper};
 pub use compare::{
     compare, Approach, ApproachState, CompareSettings, Comparison, LocusPair, PointComparison,
@@ -64,6 +63,7 @@ pub use kernel::{
     kernel, EscapeRequirement, GridWindow, Kernel, KernelProblem, KernelSettings, Observer,
     Resolution,
 };
+pub use reactive::{Piece, Reactive, ReactiveSettings, ReactiveSolver};
 pub use surveillance::{
     surveillance, Fingerprint, KernelStart, Rule, Surveillance, SurveillanceResolution,
     SurveillanceSettings, KERNEL_FILE_VERSION, MAX_NODES,
@@ -366,6 +366,27 @@ mod tests {
             g.straight.distance
         );
         assert!(g.paper_unsafe);
+    }
+
+    /// The reactive (two-phase) lower bound stays below the kernel's L* within one cell at
+    /// Vt/Vo = 0.75, θ₀ = 90°, Δ = 180° (the case where the open-loop bound is weakest),
+    /// and lies above the open-loop bound.
+    #[test]
+    fn reactive_bound_below_the_kernel() {
+        let g = &reports()[1];
+        let k = Kinematics::new(0.75, 1.0, 1.0).unwrap();
+        let (t0, d) = (90f64.to_radians(), 180f64.to_radians());
+        let table = BracketTable::new(&k, &BracketSettings::default()).unwrap();
+        let upper = table.upper(t0, t0 + d).unwrap().distance;
+        let open = g.antagonistic.lower;
+        let r = table.reactive(t0, d, open, upper).unwrap().unwrap();
+        let (l, cell) = (g.kernel.distance.unwrap(), g.kernel.resolution.cell);
+        assert!(
+            r.lower > open && r.lower <= l + cell,
+            "{} vs kernel {l} ± {cell}",
+            r.lower
+        );
+        assert_eq!(table.bracket(t0, t0 + d).unwrap().lower, r.lower);
     }
 
     /// The kernel's accuracy (issue 15 item 6) at 41 nodes, the coarse grid of the tests

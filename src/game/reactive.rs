@@ -79,7 +79,11 @@ impl ReactiveSettings {
     /// blends outside 1…1024, or a margin outside [0, 1).
     pub fn validate(&self) -> Result<()> {
         if self.depth > 16 {
-            return Err(Error::invalid(Parameter::Pieces, "depth must be at most 16", self.depth));
+            return Err(Error::invalid(
+                Parameter::Pieces,
+                "depth must be at most 16",
+                self.depth,
+            ));
         }
         for (p, n) in [
             (Parameter::Stages, self.stages),
@@ -316,8 +320,14 @@ impl Game<'_> {
         // at the maximal rate is beaten by no path from beyond its fixed-sense distance.
         let chord = e - x1;
         let rot = chord.y.atan2(chord.x) - FRAC_PI_2;
-        let pos = self.solver.positive.distance(hi - rot, self.goal.delta_from(hi, Sense::Positive));
-        let neg = self.solver.negative.distance(lo - rot, self.goal.delta_from(lo, Sense::Negative));
+        let pos = self
+            .solver
+            .positive
+            .distance(hi - rot, self.goal.delta_from(hi, Sense::Positive));
+        let neg = self
+            .solver
+            .negative
+            .distance(lo - rot, self.goal.delta_from(lo, Sense::Negative));
         if pos.ok()? <= chord.norm() || neg.ok()? <= chord.norm() {
             return None;
         }
@@ -382,9 +392,15 @@ impl Game<'_> {
         // The sense whose fixed-sense distance is smaller threatens more: blend towards
         // its optimal path first.
         let senses = if pos <= neg {
-            [(Sense::Positive, b - rot, up), (Sense::Negative, a - rot, down)]
+            [
+                (Sense::Positive, b - rot, up),
+                (Sense::Negative, a - rot, down),
+            ]
         } else {
-            [(Sense::Negative, a - rot, down), (Sense::Positive, b - rot, up)]
+            [
+                (Sense::Negative, a - rot, down),
+                (Sense::Positive, b - rot, up),
+            ]
         };
         let m = self.settings().stages;
         let line = resample(&straight, m);
@@ -493,4 +509,116 @@ fn resample(pts: &[Vec2], m: usize) -> Vec<Vec2> {
 /// Points as `[x, y]` arrays.
 fn vertices(pts: &[Vec2]) -> Vec<[f64; 2]> {
     pts.iter().map(|p| [p.x, p.y]).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::game::{BracketSettings, BracketTable};
+    use std::f64::consts::{PI, TAU};
+
+    /// The open-loop bracket (no reactive search) and the reactive bound for one case.
+    fn case(k: &Kinematics, t0: f64, d: f64) -> (f64, f64, Option<Reactive>) {
+        let open = BracketSettings {
+            reactive_above: f64::INFINITY,
+            ..BracketSettings::default()
+        };
+        let b = BracketTable::new(k, &open)
+            .unwrap()
+            .bracket(t0, t0 + d)
+            .unwrap();
+        let solver = ReactiveSolver::new(k, &ReactiveSettings::default()).unwrap();
+        let r = solver.lower(t0, d, 0.0, b.lower, b.upper.distance).unwrap();
+        (b.lower, b.upper.distance, r)
+    }
+
+    /// The maximal-rate rod angle in `sense` after `time` along the polyline `pts` (full
+    /// speed), by RK4 in time, independently of the closed forms.
+    fn rk4(k: &Kinematics, phi0: f64, pts: &[[f64; 2]], sense: Sense) -> (f64, f64) {
+        let (mut phi, mut clock) = (phi0, 0.0);
+        for w in pts.windows(2) {
+            let d = Vec2::new(w[1][0] - w[0][0], w[1][1] - w[0][1]);
+            let (h, dur) = (d.y.atan2(d.x), d.norm() / k.vt());
+            let rate = |p: f64| sense.sign() * k.max_rate(p + FRAC_PI_2 - h, sense);
+            let n = 2000;
+            let dt = dur / n as f64;
+            for _ in 0..n {
+                let k1 = rate(phi);
+                let k2 = rate(phi + 0.5 * dt * k1);
+                let k3 = rate(phi + 0.5 * dt * k2);
+                let k4 = rate(phi + dt * k3);
+                phi += dt * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+            }
+            clock += dur;
+        }
+        (phi, clock)
+    }
+
+    /// Brute force on a coarse case (Vt/Vo = 0.75, θ₀ = 90°, Δ = 180°, in units where
+    /// Vo = 1.3, Lss = 0.7): the phase-1 extremes integrated by RK4 lie inside the pieces,
+    /// the pieces are contiguous, and from 81 rod angles spread over the reachable interval
+    /// the maximal-rate rotations of both senses (RK4, the only rotations an observer can
+    /// beat, by the comparison theorem) are still short of the goal when the target
+    /// reaches E along its piece's path. The bound also beats the open-loop one by 10 %.
+    #[test]
+    fn every_sampled_observer_is_too_late() {
+        let k = Kinematics::new(0.75 * 1.3, 1.3, 0.7).unwrap();
+        let (t0, d) = (FRAC_PI_2, PI);
+        let (open, upper, r) = case(&k, t0, d);
+        let r = r.expect("a two-phase target beats the open-loop bound here");
+        assert!(
+            r.lower > 1.1 * open && r.lower < upper,
+            "{open} {upper} {r:?}"
+        );
+        let goal = t0 + d;
+        let x1 = unit(r.heading) * (k.vt() * r.duration);
+        let run = [[0.0, 0.0], [x1.x, x1.y]];
+        let (hi, _) = rk4(&k, t0, &run, Sense::Positive);
+        let (lo, _) = rk4(&k, t0, &run, Sense::Negative);
+        assert!(
+            hi < goal && lo > goal - TAU,
+            "goal reached in phase 1: {lo} {hi}"
+        );
+        let (first, last) = (&r.pieces[0], &r.pieces[r.pieces.len() - 1]);
+        assert!(first.rod[0] <= lo + 1e-9 && last.rod[1] >= hi - 1e-9);
+        for w in r.pieces.windows(2) {
+            assert_eq!(w[0].rod[1], w[1].rod[0]);
+        }
+        for p in &r.pieces {
+            let (s, e) = (p.path[0], p.path[p.path.len() - 1]);
+            assert!((s[0] - x1.x).abs() + (s[1] - x1.y).abs() < 1e-9 * r.lower);
+            assert!(e[0].abs() + (e[1] - r.lower).abs() < 1e-9 * r.lower);
+        }
+        // Within 1e-9 of the RK4 extremes (checked above), inside the pieces' span.
+        let (lo, hi) = (lo.max(first.rod[0]), hi.min(last.rod[1]));
+        for i in 0..=80 {
+            let phi = lo + (hi - lo) * i as f64 / 80.0;
+            let p = r
+                .pieces
+                .iter()
+                .find(|p| p.rod[0] <= phi && phi <= p.rod[1])
+                .expect("covered");
+            let (up, arrival) = rk4(&k, phi, &p.path, Sense::Positive);
+            let (down, _) = rk4(&k, phi, &p.path, Sense::Negative);
+            let at = format!("start {phi}, piece {:?}, arrival {arrival}", p.rod);
+            assert!(up < goal - 1e-6, "positive reaches the goal: {up} {at}");
+            assert!(down > goal - TAU + 1e-6, "negative reaches it: {down} {at}");
+        }
+    }
+
+    /// Units do not matter: the same case in metres and millimetres (and a time unit 60
+    /// times longer) gives the same bound, scaled.
+    #[test]
+    fn same_bound_in_every_unit() {
+        let (t0, d) = (-85f64.to_radians(), 170f64.to_radians());
+        let m = Kinematics::new(0.75, 1.0, 1.0).unwrap();
+        let mm = Kinematics::new(750.0 / 60.0, 1000.0 / 60.0, 1000.0).unwrap();
+        let (open_m, _, r_m) = case(&m, t0, d);
+        let (open_mm, _, r_mm) = case(&mm, t0, d);
+        let (r_m, r_mm) = (r_m.unwrap(), r_mm.unwrap());
+        assert!((open_mm / open_m / 1000.0 - 1.0).abs() < 1e-12);
+        assert!((r_mm.lower / r_m.lower / 1000.0 - 1.0).abs() < 1e-12);
+        assert!((r_mm.duration / r_m.duration / 60.0 - 1.0).abs() < 1e-12);
+        assert_eq!(r_m.pieces.len(), r_mm.pieces.len());
+    }
 }
