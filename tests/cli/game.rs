@@ -239,3 +239,87 @@ fn bad_game_input_exits_2_with_a_message() {
         assert!(err.contains(names), "{args:?}: {err} should name {names}");
     }
 }
+
+/// Units do not matter (issue 12's leftover): the free-space game in metres and in
+/// millimetres (times in minutes) gives the same straight, antagonistic and fixed-sense
+/// distances, scaled by 1000 (to 1e-9); and Vt/Vo = 1e-44 (`--vo 1e42`, which used to end
+/// in InsufficientProgress) exits 0 with finite, ordered numbers.
+#[test]
+fn free_space_game_is_the_same_in_every_unit() {
+    let run = |vt: &str, vo: &str, lss: &str| {
+        json(&[
+            "game",
+            "--vt",
+            vt,
+            "--vo",
+            vo,
+            "--lss",
+            lss,
+            "--theta0-deg",
+            "-85",
+            "--theta1-deg",
+            "85",
+            "--grid",
+            "11",
+            "--format",
+            "json",
+        ])
+    };
+    let m = run("0.75", "1", "1");
+    let mm = run("12.5", "16.666666666666668", "1000");
+    let small = run("7.5e-21", "1e-20", "1e-20");
+    for (key, field) in [
+        ("straight", "distance"),
+        ("antagonistic", "lower"),
+        ("fixed_sense", "distance"),
+    ] {
+        let (a, b, c) = (
+            num(&m[key][field]),
+            num(&mm[key][field]),
+            num(&small[key][field]),
+        );
+        assert!(
+            (b / a / 1000.0 - 1.0).abs() < 1e-9,
+            "{key}: {a} m vs {b} mm"
+        );
+        assert!(
+            (c / a / 1e-20 - 1.0).abs() < 1e-9,
+            "{key}: {a} vs {c} at 1e-20"
+        );
+    }
+    assert!(num(&m["antagonistic"]["lower"]) > num(&m["straight"]["distance"]));
+    let tiny = vigil(&[
+        "game",
+        "--vt",
+        "0.01",
+        "--vo",
+        "1e42",
+        "--lss",
+        "1",
+        "--theta0-deg",
+        "90",
+        "--theta1-deg",
+        "270",
+        "--grid",
+        "11",
+        "--format",
+        "json",
+    ]);
+    let err = String::from_utf8_lossy(&tiny.stderr);
+    assert_eq!(tiny.status.code(), Some(0), "{err}");
+    let g: serde_json::Value = serde_json::from_slice(&tiny.stdout).expect("valid JSON");
+    let (s, a, f) = (
+        num(&g["straight"]["distance"]),
+        num(&g["antagonistic"]["lower"]),
+        num(&g["fixed_sense"]["distance"]),
+    );
+    assert!(
+        s.is_finite() && s > 0.0 && s <= a && a <= f * (1.0 + 1e-9),
+        "{g}"
+    );
+    // Vt·Lss·π/Vo to first order in Vt/Vo, for every bound.
+    assert!(
+        (f / (0.01 * std::f64::consts::PI / 1e42) - 1.0).abs() < 1e-9,
+        "{g}"
+    );
+}
