@@ -5,7 +5,9 @@
 //! * **Lower**: max(straight, antagonistic). The straight-line exact distance (a target
 //!   running straight wins from any nearer start) and the [`antagonistic`] bound (a path
 //!   that beats even the observer that knows it in advance), seeded with the fixed-sense
-//!   optimal paths of both senses.
+//!   optimal paths of both senses; and, where these leave a relative width above
+//!   [`BracketSettings::reactive_above`], the [`reactive`](super::reactive) bound of a
+//!   two-phase target that reads the rod angle once.
 //! * **Upper**: min over the two senses of the exact [`fixed_sense`](super::fixed_sense)
 //!   distance: the seed's maximal-rate observer, turning the better way, guarantees it
 //!   against every target path.
@@ -64,7 +66,7 @@ pub struct Upper {
 /// The bracket lower ≤ L* ≤ upper.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LStarBracket {
-    /// max(straight-line exact distance, antagonistic bound).
+    /// max(straight-line exact distance, antagonistic bound, reactive bound where run).
     pub lower: f64,
     /// The verified observer's distance.
     pub upper: Upper,

@@ -7,7 +7,10 @@
 //!   path: an exact characterisation as the radial function of a convex set, with the
 //!   target's optimal path.
 //! * [`antagonistic`] — a lower bound on L*: the worst polyline found against an observer
-//!   that knows the path (the engine's SOCP).
+//!   that knows the path (exact, [`clairvoyant`]).
+//! * [`ReactiveSolver`] — a lower bound on L* from a two-phase target that reads the rod
+//!   angle once (a straight run, then one open-loop path per piece of the reachable rod
+//!   interval), certified by the clairvoyant observer at the pieces' ends.
 //! * [`kernel`] — the discriminating kernel on a grid over (x, y, φ) and L* read off its
 //!   boundary, with its resolution.
 //! * [`evaluate`] — all of them, with the paper's bound, the exact straight-line distance
