@@ -280,7 +280,10 @@ fn negative_numbers_reach_the_validator_and_name_the_flag() {
 
 /// The θ₁ column of `vigil table … --format csv`.
 fn theta1_column(args: &[&str]) -> Vec<f64> {
-    let mut all = vec!["table", "--ratio", "0.5", "--format", "csv"];
+    // The ranges are the point here, not the L* columns (101 rows of them took 11 s of CPU
+    // and passed the 60 s patience under a loaded machine's contention); the Lss sweep
+    // below still prints them.
+    let mut all = vec!["table", "--ratio", "0.5", "--format", "csv", "--no-game"];
     all.extend(args);
     let out = finite(&all);
     let mut lines = out.lines();
