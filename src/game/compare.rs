@@ -497,7 +497,7 @@ fn compare_point(
     row.guaranteed = Some(guaranteed);
     row.kernel = Some(KernelDistance {
         distance,
-        resolution: kern.resolution().clone(),
+        resolution: Some(kern.resolution().clone()),
     });
     Ok((row, Some(kern)))
 }
@@ -725,7 +725,7 @@ mod tests {
             let s = row.straight.unwrap().distance;
             let k = row.kernel.as_ref().unwrap();
             let l = k.distance.unwrap();
-            let cell = k.resolution.cell;
+            let cell = k.resolution.as_ref().unwrap().cell;
             assert!(l >= s - cell, "{row:?}");
             assert_eq!(row.straight_below_kernel, s < l - cell);
             let a = row.approach.unwrap();
@@ -744,7 +744,16 @@ mod tests {
             .collect();
         for l in &ls {
             assert!(
-                (l - ls[0]).abs() < 2.0 * c.points[0].kernel.as_ref().unwrap().resolution.cell,
+                (l - ls[0]).abs()
+                    < 2.0
+                        * c.points[0]
+                            .kernel
+                            .as_ref()
+                            .unwrap()
+                            .resolution
+                            .as_ref()
+                            .unwrap()
+                            .cell,
                 "{ls:?}"
             );
         }
@@ -797,7 +806,7 @@ mod tests {
         for row in &c.points {
             let s = row.straight.unwrap().distance;
             let k = row.kernel.as_ref().unwrap();
-            let cell = k.resolution.cell;
+            let cell = k.resolution.as_ref().unwrap().cell;
             let l = k
                 .distance
                 .unwrap_or_else(|| panic!("no kernel value at corner {}: {row:?}", row.index));

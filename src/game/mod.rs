@@ -122,9 +122,9 @@ pub struct KernelDistance {
     /// L* read off the kernel's boundary along the approach ray (`None` if the target wins
     /// all the way to the window's edge).
     pub distance: Option<f64>,
-    /// The grid it was read from (for a zero rotation, answered L* = 0 without a grid: no
-    /// cell, time step or sweep).
-    pub resolution: Resolution,
+    /// The grid it was read from; `None` for a zero rotation, answered L* = 0 exactly
+    /// without a grid (there is nothing to resolve).
+    pub resolution: Option<Resolution>,
 }
 
 /// Everything vigil knows about one free-space requirement as a game.
@@ -182,7 +182,7 @@ pub fn evaluate(
         // No rotation: L* = 0 at once, without a grid (whose window would shrink to nothing).
         KernelDistance {
             distance: Some(0.0),
-            resolution: no_grid(&settings.kernel),
+            resolution: None,
         }
     } else {
         kernel_distance(k, theta0, delta, &fixed, settings)?
@@ -225,7 +225,7 @@ fn kernel_distance(
     let grid = kernel(&problem, &ks)?;
     Ok(KernelDistance {
         distance: grid.escape_distance(Vec2::new(0.0, 1.0), theta0),
-        resolution: grid.resolution().clone(),
+        resolution: Some(grid.resolution().clone()),
     })
 }
 
@@ -236,31 +236,6 @@ fn step_cells(ks: &KernelSettings, delta: f64, turn: f64) -> f64 {
     let blend = ((PI - delta) / (PI / 3.0)).clamp(0.0, 1.0);
     let raised = turn * ks.angles as f64;
     ks.max_angle_cells + blend * (raised - ks.max_angle_cells).max(0.0)
-}
-
-/// The resolution reported for a zero rotation, answered without a grid: the settings'
-/// node counts, no cell, no time step, no sweep (converged at once).
-fn no_grid(settings: &KernelSettings) -> Resolution {
-    Resolution {
-        nodes: settings.nodes,
-        angles: settings.angles,
-        cell: 0.0,
-        angle_cell_deg: 0.0,
-        time_step: 0.0,
-        headings: settings.headings,
-        rates: settings.rates,
-        hold: settings.hold,
-        obstacles: false,
-        safe_arc_nodes: 0,
-        safe_arc_width_deg: 0.0,
-        window: GridWindow {
-            center: [0.0, 0.0],
-            half_width: 0.0,
-        },
-        sweeps: 0,
-        column_updates: 0,
-        converged: true,
-    }
 }
 
 /// The farthest the fixed-sense optimal path gets from the escape point (at least the
@@ -339,7 +314,7 @@ mod tests {
             );
             assert!(g.fixed_sense.distance <= g.guaranteed_upper * (1.0 + 1e-9));
             assert_eq!(g.paper_unsafe, g.paper.distance < g.fixed_sense.distance);
-            assert!(g.kernel.resolution.converged);
+            assert!(g.kernel.resolution.as_ref().unwrap().converged);
         }
     }
 
@@ -398,7 +373,7 @@ mod tests {
             let kd = kernel_distance(&k, t0, delta, &fixed, settings).unwrap();
             let l = kd.distance.unwrap();
             let straight = k.exact(t0, Goal::Angle(t1)).distance;
-            let cell = kd.resolution.cell;
+            let cell = kd.resolution.unwrap().cell;
             assert!(
                 l >= straight - 0.25 * cell,
                 "{ratio}: {l} vs straight {straight}"

@@ -49,13 +49,19 @@ pub const GAME_CSV: &[Column<Game>] = &[
     }),
     Column::new("paper_unsafe", |g| g.report.paper_unsafe.to_string()),
     Column::new("kernel_cell", |g| {
-        g.report.kernel.resolution.cell.to_string()
+        optional(g.report.kernel.resolution.as_ref().map(|r| r.cell))
     }),
     Column::degrees("kernel_angle_cell", |g| {
-        g.report.kernel.resolution.angle_cell_deg.to_string()
+        optional(
+            g.report
+                .kernel
+                .resolution
+                .as_ref()
+                .map(|r| r.angle_cell_deg),
+        )
     }),
     Column::new("kernel_time_step", |g| {
-        g.report.kernel.resolution.time_step.to_string()
+        optional(g.report.kernel.resolution.as_ref().map(|r| r.time_step))
     }),
 ];
 
@@ -83,7 +89,11 @@ impl Game {
             Quantity {
                 name: "kernel L*",
                 distance: g.kernel.distance,
-                meaning: "game value from the grid",
+                meaning: if g.kernel.resolution.is_some() {
+                    "game value from the grid"
+                } else {
+                    "exact: no rotation, no grid needed"
+                },
             },
             q(
                 "fixed sense",
@@ -119,6 +129,9 @@ const QUANTITY_TEXT: &[Column<Quantity>] = &[
 /// Said for the kernel's L* when the target wins all the way to the window's edge.
 const NO_KERNEL_DISTANCE: &str = "none: the target wins to the grid's edge";
 
+/// Why `kernel.resolution` is null: a zero rotation is answered without a grid.
+const NO_KERNEL_GRID: &str = "no kernel grid needed";
+
 /// The document of `vigil game`: the input beside the report's numbers.
 #[derive(Serialize)]
 struct GameJson<'a> {
@@ -131,6 +144,9 @@ struct GameJson<'a> {
     /// Why `kernel.distance` is null, when it is.
     #[serde(skip_serializing_if = "Option::is_none")]
     kernel_distance_reason: Option<&'static str>,
+    /// Why `kernel.resolution` is null, when it is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kernel_resolution_reason: Option<&'static str>,
     guaranteed: Guaranteed,
     paper_unsafe: bool,
 }
@@ -151,11 +167,9 @@ impl Report for Game {
             i.vt, i.vo, i.lss, i.theta0_deg, i.theta1_deg
         )?;
         write_text(out, QUANTITY_TEXT, &self.quantities())?;
-        let r = &g.kernel.resolution;
-        if r.sweeps == 0 && r.cell == 0.0 {
-            writeln!(out, "no rotation: L* = 0 at once, no kernel grid needed")?;
-        } else {
-            kernel_line(out, r)?;
+        match &g.kernel.resolution {
+            Some(r) => kernel_line(out, r)?,
+            None => writeln!(out, "no rotation: L* = 0 at once, {NO_KERNEL_GRID}")?,
         }
         writeln!(
             out,
@@ -182,6 +196,11 @@ impl Report for Game {
             antagonistic: &g.antagonistic,
             kernel: &g.kernel,
             kernel_distance_reason: g.kernel.distance.is_none().then_some(NO_KERNEL_DISTANCE),
+            kernel_resolution_reason: g
+                .kernel
+                .resolution
+                .is_none()
+                .then_some("no rotation: L* = 0 exactly, no kernel grid needed"),
             guaranteed: Guaranteed {
                 upper: g.guaranteed_upper,
                 rotation_deg: g.paper.delta.to_degrees(),
@@ -276,7 +295,7 @@ pub const COMPARE_CSV: &[Column<PointComparison>] = &[
 
 /// The kernel's resolution at a point with a safe arc.
 fn resolution(r: &PointComparison) -> Option<&crate::game::Resolution> {
-    r.kernel.as_ref().map(|k| &k.resolution)
+    r.kernel.as_ref().and_then(|k| k.resolution.as_ref())
 }
 
 /// A number for people, `-` when absent.

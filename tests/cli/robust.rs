@@ -144,7 +144,33 @@ fn game_answers_a_zero_rotation_at_once() {
         args.extend(["--format", "json"]);
         let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
         assert_eq!(doc["kernel"]["distance"], 0.0, "{doc}");
+        // No grid was built: no resolution of zeros, a null with the reason beside it.
+        assert!(doc["kernel"]["resolution"].is_null(), "{doc}");
+        let reason = doc["kernel_resolution_reason"].as_str().unwrap_or("");
+        assert!(reason.contains("no rotation"), "{doc}");
+        args.pop();
+        args.push("csv");
+        let csv = finite(&args);
+        let (head, row) = csv.split_once('\n').unwrap();
+        let cells: Vec<(&str, &str)> = head.split(',').zip(row.trim().split(',')).collect();
+        for (name, value) in cells
+            .iter()
+            .filter(|(n, _)| n.starts_with("kernel_") && *n != "kernel_distance")
+        {
+            assert_eq!(*value, "", "{name} of a run without a grid: {csv}");
+        }
+        assert!(cells.contains(&("kernel_distance", "0")), "{csv}");
     }
+    // A rotation still builds its grid and reports it.
+    let mut args = vec!["game", "--grid", "11", "--angles", "64", "--format", "json"];
+    args.extend(FREE);
+    args.extend(["--theta1-deg", "30"]);
+    let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+    assert!(
+        doc["kernel"]["resolution"]["cell"].as_f64().unwrap() > 0.0,
+        "{doc}"
+    );
+    assert!(doc.get("kernel_resolution_reason").is_none(), "{doc}");
 }
 
 #[test]
