@@ -79,8 +79,8 @@ impl Error {
     ) -> Self {
         Error::InvalidParameter {
             parameter,
-            rule: rule.into(),
-            value: value.to_string(),
+            rule: short_numbers(&rule.into()),
+            value: short_numbers(&value.to_string()),
         }
     }
 
@@ -425,6 +425,52 @@ impl fmt::Display for Location {
     }
 }
 
+/// Numbers longer than [`SHORT_NUMBER`] characters in `text` (Rust prints every `f64` in
+/// full decimal: 1e300 as 301 digits) written in the shortest exponent form that gives the
+/// same `f64` (`{:e}`: `1e300`, `1.7976931348623157e308`), so that a message stays short
+/// and still names the exact value. Only whole words are rewritten (a run of digits with
+/// at most one point and an optional sign, after a space, a bracket, `=`, `,` or `:` and
+/// before the end of a word, not before a path separator): digits inside a path or a name
+/// are left alone.
+pub fn short_numbers(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let (mut i, mut copied) = (0, 0);
+    while i < b.len() {
+        let starts = i == 0 || matches!(b[i - 1], b' ' | b'(' | b'[' | b'=' | b',' | b':');
+        let digit_at = |k: usize| k < b.len() && b[k].is_ascii_digit();
+        let first = if b[i] == b'-' { i + 1 } else { i };
+        if !(starts && digit_at(first)) {
+            i += 1;
+            continue;
+        }
+        let mut end = first;
+        let mut points = 0;
+        while end < b.len() && (b[end].is_ascii_digit() || b[end] == b'.') {
+            points += usize::from(b[end] == b'.');
+            end += 1;
+        }
+        let ends = end == b.len()
+            || !(b[end].is_ascii_alphanumeric() || matches!(b[end], b'_' | b'/' | b'\\' | b'-'));
+        let token = &text[i..end];
+        if ends && points <= 1 && token.len() > SHORT_NUMBER {
+            if let Ok(x) = token.parse::<f64>() {
+                out.push_str(&text[copied..i]);
+                out.push_str(&format!("{x:e}"));
+                copied = end;
+            }
+        }
+        i = end.max(i + 1);
+    }
+    out.push_str(&text[copied..]);
+    out
+}
+
+/// The longest number [`short_numbers`] leaves in decimal: ordinary numbers (up to 17
+/// significant digits with a sign and a point, 0.30000000000000004) print within it, 1e20
+/// (21 digits) and 1e-300 do not.
+pub const SHORT_NUMBER: usize = 20;
+
 /// Checks that `value` is a finite number.
 ///
 /// # Errors
@@ -521,5 +567,37 @@ impl fmt::Display for SolverStatus {
             S::SetupError(message) => return write!(f, "setup error: {message}"),
         };
         f.write_str(name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Long numbers are rewritten to the `f64` they name; short ones, digits in paths and
+    /// names, and exponent forms are left as they are.
+    #[test]
+    fn long_numbers_are_written_short_and_exact() {
+        let huge = 1e300f64.to_string();
+        let tiny = 1e-300f64.to_string();
+        let text = format!("got {huge} / ({tiny}, -{huge}) at x={}", f64::MAX);
+        let short = short_numbers(&text);
+        assert_eq!(
+            short,
+            "got 1e300 / (1e-300, -1e300) at x=1.7976931348623157e308"
+        );
+        for token in short
+            .split([' ', '(', ')', ',', '='])
+            .filter(|t| t.contains('e'))
+        {
+            if let Ok(x) = token.parse::<f64>() {
+                assert!([1e300, -1e300, 1e-300, f64::MAX].contains(&x), "{token}");
+            }
+        }
+        let kept = "0.30000000000000004 and 123 in /tmp/room-18446744073709551615.toml, \
+                    obstacles[3], 2.5e-7, v1.2.3, x18446744073709551615";
+        assert_eq!(short_numbers(kept), kept);
+        let e = Error::invalid(Parameter::Lss, format!("is not {huge}"), 1e-200);
+        assert_eq!(e.to_string(), "lss is not 1e300 (got 1e-200)");
     }
 }

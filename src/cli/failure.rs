@@ -6,7 +6,7 @@ use std::fmt;
 use std::io;
 use std::process::ExitCode;
 
-use vigil::error::Parameter;
+use vigil::error::{short_numbers, Parameter};
 use vigil::Error;
 
 /// Why a command did not finish.
@@ -43,11 +43,11 @@ impl Failure {
     pub fn report(self) -> ExitCode {
         match self {
             Failure::Vigil(e) => {
-                eprintln!("vigil: {}", escape_controls(&describe(&e)));
+                eprintln!("vigil: {}", printed(&describe(&e)));
                 ExitCode::from(if e.is_input_error() { 2 } else { 1 })
             }
             Failure::Usage(msg) => {
-                eprintln!("vigil: {}", escape_controls(&msg));
+                eprintln!("vigil: {}", printed(&msg));
                 ExitCode::from(2)
             }
             Failure::Output(e) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
@@ -60,6 +60,12 @@ impl Failure {
             }
         }
     }
+}
+
+/// A message as printed: long numbers short ([`short_numbers`]), control characters
+/// escaped ([`escape_controls`]).
+fn printed(text: &str) -> String {
+    escape_controls(&short_numbers(text))
 }
 
 /// `text` with its control characters (newlines, tabs, escapes: from a TOML key, a path or
@@ -206,10 +212,7 @@ pub fn parse_error(e: &clap::Error) -> ExitCode {
             ExitCode::from(2)
         }
         _ => {
-            eprintln!(
-                "vigil: {}",
-                escape_controls(&one_line(&e.render().to_string()))
-            );
+            eprintln!("vigil: {}", printed(&one_line(&e.render().to_string())));
             ExitCode::from(2)
         }
     }

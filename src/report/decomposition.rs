@@ -5,7 +5,7 @@ use std::io::{self, Write};
 
 use serde::{Serialize, Serializer};
 
-use super::{human, no_csv, optional, write_csv, write_json, write_text, Column, Report};
+use super::{human, no_csv, optional, shown, write_csv, write_json, write_text, Column, Report};
 use crate::decomposition::{
     Cell, Decision, Decomposition, Diagnostics, EscapeKind, EscapePoint, EscapeStatus,
     Incompatibility, Locus, Motion, Region, StateAssessment,
@@ -412,9 +412,9 @@ impl Summary<'_> {
             "{} ({}): Vt = {}, Vo = {}, Lss = {}",
             p.name,
             p.file,
-            k.vt(),
-            k.vo(),
-            k.lss()
+            shown(k.vt()),
+            shown(k.vo()),
+            shown(k.lss())
         )?;
         writeln!(
             out,

@@ -5,7 +5,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::{human, optional, write_csv, write_json, write_text, Column, Report};
+use super::{human, optional, shown, write_csv, write_json, write_text, Column, Report};
 use crate::bounds::Rotation;
 use crate::plane::Sense;
 use crate::socp::ScheduleNode;
@@ -217,7 +217,11 @@ impl Report for Bound<'_> {
         writeln!(
             out,
             "Vt = {}, Vo = {}, Lss = {}, θ₀ = {}°, θ₁ = {}° (target running straight, free space)",
-            i.vt, i.vo, i.lss, i.theta0_deg, i.theta1_deg
+            shown(i.vt),
+            shown(i.vo),
+            shown(i.lss),
+            shown(i.theta0_deg),
+            shown(i.theta1_deg)
         )?;
         let method = |name, r: &Rotation| Method {
             name,

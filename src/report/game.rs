@@ -5,7 +5,7 @@ use std::io::{self, Write};
 
 use serde::{Serialize, Serializer};
 
-use super::{human, optional, write_csv, write_json, write_text, Column, Report};
+use super::{human, optional, shown, write_csv, write_json, write_text, Column, Report};
 use crate::bounds::Rotation;
 use crate::decomposition::EscapeKind;
 use crate::game::{
@@ -164,7 +164,11 @@ impl Report for Game {
         writeln!(
             out,
             "Vt = {}, Vo = {}, Lss = {}, θ₀ = {}°, θ₁ = {}° (free space, any target path)",
-            i.vt, i.vo, i.lss, i.theta0_deg, i.theta1_deg
+            shown(i.vt),
+            shown(i.vo),
+            shown(i.lss),
+            shown(i.theta0_deg),
+            shown(i.theta1_deg)
         )?;
         write_text(out, QUANTITY_TEXT, &self.quantities())?;
         match &g.kernel.resolution {
@@ -458,9 +462,9 @@ impl Report for Comparison<'_> {
             "{} ({}): Vt = {}, Vo = {}, Lss = {}; approach: {}",
             p.name,
             p.file,
-            k.vt(),
-            k.vo(),
-            k.lss(),
+            shown(k.vt()),
+            shown(k.vo()),
+            shown(k.lss()),
             match self.approach {
                 Approach::Worst =>
                     "per escape point, the straight run with the largest straight-line L",

@@ -34,6 +34,8 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
+use crate::error::short_numbers;
+
 /// Output format of the writers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Format {
@@ -234,6 +236,12 @@ pub fn human(x: f64) -> String {
     } else {
         format!("{x:.5e}")
     }
+}
+
+/// An input echoed in a text header: its shortest round-trip form, in exponent form when
+/// the decimal one is long (1e300, not 301 digits; see [`short_numbers`]).
+pub fn shown(x: f64) -> String {
+    short_numbers(&x.to_string())
 }
 
 /// A CSV cell for an optional value: its shortest round-trip form, empty when absent.

@@ -9,7 +9,9 @@ use std::io::{self, Write};
 use serde::Serialize;
 
 use super::simulation::{outcome_name, sample_columns, Escape};
-use super::{human, optional, write_csv, write_json, write_key_values, write_text, Column, Report};
+use super::{
+    human, optional, shown, write_csv, write_json, write_key_values, write_text, Column, Report,
+};
 use crate::error::Result;
 use crate::nonholonomic::{
     decide, gamma, least_final_gamma, Admissible, Binding, Corner, CornerAngles, CornerDecision,
@@ -121,7 +123,9 @@ impl Report for BoundsReport {
         writeln!(
             out,
             "Vt = {}, l = {}, θ_w − φ = {}° (differential-drive observer, seed 002 eqs. 8–9)",
-            self.vt, self.lss, self.relative_deg
+            shown(self.vt),
+            shown(self.lss),
+            shown(self.relative_deg)
         )?;
         let mut rows = vec![
             ("α  (u1* must be ≥)", human(self.alpha)),
@@ -247,7 +251,10 @@ impl Report for AdmissibleReport {
         writeln!(
             out,
             "Vt = {}, l = {}, u1* = {}, u2* = {}: relative angles θ_w − φ where α ≤ u1* and β ≤ u2*",
-            self.vt, self.lss, self.u1max, self.u2max
+            shown(self.vt),
+            shown(self.lss),
+            shown(self.u1max),
+            shown(self.u2max)
         )?;
         if let Some([u1, u2]) = self.needed {
             return writeln!(

@@ -5,7 +5,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::{human, no_csv, write_json, write_key_values, Report};
+use super::{human, no_csv, shown, write_json, write_key_values, Report};
 use crate::game::{KernelStart, Surveillance, SurveillanceResolution};
 use crate::problem::Problem;
 
@@ -84,9 +84,9 @@ impl Report for Synthesis<'_> {
             "{} ({}): Vt = {}, Vo = {}, Lss = {}: surveillance kernel",
             p.name,
             p.file,
-            p.kinematics.vt(),
-            p.kinematics.vo(),
-            p.kinematics.lss()
+            shown(p.kinematics.vt()),
+            shown(p.kinematics.vo()),
+            shown(p.kinematics.lss())
         )?;
         writeln!(
             out,

@@ -271,6 +271,58 @@ fn control_characters_in_keys_and_paths_stay_on_one_line() {
 }
 
 #[test]
+fn huge_and_tiny_numbers_are_printed_short() {
+    // In error messages (the value given, and values computed from it) ...
+    let err = refused(
+        &[
+            "bound",
+            "--vt",
+            "0.5",
+            "--vo",
+            "1",
+            "--lss",
+            "1e300",
+            "--theta0-deg",
+            "0",
+            "--theta1-deg",
+            "90",
+        ],
+        &["--lss", "(got 1e300)"],
+    );
+    assert!(err.len() < 200, "{err}");
+    refused(
+        &[
+            "simulate",
+            "problems/pillar.toml",
+            "--duration",
+            "1",
+            "--dt",
+            "1e-300",
+        ],
+        &["--dt", "1e-300"],
+    );
+    // ... and in the inputs a report echoes.
+    let out = finite(&[
+        "bound",
+        "--vt",
+        "0.5",
+        "--vo",
+        "1",
+        "--lss",
+        "1e99",
+        "--theta0-deg",
+        "1e300",
+        "--theta1-deg",
+        "90",
+    ]);
+    let head = out.lines().next().unwrap();
+    assert!(
+        head.contains("Lss = 1e99") && head.contains("θ₀ = 1e300°"),
+        "{head}"
+    );
+}
+
+#[test]
 fn a_time_step_beyond_the_duration_is_refused() {
     refused(
         &[
