@@ -122,12 +122,8 @@ impl SimSettings {
                 self.dt,
             ));
         }
-        if self.duration / self.dt > 1e8 {
-            return Err(Error::invalid(
-                Parameter::Dt,
-                "must give at most 1e8 steps over the duration",
-                self.dt,
-            ));
+        if self.duration / self.dt > super::holonomic::MAX_STEPS {
+            return Err(super::holonomic::too_many_steps(self.duration, self.dt));
         }
         if self.record_every == 0 {
             return Err(Error::invalid(

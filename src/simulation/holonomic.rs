@@ -67,12 +67,8 @@ impl SimulationSettings {
                 self.dt,
             ));
         }
-        if self.duration / self.dt > 1e8 {
-            return Err(Error::invalid(
-                Parameter::Dt,
-                "gives more than 10⁸ steps for this duration",
-                format!("{} / {}", self.duration, self.dt),
-            ));
+        if self.duration / self.dt > MAX_STEPS {
+            return Err(too_many_steps(self.duration, self.dt));
         }
         if !(self.random_turn.is_finite() && self.random_turn >= 0.0) {
             return Err(Error::invalid(
@@ -97,6 +93,45 @@ impl SimulationSettings {
         }
         Ok(())
     }
+}
+
+impl SimulationSettings {
+    /// Checks the settings ([`validate`](Self::validate)) and the time step against the
+    /// problem's own time scale Lss/Vo, so that the rule does not depend on the units: a
+    /// step may move the observer at most one rod length (dt ≤ Lss/Vo).
+    ///
+    /// # Errors
+    /// As [`validate`](Self::validate); [`Error::InvalidParameter`] naming `dt` when it
+    /// exceeds Lss/Vo (the message gives that bound).
+    pub fn validate_for(&self, k: &crate::bounds::Kinematics) -> Result<()> {
+        self.validate()?;
+        let most = k.lss() / k.vo();
+        if self.dt > most {
+            return Err(Error::invalid(
+                Parameter::Dt,
+                format!("must be at most Lss/Vo = {most} (a step moves the observer at most one rod length)"),
+                self.dt,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The most steps a run may take (10⁸).
+pub const MAX_STEPS: f64 = 1e8;
+
+/// The error of a time step that gives more than [`MAX_STEPS`] steps over `duration`: it
+/// says how many, and the least step that fits.
+pub(crate) fn too_many_steps(duration: f64, dt: f64) -> Error {
+    Error::invalid(
+        Parameter::Dt,
+        format!(
+            "gives {:.3e} steps over the duration {duration}, more than the limit of 1e8; the step must be at least {:e}",
+            duration / dt,
+            duration / MAX_STEPS
+        ),
+        dt,
+    )
 }
 
 /// The holonomic observer's part of a [`Sample`](super::Sample).
@@ -177,7 +212,7 @@ pub fn simulate_with(
             ));
         }
     }
-    settings.validate()?;
+    settings.validate_for(policy.kinematics())?;
     target.validate()?;
     let env = policy.environment();
     if env.locate(start.target) == PointLocation::Forbidden {

@@ -323,6 +323,46 @@ fn huge_and_tiny_numbers_are_printed_short() {
 }
 
 #[test]
+fn the_time_step_is_judged_against_lss_over_vo_in_any_units() {
+    // Lss/Vo = 0.5 in problems/pillar.toml: 0.5 runs, 0.6 is refused with the bound.
+    finite(&[
+        "simulate",
+        "problems/pillar.toml",
+        "--dt",
+        "0.5",
+        "--duration",
+        "5",
+    ]);
+    refused(
+        &[
+            "simulate",
+            "problems/pillar.toml",
+            "--dt",
+            "0.6",
+            "--duration",
+            "5",
+        ],
+        &["--dt", "Lss/Vo = 0.5", "(got 0.6)"],
+    );
+    // The open plane with a micrometre rod: the default step of 1e-3 is 1000 Lss/Vo.
+    let tiny = problem_file(
+        "tiny-rod.toml",
+        "name = \"tiny\"\nvt = 0.5\nvo = 1.0\nlss = 1e-6\n",
+    );
+    let tiny = tiny.to_str().unwrap();
+    refused(
+        &["simulate", tiny],
+        &["--dt", "Lss/Vo = 0.000001", "(got 0.001)"],
+    );
+    finite(&["simulate", tiny, "--dt", "1e-9", "--duration", "1e-6"]);
+    // Too many steps: the count and the least step that fits are stated.
+    refused(
+        &["simulate", "problems/pillar.toml", "--dt", "1e-300"],
+        &["--dt", "6.000e301 steps", "limit of 1e8", "at least 6e-7"],
+    );
+}
+
+#[test]
 fn a_time_step_beyond_the_duration_is_refused() {
     refused(
         &[
