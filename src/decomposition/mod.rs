@@ -65,7 +65,7 @@ use std::collections::BTreeSet;
 use serde::Serialize;
 
 use crate::error::{Error, Parameter, Result};
-use crate::geometry::{Contact, Environment, FreeArc};
+use crate::geometry::{Contact, Environment, FreeArc, Units};
 use crate::plane::Vec2;
 use sample::Labelled;
 
@@ -286,6 +286,12 @@ pub fn decompose(env: &Environment) -> Result<Decomposition> {
 /// Decomposes the configuration space of `env` (see the module documentation), eliminates
 /// escapable cells and decides Proposition 1.
 ///
+/// The work is done in the environment's local units ([`Environment::normalised`]:
+/// lengths in Lss from the corner of its bounding box), where the samples and the
+/// bisections land at the same relative places whatever the file's units and origin; the
+/// result's positions, spacings and areas are mapped back to the file's units (angles and
+/// counts need no map). For the shipped files the map is the identity.
+///
 /// # Errors
 /// [`Error::InvalidParameter`] for bad settings, or naming `samples-per-lss` when the grid
 /// would exceed [`DecompositionSettings::max_samples`].
@@ -293,6 +299,12 @@ pub fn decompose_with(
     env: &Environment,
     settings: &DecompositionSettings,
 ) -> Result<Decomposition> {
+    let (local, units) = env.normalised();
+    Ok(decompose_local(&local, settings)?.into_file_units(&units))
+}
+
+/// [`decompose_with`] in the units of `env` itself.
+fn decompose_local(env: &Environment, settings: &DecompositionSettings) -> Result<Decomposition> {
     settings.validate()?;
     let (lo, hi) = sample_box(env, settings)?;
     let lab = sample::label_grid(env, lo, hi, settings);
@@ -478,6 +490,24 @@ fn eliminate_and_decide(routes: &[Vec<Route>], regions: &[Region], cells: &mut [
 }
 
 impl Decomposition {
+    /// The decomposition with its positions (representatives, boundary points, the grid's
+    /// origin), spacings and areas mapped from local units to the file's by `units`.
+    fn into_file_units(mut self, units: &Units) -> Self {
+        let (at, len) = (|p: Vec2| units.to_file(p), |l| units.length_to_file(l));
+        for r in &mut self.regions {
+            r.representative = at(r.representative);
+            r.area = len(len(r.area));
+        }
+        for b in &mut self.boundaries {
+            b.points.iter_mut().for_each(|p| *p = at(*p));
+            b.representative = at(b.representative);
+            b.sides = (at(b.sides.0), at(b.sides.1));
+        }
+        self.grid.origin = at(self.grid.origin);
+        self.grid.spacing = (len(self.grid.spacing.0), len(self.grid.spacing.1));
+        self
+    }
+
     /// Number of cells the recursive elimination removed.
     pub fn escapable(&self) -> usize {
         self.cells.iter().filter(|c| !c.alive).count()

@@ -158,6 +158,52 @@ fn counts_do_not_depend_on_orientation_or_position() {
     }
 }
 
+/// Issue 12's open property failure, at its root: the samples land at the same relative
+/// places whatever the units. An obstacle edge 4e-9·Lss from a sample (the room in Lss = 1
+/// units, then × 5.8e4 and moved by 5e10, near the property suite's case). Before the
+/// decomposition worked in local units, the moved room's samples were placed, and the
+/// on-boundary tolerance sized (64 ε times 5e10, 1.2e-8·Lss), in file coordinates: that
+/// sample counted as on the obstacle and was dropped there, and kept in Lss units.
+#[test]
+fn samples_land_at_the_same_relative_places_in_any_units() {
+    let settings = DecompositionSettings {
+        samples_per_lss: 12.0,
+        ..Default::default()
+    };
+    let room = rect(0.0, 0.0, 5.0, 3.0);
+    let empty = Environment::new(1.0, Some(room.clone()), vec![]).unwrap();
+    let at = decompose_with(&empty, &settings)
+        .unwrap()
+        .grid
+        .point(30, 18);
+    let hole = rect(at.x + 4e-9, at.y - 0.2, at.x + 0.4, at.y + 0.2);
+    let (s, t) = (5.8e4, v(5e10, 5e10));
+    let map = |p: &[Vec2]| p.iter().map(|&q| q * s + t).collect::<Vec<_>>();
+    let env = Environment::new(1.0, Some(room.clone()), vec![hole.clone()]).unwrap();
+    let moved = Environment::new(s, Some(map(&room)), vec![map(&hole)]).unwrap();
+    let (d, d2) = (
+        decompose_with(&env, &settings).unwrap(),
+        decompose_with(&moved, &settings).unwrap(),
+    );
+    assert_eq!(d.grid.size, d2.grid.size);
+    let k = 18 * d.grid.size.0 + 30;
+    assert!(d.grid.region[k].is_some() && d2.grid.region[k].is_some());
+    let kept = |d: &Decomposition| {
+        d.grid
+            .region
+            .iter()
+            .map(Option::is_some)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(kept(&d), kept(&d2));
+    assert_eq!(counts(&d), counts(&d2));
+    // The result is in the file's units: the grid's points map back onto each other.
+    let (p, p2) = (d.grid.point(30, 18), d2.grid.point(30, 18));
+    assert!((p2 - (p * s + t)).norm() <= 1e-9 * s, "{p:?} {p2:?}");
+    let area = |d: &Decomposition| d.regions.iter().map(|r| r.area).sum::<f64>();
+    assert!((area(&d2) - area(&d) * s * s).abs() <= 1e-9 * area(&d) * s * s);
+}
+
 #[test]
 fn problem_files_are_stable_under_doubled_resolution() {
     for name in FILES {

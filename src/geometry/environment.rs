@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::{
     check_layout, check_polygon, curves, sweep, validate, Contact, CriticalCurve, Frame,
-    GeometrySettings, PointLocation, RodConfig, SweepOutcome, BOUNDARY,
+    GeometrySettings, PointLocation, RodConfig, SweepOutcome, Units, BOUNDARY,
 };
 use crate::error::{require_finite, Error, Parameter, Result};
 use crate::plane::{wrap_2pi, Vec2};
@@ -294,6 +294,30 @@ impl Environment {
             env.add_polygon(id, &poly);
         }
         env
+    }
+
+    /// This environment in its local units and the map to them: lengths in Lss, from the
+    /// lower-left corner of the vertices' bounding box (the origin when there are none), so
+    /// the local rod length is 1 and the local coordinates are O(1) and do not depend on
+    /// the file's units or origin (up to the rounding of its coordinates). The shipped files
+    /// (Lss = 1, a corner at the origin) map by the identity, exactly.
+    ///
+    /// The polygons were validated in their unit frames when `self` was built, so the local
+    /// copy is built without validating again; its contacts (polygon and vertex indices) are
+    /// `self`'s.
+    pub fn normalised(&self) -> (Environment, Units) {
+        let units = Units {
+            origin: self.frame.origin,
+            length: self.lss,
+        };
+        let local = |p: &Polygon| p.vertices.iter().map(|&v| units.to_local(v)).collect();
+        let env = Self::build(
+            1.0,
+            self.boundary.as_ref().map(local),
+            self.obstacles.iter().map(local).collect(),
+            self.settings,
+        );
+        (env, units)
     }
 
     /// Appends polygon `id`'s edges, vertices and box to the precomputed lists.

@@ -58,6 +58,39 @@ impl Frame {
     }
 }
 
+/// A change of units of length: the similarity p ↦ (p − origin)/length from the file's
+/// units to local ones (lengths in `length`, from `origin`), and back.
+///
+/// Algorithms that place points of their own (the decomposition's samples, its bisections)
+/// run in the local units so that those points land at the same relative places whatever
+/// the file's units and origin: the local coordinates of a room moved or rescaled differ
+/// only by the rounding of the file's own coordinates. When `origin` is 0 and `length` 1
+/// both maps are the identity, exactly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Units {
+    /// The file's point that is the local origin.
+    pub origin: Vec2,
+    /// The file's length that is the local unit (positive).
+    pub length: f64,
+}
+
+impl Units {
+    /// `p` (file units) in local units: (p − origin)/length.
+    pub fn to_local(&self, p: Vec2) -> Vec2 {
+        (p - self.origin) / self.length
+    }
+
+    /// `p` (local units) in the file's: origin + length·p.
+    pub fn to_file(&self, p: Vec2) -> Vec2 {
+        self.origin + p * self.length
+    }
+
+    /// A length (local units) in the file's.
+    pub fn length_to_file(&self, l: f64) -> f64 {
+        l * self.length
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,5 +115,24 @@ mod tests {
         let g = Frame::of(&moved).unwrap();
         assert!((g.length - 8e-12).abs() < 1e-6 * 8e-12, "{}", g.length);
         assert!(Frame::of(&[]).is_none());
+    }
+
+    #[test]
+    fn units_map_there_and_back_and_the_identity_is_exact() {
+        let u = Units {
+            origin: Vec2::new(5e10, -3.0),
+            length: 5.8e4,
+        };
+        let p = Vec2::new(5e10 + 1.16e5, 2.9e4 - 3.0);
+        let local = u.to_local(p);
+        assert!((local - Vec2::new(2.0, 0.5)).norm() < 1e-9, "{local:?}");
+        assert!((u.to_file(local) - p).norm() <= 1e-15 * 5e10);
+        assert_eq!(u.length_to_file(0.25), 1.45e4);
+        let id = Units {
+            origin: Vec2::zeros(),
+            length: 1.0,
+        };
+        let q = Vec2::new(0.1 + 0.2, 1.0 / 3.0);
+        assert_eq!((id.to_local(q), id.to_file(q)), (q, q));
     }
 }

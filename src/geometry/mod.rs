@@ -64,6 +64,7 @@ pub use arcs::{FreeArc, FreeArcs};
 pub use curves::{CriticalCurve, CurveKind};
 pub use environment::{Environment, Polygon, ReflexVertex};
 pub(crate) use frame::Frame;
+pub use frame::Units;
 pub use sweep::{RodConfig, SweepOutcome};
 pub use validate::{check_layout, check_polygon, LayoutIssue, PolygonIssue};
 
