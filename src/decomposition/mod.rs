@@ -343,10 +343,20 @@ fn sample_box(env: &Environment, settings: &DecompositionSettings) -> Result<(Ve
         // The cause is the ratio of the sampled box to Lss, whichever side it comes from:
         // say it, and the largest sampling that fits.
         let fits = settings.samples_per_lss * (settings.max_samples as f64 / count).sqrt();
+        // Below 2 samples per Lss (the least accepted) only a longer rod helps: by the
+        // factor that brings the least sampling within the limit.
+        let remedy = if fits >= 2.0 {
+            format!("use at most {fits:.3e} samples per Lss (or a longer rod)")
+        } else {
+            format!(
+                "even the least sampling, 2 per Lss, does not fit: the rod must be at least {:.3e} times longer",
+                2.0 / fits
+            )
+        };
         return Err(Error::invalid(
             Parameter::SamplesPerLss,
             format!(
-                "gives {count:.3e} samples for a sampled box {:.3e} × {:.3e} rod lengths wide, more than the limit of {}; use at most {fits:.3e} samples per Lss (or a longer rod)",
+                "gives {count:.3e} samples for a sampled box {:.3e} × {:.3e} rod lengths wide, more than the limit of {}; {remedy}",
                 (hi.x - lo.x) / l,
                 (hi.y - lo.y) / l,
                 settings.max_samples

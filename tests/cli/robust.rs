@@ -346,7 +346,7 @@ fn the_time_step_is_judged_against_lss_over_vo_in_any_units() {
     );
     // The open plane with a micrometre rod: the default step of 1e-3 is 1000 Lss/Vo.
     let tiny = problem_file(
-        "tiny-rod.toml",
+        "tiny-open-plane.toml",
         "name = \"tiny\"\nvt = 0.5\nvo = 1.0\nlss = 1e-6\n",
     );
     let tiny = tiny.to_str().unwrap();
@@ -466,11 +466,26 @@ fn a_huge_rod_angle_lands_on_the_angle_it_names() {
 fn a_rod_tiny_against_the_room_says_why_the_sampling_is_too_fine() {
     let text = fs::read_to_string("problems/pillar.toml").unwrap();
     let tiny = problem_file("tiny-rod.toml", &text.replace("lss = 1.0", "lss = 1e-12"));
+    // No sampling of at least 2 per Lss fits: the message does not suggest one.
     let err = refused(
         &["decompose", tiny.to_str().unwrap()],
-        &["--samples-per-lss", "rod lengths wide", "use at most"],
+        &[
+            "--samples-per-lss",
+            "rod lengths wide",
+            "rod must be at least",
+            "times longer",
+        ],
     );
-    assert!(!err.contains("0000000000"), "{err}");
+    assert!(
+        !err.contains("0000000000") && !err.contains("use at most"),
+        "{err}"
+    );
+    // 8 × 6 at Lss = 0.05 and 64 samples per Lss: 7.9e7 samples; 28.8 per Lss fit.
+    let short = problem_file("short-rod.toml", &text.replace("lss = 1.0", "lss = 0.05"));
+    refused(
+        &["decompose", short.to_str().unwrap()],
+        &["--samples-per-lss", "use at most 2.8"],
+    );
 }
 
 #[test]
