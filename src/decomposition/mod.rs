@@ -341,8 +341,15 @@ fn sample_box(env: &Environment, settings: &DecompositionSettings) -> Result<(Ve
     let count = ((hi.x - lo.x) / step).ceil() * ((hi.y - lo.y) / step).ceil();
     if count > settings.max_samples as f64 {
         // The cause is the ratio of the sampled box to Lss, whichever side it comes from:
-        // say it, and the largest sampling that fits.
-        let fits = settings.samples_per_lss * (settings.max_samples as f64 / count).sqrt();
+        // say it, and the largest sampling that fits (from the box in rod lengths, so that
+        // it stays finite when the count overflows).
+        let area = ((hi.x - lo.x) / l) * ((hi.y - lo.y) / l);
+        let fits = (settings.max_samples as f64 / area).sqrt();
+        let count = if count.is_finite() {
+            format!("{count:.3e}")
+        } else {
+            format!("more than {:e}", f64::MAX)
+        };
         // Below 2 samples per Lss (the least accepted) only a longer rod helps: by the
         // factor that brings the least sampling within the limit.
         let remedy = if fits >= 2.0 {
@@ -356,7 +363,7 @@ fn sample_box(env: &Environment, settings: &DecompositionSettings) -> Result<(Ve
         return Err(Error::invalid(
             Parameter::SamplesPerLss,
             format!(
-                "gives {count:.3e} samples for a sampled box {:.3e} × {:.3e} rod lengths wide, more than the limit of {}; {remedy}",
+                "gives {count} samples for a sampled box {:.3e} × {:.3e} rod lengths wide, more than the limit of {}; {remedy}",
                 (hi.x - lo.x) / l,
                 (hi.y - lo.y) / l,
                 settings.max_samples

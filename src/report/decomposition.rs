@@ -69,9 +69,9 @@ impl Report for Arcs<'_> {
             out,
             "{} — target at ({}, {}), Lss = {}: {}",
             p.name,
-            self.at.x,
-            self.at.y,
-            p.environment.lss(),
+            shown(self.at.x),
+            shown(self.at.y),
+            shown(p.environment.lss()),
             match self.arcs.location() {
                 PointLocation::Forbidden => "inside an obstacle or outside the boundary",
                 PointLocation::OnBoundary => "on the boundary of an obstacle or the workspace",

@@ -30,11 +30,11 @@ pub const TABLE_CSV: &[Column<Row>] = &[
 /// The text columns of an escape-distance table: the CSV's, with distances to six
 /// significant digits.
 pub const TABLE_TEXT: &[Column<Row>] = &[
-    Column::new("Vt", |r| r.vt.to_string()),
-    Column::new("Vo", |r| r.vo.to_string()),
-    Column::new("Lss", |r| r.lss.to_string()),
-    Column::degrees("θ₀", |r| r.theta0_deg.to_string()),
-    Column::degrees("θ₁", |r| r.theta1_deg.to_string()),
+    Column::new("Vt", |r| shown(r.vt)),
+    Column::new("Vo", |r| shown(r.vo)),
+    Column::new("Lss", |r| shown(r.lss)),
+    Column::degrees("θ₀", |r| shown(r.theta0_deg)),
+    Column::degrees("θ₁", |r| shown(r.theta1_deg)),
     Column::new("L paper", |r| human(r.paper_distance)),
     Column::new("L exact", |r| human(r.exact_distance)),
     Column::new("sense", |r| r.exact_sense.to_string()),

@@ -320,6 +320,35 @@ fn huge_and_tiny_numbers_are_printed_short() {
         head.contains("Lss = 1e99") && head.contains("θ₀ = 1e300°"),
         "{head}"
     );
+    let out = finite(&["arcs", "problems/pillar.toml", "--at", "1e300,1e300"]);
+    assert!(
+        out.starts_with("pillar — target at (1e300, 1e300)"),
+        "{out}"
+    );
+    let out = finite(&[
+        "table",
+        "--no-game",
+        "--ratio",
+        "0.5",
+        "--theta1-deg",
+        "1e300",
+    ]);
+    assert!(out.lines().all(|l| l.len() < 200), "{out}");
+    // A count that overflows is said in words, and the sampling that fits is finite.
+    let err = refused(
+        &[
+            "decompose",
+            "problems/pillar.toml",
+            "--samples-per-lss",
+            "1e300",
+        ],
+        &[
+            "--samples-per-lss",
+            "more than 1.7976931348623157e308 samples",
+            "at most 5.774e2",
+        ],
+    );
+    assert!(!err.contains("inf"), "{err}");
 }
 
 #[test]
