@@ -427,7 +427,9 @@ fn negative_numbers_reach_the_validator_and_name_the_flag() {
 
 /// The θ₁ column of `vigil table … --format csv`.
 fn theta1_column(args: &[&str]) -> Vec<f64> {
-    let mut all = vec!["table", "--ratio", "0.5", "--format", "csv"];
+    // Without the L* columns (a tenth of a second per row, 101 rows: over a minute on a
+    // loaded machine); the ranges are what is tested.
+    let mut all = vec!["table", "--no-game", "--ratio", "0.5", "--format", "csv"];
     all.extend(args);
     let out = finite(&all);
     let mut lines = out.lines();
