@@ -5,7 +5,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::{human, optional, write_csv, write_json, write_text, Column, Report};
+use super::{human, optional, shown, write_csv, write_json, write_text, Column, Report};
 use crate::bounds::Rotation;
 use crate::plane::Sense;
 use crate::socp::ScheduleNode;
@@ -30,11 +30,11 @@ pub const TABLE_CSV: &[Column<Row>] = &[
 /// The text columns of an escape-distance table: the CSV's, with distances to six
 /// significant digits.
 pub const TABLE_TEXT: &[Column<Row>] = &[
-    Column::new("Vt", |r| r.vt.to_string()),
-    Column::new("Vo", |r| r.vo.to_string()),
-    Column::new("Lss", |r| r.lss.to_string()),
-    Column::degrees("θ₀", |r| r.theta0_deg.to_string()),
-    Column::degrees("θ₁", |r| r.theta1_deg.to_string()),
+    Column::new("Vt", |r| shown(r.vt)),
+    Column::new("Vo", |r| shown(r.vo)),
+    Column::new("Lss", |r| shown(r.lss)),
+    Column::degrees("θ₀", |r| shown(r.theta0_deg)),
+    Column::degrees("θ₁", |r| shown(r.theta1_deg)),
     Column::new("L paper", |r| human(r.paper_distance)),
     Column::new("L exact", |r| human(r.exact_distance)),
     Column::new("sense", |r| r.exact_sense.to_string()),
@@ -217,7 +217,11 @@ impl Report for Bound<'_> {
         writeln!(
             out,
             "Vt = {}, Vo = {}, Lss = {}, θ₀ = {}°, θ₁ = {}° (target running straight, free space)",
-            i.vt, i.vo, i.lss, i.theta0_deg, i.theta1_deg
+            shown(i.vt),
+            shown(i.vo),
+            shown(i.lss),
+            shown(i.theta0_deg),
+            shown(i.theta1_deg)
         )?;
         let method = |name, r: &Rotation| Method {
             name,

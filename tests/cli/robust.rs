@@ -144,7 +144,33 @@ fn game_answers_a_zero_rotation_at_once() {
         args.extend(["--format", "json"]);
         let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
         assert_eq!(doc["kernel"]["distance"], 0.0, "{doc}");
+        // No grid was built: no resolution of zeros, a null with the reason beside it.
+        assert!(doc["kernel"]["resolution"].is_null(), "{doc}");
+        let reason = doc["kernel_resolution_reason"].as_str().unwrap_or("");
+        assert!(reason.contains("no rotation"), "{doc}");
+        args.pop();
+        args.push("csv");
+        let csv = finite(&args);
+        let (head, row) = csv.split_once('\n').unwrap();
+        let cells: Vec<(&str, &str)> = head.split(',').zip(row.trim().split(',')).collect();
+        for (name, value) in cells
+            .iter()
+            .filter(|(n, _)| n.starts_with("kernel_") && *n != "kernel_distance")
+        {
+            assert_eq!(*value, "", "{name} of a run without a grid: {csv}");
+        }
+        assert!(cells.contains(&("kernel_distance", "0")), "{csv}");
     }
+    // A rotation still builds its grid and reports it.
+    let mut args = vec!["game", "--grid", "11", "--angles", "64", "--format", "json"];
+    args.extend(FREE);
+    args.extend(["--theta1-deg", "30"]);
+    let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+    assert!(
+        doc["kernel"]["resolution"]["cell"].as_f64().unwrap() > 0.0,
+        "{doc}"
+    );
+    assert!(doc.get("kernel_resolution_reason").is_none(), "{doc}");
 }
 
 #[test]
@@ -242,6 +268,127 @@ fn control_characters_in_keys_and_paths_stay_on_one_line() {
     refused(&["decompose", key.to_str().unwrap()], &["bad\\nkey"]);
     let path = std::env::temp_dir().join("vigil-no\nsuch-file.toml");
     refused(&["decompose", path.to_str().unwrap()], &["\\n"]);
+}
+
+#[test]
+fn huge_and_tiny_numbers_are_printed_short() {
+    // In error messages (the value given, and values computed from it) ...
+    let err = refused(
+        &[
+            "bound",
+            "--vt",
+            "0.5",
+            "--vo",
+            "1",
+            "--lss",
+            "1e300",
+            "--theta0-deg",
+            "0",
+            "--theta1-deg",
+            "90",
+        ],
+        &["--lss", "(got 1e300)"],
+    );
+    assert!(err.len() < 200, "{err}");
+    refused(
+        &[
+            "simulate",
+            "problems/pillar.toml",
+            "--duration",
+            "1",
+            "--dt",
+            "1e-300",
+        ],
+        &["--dt", "1e-300"],
+    );
+    // ... and in the inputs a report echoes.
+    let out = finite(&[
+        "bound",
+        "--vt",
+        "0.5",
+        "--vo",
+        "1",
+        "--lss",
+        "1e99",
+        "--theta0-deg",
+        "1e300",
+        "--theta1-deg",
+        "90",
+    ]);
+    let head = out.lines().next().unwrap();
+    assert!(
+        head.contains("Lss = 1e99") && head.contains("θ₀ = 1e300°"),
+        "{head}"
+    );
+    let out = finite(&["arcs", "problems/pillar.toml", "--at", "1e300,1e300"]);
+    assert!(
+        out.starts_with("pillar — target at (1e300, 1e300)"),
+        "{out}"
+    );
+    let out = finite(&[
+        "table",
+        "--no-game",
+        "--ratio",
+        "0.5",
+        "--theta1-deg",
+        "1e300",
+    ]);
+    assert!(out.lines().all(|l| l.len() < 200), "{out}");
+    // A count that overflows is said in words, and the sampling that fits is finite.
+    let err = refused(
+        &[
+            "decompose",
+            "problems/pillar.toml",
+            "--samples-per-lss",
+            "1e300",
+        ],
+        &[
+            "--samples-per-lss",
+            "more than 1.7976931348623157e308 samples",
+            "at most 5.774e2",
+        ],
+    );
+    assert!(!err.contains("inf"), "{err}");
+}
+
+#[test]
+fn the_time_step_is_judged_against_lss_over_vo_in_any_units() {
+    // Lss/Vo = 0.5 in problems/pillar.toml: 0.5 runs, 0.6 is refused with the bound.
+    finite(&[
+        "simulate",
+        "problems/pillar.toml",
+        "--dt",
+        "0.5",
+        "--duration",
+        "5",
+    ]);
+    refused(
+        &[
+            "simulate",
+            "problems/pillar.toml",
+            "--dt",
+            "0.6",
+            "--duration",
+            "5",
+        ],
+        &["--dt", "Lss/Vo = 0.5", "(got 0.6)"],
+    );
+    // The open plane with a micrometre rod: the default step of 1e-3 is 1000 Lss/Vo.
+    let tiny = problem_file(
+        "tiny-open-plane.toml",
+        "name = \"tiny\"\nvt = 0.5\nvo = 1.0\nlss = 1e-6\n",
+    );
+    let tiny = tiny.to_str().unwrap();
+    refused(
+        &["simulate", tiny],
+        &["--dt", "Lss/Vo = 0.000001", "(got 0.001)"],
+    );
+    finite(&["simulate", tiny, "--dt", "1e-9", "--duration", "1e-6"]);
+    // Too many steps: the count and the least step that fits are stated.
+    refused(
+        &["simulate", "problems/pillar.toml", "--dt", "1e-300"],
+        &["--dt", "6.000e301 steps", "limit of 1e8", "at least 6e-7"],
+    );
 }
 
 #[test]
@@ -351,11 +498,26 @@ fn a_huge_rod_angle_lands_on_the_angle_it_names() {
 fn a_rod_tiny_against_the_room_says_why_the_sampling_is_too_fine() {
     let text = fs::read_to_string("problems/pillar.toml").unwrap();
     let tiny = problem_file("tiny-rod.toml", &text.replace("lss = 1.0", "lss = 1e-12"));
+    // No sampling of at least 2 per Lss fits: the message does not suggest one.
     let err = refused(
         &["decompose", tiny.to_str().unwrap()],
-        &["--samples-per-lss", "rod lengths wide", "use at most"],
+        &[
+            "--samples-per-lss",
+            "rod lengths wide",
+            "rod must be at least",
+            "times longer",
+        ],
     );
-    assert!(!err.contains("0000000000"), "{err}");
+    assert!(
+        !err.contains("0000000000") && !err.contains("use at most"),
+        "{err}"
+    );
+    // 8 × 6 at Lss = 0.05 and 64 samples per Lss: 7.9e7 samples; 28.8 per Lss fit.
+    let short = problem_file("short-rod.toml", &text.replace("lss = 1.0", "lss = 0.05"));
+    refused(
+        &["decompose", short.to_str().unwrap()],
+        &["--samples-per-lss", "use at most 2.8"],
+    );
 }
 
 #[test]
