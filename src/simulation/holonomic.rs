@@ -100,10 +100,18 @@ impl SimulationSettings {
 }
 
 /// The holonomic observer's part of a [`Sample`](super::Sample).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PolicySample {
     /// The motion used in the step that starts here.
     pub motion: MotionKind,
+    /// The rod rate ω the policy reported for that step (`Decision::omega`; 0 for the final
+    /// sample of a run). Not in the outputs: it lets a test integrate the policy's rates
+    /// independently of the simulator's bookkeeping.
+    #[serde(skip)]
+    pub rate: f64,
+    /// The target's velocity during that step (0 for the final sample). Not in the outputs.
+    #[serde(skip)]
+    pub target_velocity: Vec2,
 }
 
 /// The holonomic observer's own measurements of a run.
@@ -288,7 +296,11 @@ impl Observer for Holonomic<'_, '_> {
             (Driver::Kernel, Some(k)) => k.decide(config, v, step.h)?,
             _ => self.policy.step(&plan, config, v, step.h)?,
         };
-        let sample = PolicySample { motion: d.motion };
+        let sample = PolicySample {
+            motion: d.motion,
+            rate: d.omega,
+            target_velocity: v,
+        };
         let next = match d.next {
             Ok(next) => next,
             Err(reason) => {
@@ -329,6 +341,8 @@ impl Observer for Holonomic<'_, '_> {
         // A maintained run ends with its final state, in the motion last recorded.
         (*outcome == Outcome::Maintained).then(|| PolicySample {
             motion: last_recorded.map_or(MotionKind::Reactive, |s| s.motion),
+            rate: 0.0,
+            target_velocity: Vec2::zeros(),
         })
     }
 

@@ -9,7 +9,8 @@ use crate::problem::{fixture as load, Problem};
 use crate::strategy::MotionKind;
 
 /// The invariants every run must keep: observer speed ≤ Vo (1e-9 relative), distance error
-/// ≤ 1e-9·Lss, rod free at every step.
+/// ≤ 1e-9·Lss, rod free at every step; as reported, and re-derived from the trajectory
+/// ([`rederive`]).
 fn assert_invariants(p: &Problem, run: &PolicyRun, what: &str) {
     let k = &p.kinematics;
     assert!(
@@ -24,6 +25,7 @@ fn assert_invariants(p: &Problem, run: &PolicyRun, what: &str) {
         run.summary.max_distance_error
     );
     assert!(run.summary.rod_free, "{what}: the rod left the free space");
+    rederive(p, run, what);
     // The recorded trajectory agrees: the chord speed of the observer is below Vo and the
     // recorded rods are free.
     for w in run.trajectory.windows(2) {
@@ -42,6 +44,92 @@ fn assert_invariants(p: &Problem, run: &PolicyRun, what: &str) {
             w[0].t
         );
     }
+}
+
+/// The run re-derived from its recorded trajectory (every step recorded, a uniform clock),
+/// independently of the policy's speed bound, of `max_speed_over_step` and of
+/// the simulator's bookkeeping of the observer:
+///
+/// * the policy's reported rates, integrated: φ(t + dt) = φ(t) + ω·dt and
+///   T(t + dt) = T(t) + v·dt with the rate ω and the target velocity v recorded for each
+///   step, against the next recorded φ and T (the motion made is the motion reported);
+/// * the target's speed |v| ≤ Vt;
+/// * the observer's velocity v + Lss·ω·u⊥(φ + ω s), the rod turning during the step,
+///   sampled at 65 instants s ∈ [0, dt] of every step made: at most Vo (1e-9 relative), and
+///   its largest sample within 1e-6·Vo of the run's reported maximum;
+/// * the observer's position integrated from T(0) + Lss·u(φ(0)) by 3-point Gauss–Legendre
+///   quadrature of that velocity (error O((ω dt)⁶) per step): equal to the recorded O to
+///   1e-9·Lss, and |O − T| = Lss to 1e-9·Lss.
+///
+/// Returns the largest sampled speed.
+fn rederive(p: &Problem, run: &PolicyRun, what: &str) -> f64 {
+    let k = &p.kinematics;
+    let (vt, vo, lss) = (k.vt(), k.vo(), k.lss());
+    let tr = &run.trajectory;
+    assert_eq!(
+        tr.len(),
+        run.steps + 1,
+        "{what}: every step recorded, and the last state"
+    );
+    let dt = if tr.len() > 1 { tr[1].t - tr[0].t } else { 0.0 };
+    let speed = |v: Vec2, w: f64, psi: f64| (v + unit_perp(psi) * (lss * w)).norm();
+    // Gauss–Legendre nodes on [0, 1] and weights.
+    let r = 0.5 * (0.6f64).sqrt();
+    let gauss = [
+        (0.5 - r, 5.0 / 18.0),
+        (0.5, 8.0 / 18.0),
+        (0.5 + r, 5.0 / 18.0),
+    ];
+    let mut observer = tr[0].target + unit(tr[0].phi) * lss;
+    let mut worst: f64 = 0.0;
+    for (i, w) in tr.windows(2).enumerate() {
+        let (a, b) = (&w[0], &w[1]);
+        let (v, omega) = (a.detail.target_velocity, a.detail.rate);
+        let ctx = format!("{what}: step {i} at t = {}", a.t);
+        assert!((b.t - a.t - dt).abs() <= 1e-9 * dt, "{ctx}: steps of dt");
+        assert!(
+            v.norm() <= vt * (1.0 + 1e-9),
+            "{ctx}: target speed {}",
+            v.norm()
+        );
+        assert!(
+            (a.target + v * dt - b.target).norm() <= 1e-12 * (1.0 + a.target.norm()),
+            "{ctx}: the target did not move at its recorded velocity"
+        );
+        assert!(
+            (a.phi + omega * dt - b.phi).abs() <= 1e-12 * (1.0 + a.phi.abs()),
+            "{ctx}: the rod did not turn at the reported rate {omega}"
+        );
+        for j in 0..=64 {
+            let s = speed(v, omega, a.phi + omega * dt * j as f64 / 64.0);
+            assert!(
+                s <= vo * (1.0 + 1e-9),
+                "{ctx}: observer speed {s} > Vo {vo}"
+            );
+            worst = worst.max(s);
+        }
+        for (x, wt) in gauss {
+            observer += (v + unit_perp(a.phi + omega * dt * x) * (lss * omega)) * (wt * dt);
+        }
+        assert!(
+            (observer - b.observer).norm() <= 1e-9 * lss,
+            "{ctx}: integrated observer {observer:?} vs recorded {:?}",
+            b.observer
+        );
+        assert!(
+            ((observer - b.target).norm() - lss).abs() <= 1e-9 * lss,
+            "{ctx}: |O − T| = {}",
+            (observer - b.target).norm()
+        );
+    }
+    if run.steps > 0 {
+        assert!(
+            (worst - run.max_observer_speed).abs() <= 1e-6 * vo,
+            "{what}: sampled speed {worst} vs reported {}",
+            run.max_observer_speed
+        );
+    }
+    worst
 }
 
 fn settings(dt: f64, duration: f64) -> SimulationSettings {
@@ -119,8 +207,20 @@ fn the_straight_adversary_escapes_in_the_rectangle() {
     let start = RodConfig::new(init.target, init.rod_angle.unwrap());
     for model in [TargetModel::Straight, TargetModel::Greedy] {
         let run = simulate(&policy, &model, start, &settings(1e-3, 20.0)).unwrap();
-        assert!(run.escaped(), "{}: {:?}", model.name(), run.outcome);
-        assert_invariants(&p, &run, "rectangle");
+        let what = format!("rectangle {}", model.name());
+        assert!(
+            matches!(
+                run.outcome,
+                Outcome::Escaped {
+                    reason: EscapeReason::Speed,
+                    ..
+                }
+            ),
+            "{what}: {:?}",
+            run.outcome
+        );
+        assert_invariants(&p, &run, &what);
+        assert_speed_escape_is_forced(&p, &run, &what);
     }
 }
 
@@ -161,6 +261,11 @@ fn convex_corner_crossover_lies_in_the_engines_bracket() {
         )
         .unwrap();
         assert_invariants(&p, &run, &format!("corner from {d}"));
+        // An escape is the target's win, forced by the geometry (not the policy failing).
+        if let Outcome::Escaped { reason, .. } = run.outcome {
+            assert_eq!(reason, EscapeReason::Speed, "corner from {d}");
+            assert_speed_escape_is_forced(&p, &run, &format!("corner from {d}"));
+        }
         run.escaped()
     };
     // Held from beyond the escape distance, lost from well inside the lower bound.
@@ -222,8 +327,73 @@ fn greedy_never_does_worse_than_straight() {
     }
 }
 
+/// The largest rod rate in `sense` (sign ±1) for which the observer's speed, sampled at 65
+/// instants of a step of `dt` while the rod turns, stays ≤ Vo: by bisection on that dense
+/// sampling (independent of `step_rate` and `max_speed_over_step`).
+fn sampled_reach(p: &Problem, v: Vec2, phi: f64, sign: f64, dt: f64) -> f64 {
+    let (vo, lss) = (p.kinematics.vo(), p.kinematics.lss());
+    let ok = |w: f64| {
+        (0..=64).all(|j| {
+            let psi = phi + sign * w * dt * j as f64 / 64.0;
+            (v + unit_perp(psi) * (lss * sign * w)).norm() <= vo
+        })
+    };
+    let (mut lo, mut hi) = (0.0, (vo + v.norm()) / lss * 1.01);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if ok(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
+/// An escape for reason `speed` that the geometry forces: at the refused step (the run's
+/// last sample, with the target's velocity for it), no rod angle the observer can reach in
+/// one step within Vo (a slightly generous [`sampled_reach`]) is free at the target's next
+/// position (checked at 2,001 angles). A `speed` escape with a free angle in reach would be
+/// the policy's failure, not the target's win.
+fn assert_speed_escape_is_forced(p: &Problem, run: &PolicyRun, what: &str) {
+    let last = run.trajectory.last().expect("the refused step is recorded");
+    let dt = run.trajectory[1].t - run.trajectory[0].t;
+    let v = last.detail.target_velocity;
+    let next = last.target + v * dt;
+    let (phi, slack) = (last.phi, 1e-9);
+    let lo = phi - sampled_reach(p, v, phi, -1.0, dt) * dt - slack;
+    let hi = phi + sampled_reach(p, v, phi, 1.0, dt) * dt + slack;
+    for j in 0..=2000 {
+        let a = lo + (hi - lo) * j as f64 / 2000.0;
+        assert!(
+            !p.environment.is_free(next, a),
+            "{what}: `speed` escape at t = {} with the free angle {a} in reach",
+            last.t
+        );
+    }
+}
+
+/// Every problem file from its start (`[initial]`, else the default start) under the
+/// straight, greedy and random targets for 3 s, every run within the invariants, and the
+/// outcomes derived:
+///
+/// * **No strategy** (the decomposition's decision, the start in an eliminated cell: the
+///   rectangle, seed Fig. 6): the straight and greedy targets escape, and the escape is
+///   forced (reason `speed`, re-derived: no free rod angle in the observer's reach).
+/// * **A strategy may exist** and the start is in a surviving cell with a positive margin
+///   (the target farther from every escape point than its escape distance): the straight
+///   target, the seed's own model, is held (the seed's claim, whose crossover distance
+///   `convex_corner_crossover_lies_in_the_engines_bracket` checks against the engine).
+///   Except on `nonconvex-corner.toml`: there every target escapes (reason `speed`, at
+///   2.3–2.6 s), a known failure of the seed's policy, the point of this exception — the
+///   rod, reactive, runs head-on into a wall whose free arc's end then moves faster than
+///   Vo allows (docs/simulate.md, "A head-on wall beats the seed's policy"); it is asserted
+///   so that a fix shows up here. The greedy target escapes exactly when the straight one
+///   does, and the random walk (seed 3) escapes only where the same head-on wall is known
+///   to beat the policy (nonconvex-corner, pillar), for reason `speed`.
 #[test]
 fn every_problem_simulates_under_every_adversary() {
+    use crate::decomposition::Decision;
     let dir = format!("{}/problems", env!("CARGO_MANIFEST_DIR"));
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -232,22 +402,55 @@ fn every_problem_simulates_under_every_adversary() {
         .collect();
     files.sort();
     assert!(files.len() >= 6);
+    let mut no_strategy = 0;
     for f in files {
+        let name = f.file_stem().unwrap().to_str().unwrap().to_string();
         let p = Problem::load(&f).unwrap();
         let policy = p.policy().unwrap();
         let start = match p.initial {
             Some(i) if i.rod_angle.is_some() => RodConfig::new(i.target, i.rod_angle.unwrap()),
             _ => default_start(&p.environment).expect("a start"),
         };
+        let d = policy.decomposition();
+        let cell = d
+            .cell_of(&p.environment, start.target, start.phi)
+            .expect("a cell");
+        let lost = matches!(d.decision, Decision::NoStrategy { .. });
+        assert_eq!(lost, !d.cells[cell].alive, "{name}: start cell vs decision");
+        let head_on_wall = name == "nonconvex-corner";
+        let mut escaped = Vec::new();
         for model in [
             TargetModel::Straight,
             TargetModel::Greedy,
             TargetModel::RandomWalk { seed: 3 },
         ] {
+            let what = format!("{name} {}", model.name());
             let run = simulate(&policy, &model, start, &settings(2e-3, 3.0)).unwrap();
-            assert_invariants(&p, &run, &format!("{} {}", f.display(), model.name()));
+            assert_invariants(&p, &run, &what);
+            if let Outcome::Escaped { reason, .. } = run.outcome {
+                assert_eq!(reason, EscapeReason::Speed, "{what}");
+                if lost {
+                    assert_speed_escape_is_forced(&p, &run, &what);
+                }
+            }
+            escaped.push(run.escaped());
+        }
+        let ctx = format!("{name}: escaped (straight, greedy, random) {escaped:?}");
+        if lost {
+            no_strategy += 1;
+            assert!(escaped[0] && escaped[1], "{ctx}");
+        } else {
+            assert!(
+                policy.margin(start) > 0.0,
+                "{ctx}: start inside an escape distance"
+            );
+            assert_eq!(escaped[0], head_on_wall, "{ctx}");
+            assert_eq!(escaped[1], escaped[0], "{ctx}");
+            let random_known = head_on_wall || name == "pillar";
+            assert_eq!(escaped[2], random_known, "{ctx}");
         }
     }
+    assert_eq!(no_strategy, 1, "the rectangle");
 }
 
 #[test]

@@ -672,6 +672,41 @@ fn loose_tolerances_keep_the_bracket_certified() {
     );
 }
 
+/// The reported lower bound is the dual certificate, not the solver's primal objective: a
+/// second computation rebuilds the lower-bound programme of the same requirement, takes
+/// Clarabel's dual z and evaluates the certificate −bᵀz / (1 + Σ max(−rⱼ, 0)) itself; the
+/// bracket's lower time must be that number, while the primal τ_N of the same solve differs
+/// from it (by the duality gap: visibly at loose tolerances, 1e-3, where the primal may sit
+/// above the programme's minimum and is certified by nothing). In free space (Vo = Lss = 1,
+/// so no rescaling) and with time windows.
+#[test]
+fn the_reported_lower_bound_is_the_certificate_not_the_primal() {
+    let (mut differ, mut cases) = (0, 0);
+    for settings in [SocpSettings::default(), with_tolerance(1e-3)] {
+        for (ratio, t0, t1, sense) in certificate_cases() {
+            let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+            let problem = straight_problem(&k, t0, t1, sense, None);
+            let b = bracket(solve_with(&problem, &settings).unwrap());
+            let g = grid(&problem, sense, &settings).unwrap();
+            let (prog, solved, times) =
+                lower_program(&problem, &g, &vec![0; g.n + 1], &settings).unwrap();
+            let Solved::Optimal { z, .. } = solved else {
+                panic!("the relaxation is feasible");
+            };
+            let certificate = prog.certified_lower_bound(&z);
+            let primal = *times.last().unwrap();
+            let tag = format!("ratio {ratio} {t0}->{t1} {sense}");
+            assert_eq!(b.lower.time, certificate, "{tag}: primal τ_N {primal}");
+            cases += 1;
+            differ += usize::from(primal != certificate);
+        }
+    }
+    assert_eq!(
+        differ, cases,
+        "the primal and the certificate differ in every case"
+    );
+}
+
 /// A small deterministic generator (SplitMix64), uniform in [−1, 1).
 fn splitmix(state: &mut u64) -> f64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
