@@ -292,8 +292,8 @@ mod tests {
     use super::*;
 
     /// The test cases (Vt/Vo, θ₀, θ₁ in degrees), each evaluated once and shared by the
-    /// tests below: a 41-node grid, whose error against the exact maximal-rate value is
-    /// within 3 % (the calibration test in `kernel`).
+    /// tests below: a 41-node grid with 32 headings (its read-out error, `BELOW` and `ABOVE`
+    /// cells, is checked in `ordering_of_every_bound`).
     const CASES: [(f64, f64, f64); 3] =
         [(0.5, 0.0, 90.0), (0.75, 90.0, 270.0), (0.25, -15.0, 15.0)];
 
@@ -318,28 +318,85 @@ mod tests {
         })
     }
 
-    /// straight ≤ antagonistic ≤ kernel L* ≤ fixed_sense ≤ guaranteed, within the kernel's
-    /// grid error (3%, see the maximal-rate calibration test) and the SOCP's 1e-3.
+    /// The kernel's read-out error, in its own cells h: below the true L* by at most h/4 (the
+    /// interpolation's bias towards the observer; h/4 is the stated resolution of the
+    /// straight-run envelope's read-out, docs/game.md "Kernel accuracy"), above it by at
+    /// most h/8 (the read-out's sampling step; its secant errs towards larger L*).
+    const BELOW: f64 = 0.25;
+    const ABOVE: f64 = 0.125;
+
+    /// straight ≤ antagonistic ≤ kernel L* ≤ fixed_sense ≤ guaranteed: the exact bounds to
+    /// the SOCP's 1e-3, the kernel within its own read-out error of the exact bracket
+    /// [antagonistic, fixed sense] (`BELOW`, `ABOVE`; measured at 41 nodes, 32 headings:
+    /// 0.071 h below antagonistic at Vt/Vo = 0.5, Δ = 90°, where the bracket is 0.002 h
+    /// wide; 0.007 h at 0.25; inside the 4.7 h wide bracket at 0.75, Δ = 180°).
     #[test]
     fn ordering_of_every_bound() {
         for (&(ratio, ..), g) in CASES.iter().zip(reports()) {
             let l = g.kernel.distance.unwrap();
-            let grid = 0.03 * l;
+            let h = g.kernel.resolution.cell;
             let s = g.straight.distance;
             assert!(s <= g.antagonistic.lower * (1.0 + 1e-3), "{ratio}: {g:?}");
             assert!(
-                g.antagonistic.lower <= l + grid,
-                "{ratio}: anta {} kernel {l}",
+                g.antagonistic.lower <= l + BELOW * h,
+                "{ratio}: anta {} kernel {l} (cell {h})",
                 g.antagonistic.lower
             );
             assert!(
-                l <= g.fixed_sense.distance + grid,
-                "{ratio}: kernel {l} fixed {}",
+                l <= g.fixed_sense.distance + ABOVE * h,
+                "{ratio}: kernel {l} fixed {} (cell {h})",
                 g.fixed_sense.distance
             );
             assert!(g.fixed_sense.distance <= g.guaranteed_upper * (1.0 + 1e-9));
             assert_eq!(g.paper_unsafe, g.paper.distance < g.fixed_sense.distance);
             assert!(g.kernel.resolution.converged);
+        }
+    }
+
+    /// Refinement: the kernel's L* at Vt/Vo = 0.5, θ₀ = 0°, Δ = 90° (the bracket
+    /// [antagonistic, fixed sense] = [1.32590, 1.32606] is 1.2e-4 wide) on 17, 25, 33 and 41
+    /// nodes per side (cells 0.215 … 0.086; 32 headings, the game's φ nodes and time step,
+    /// both shrinking with the cell), each within its own read-out error of the bracket:
+    /// at most h/4 below it and h/8 above, so the admitted error falls with the cell, by 2.5
+    /// times over these grids. (An extrapolated limit is not tested: the measured sequence,
+    /// 1.33332, 1.31985, 1.31311, 1.31980, is not monotone — its errors, −0.03 to +0.12 h,
+    /// are the read-out's and change sign — so no order > 0 fits it.)
+    #[test]
+    fn refinement_keeps_l_star_within_a_shrinking_error_of_the_bracket() {
+        let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+        let g = &reports()[0];
+        let (t0, delta) = (0.0, 0.5 * PI);
+        let (lo, hi) = (g.antagonistic.lower, g.fixed_sense.distance);
+        let mut seq: Vec<(usize, f64, f64)> = [17, 25, 33]
+            .iter()
+            .map(|&nodes| {
+                let settings = GameSettings {
+                    kernel: KernelSettings {
+                        nodes,
+                        headings: 32,
+                        ..KernelSettings::default()
+                    },
+                    ..GameSettings::default()
+                };
+                let kd = kernel_distance(&k, t0, delta, &g.fixed_sense, &settings).unwrap();
+                assert!(kd.resolution.converged);
+                (nodes, kd.distance.unwrap(), kd.resolution.cell)
+            })
+            .collect();
+        seq.push((41, g.kernel.distance.unwrap(), g.kernel.resolution.cell));
+        for w in seq.windows(2) {
+            assert!(w[1].2 < w[0].2, "{seq:?}");
+        }
+        assert!(seq[0].2 > 2.4 * seq[3].2, "{seq:?}");
+        for &(nodes, l, h) in &seq {
+            assert!(
+                l >= lo - BELOW * h,
+                "{nodes}: L* {l} below [{lo}, {hi}] by > h/4, h = {h}"
+            );
+            assert!(
+                l <= hi + ABOVE * h,
+                "{nodes}: L* {l} above [{lo}, {hi}] by > h/8, h = {h}"
+            );
         }
     }
 

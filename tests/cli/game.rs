@@ -8,11 +8,14 @@ use crate::common::*;
 use std::path::PathBuf;
 
 /// The fields the issue lists, the ordering straight ≤ antagonistic ≤ kernel ≤ fixed sense ≤
-/// guaranteed within the kernel's reported cell, `straight` equal to `vigil bound`'s exact
-/// distance, and `paper_unsafe` saying what the numbers say.
+/// guaranteed with the kernel within its read-out error of the exact bracket [antagonistic,
+/// fixed sense] — at most a quarter of its reported cell below it and an eighth above (the
+/// tolerances of `game::tests::ordering_of_every_bound`) — `straight` equal to `vigil
+/// bound`'s exact distance, and `paper_unsafe` saying what the numbers say. The first case
+/// is the README's example (`--grid 41`).
 #[test]
 fn free_space_game_json_has_the_fields_and_the_ordering() {
-    for (vt, t0, t1) in [("0.5", "0", "90"), ("0.75", "90", "270")] {
+    for (vt, t0, t1, grid) in [("0.5", "0", "90", "41"), ("0.75", "90", "270", "25")] {
         let common = [
             "--vt",
             vt,
@@ -27,7 +30,7 @@ fn free_space_game_json_has_the_fields_and_the_ordering() {
         ];
         let mut args = vec!["game"];
         args.extend(common);
-        args.extend(["--grid", "25", "--format", "json"]);
+        args.extend(["--grid", grid, "--format", "json"]);
         let g = json(&args);
         let straight = num(&g["straight"]["distance"]);
         let paper = num(&g["paper"]["distance"]);
@@ -37,13 +40,13 @@ fn free_space_game_json_has_the_fields_and_the_ordering() {
         let upper = num(&g["guaranteed"]["upper"]);
         let res = &g["kernel"]["resolution"];
         let cell = num(&res["cell"]);
-        assert_eq!(res["nodes"], 25);
+        assert_eq!(res["nodes"].as_u64().unwrap(), grid.parse::<u64>().unwrap());
         assert!(res["converged"].as_bool().unwrap());
         assert!(cell > 0.0 && num(&res["angle_cell_deg"]) > 0.0);
         let ctx = format!("vt {vt}, θ {t0} → {t1}: {g}");
         assert!(straight <= anta * (1.0 + 1e-3), "{ctx}");
-        assert!(anta <= kernel + cell, "{ctx}");
-        assert!(kernel <= fixed + cell, "{ctx}");
+        assert!(anta <= kernel + 0.25 * cell, "{ctx}");
+        assert!(kernel <= fixed + 0.125 * cell, "{ctx}");
         assert!(fixed <= upper * (1.0 + 1e-9), "{ctx}");
         assert_eq!(g["paper_unsafe"].as_bool().unwrap(), paper < fixed, "{ctx}");
         assert!(!g["fixed_sense"]["path"].as_array().unwrap().is_empty());
