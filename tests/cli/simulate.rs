@@ -15,7 +15,9 @@ const MOTIONS: [&str; 5] = [
 
 #[test]
 fn the_json_report_has_the_outcome_the_invariants_and_the_motion_counts() {
-    // The seed's Fig. 6 rectangle: the straight target escapes.
+    // The seed's Fig. 6 rectangle: the straight target escapes, for reason `speed`: no free
+    // rod angle lies within one step's reach (the library's
+    // `the_straight_adversary_escapes_in_the_rectangle` re-derives that it is forced).
     let j = json(&[
         "simulate",
         "problems/rectangle.toml",
@@ -27,8 +29,7 @@ fn the_json_report_has_the_outcome_the_invariants_and_the_motion_counts() {
     assert_eq!(j["outcome"], "escaped");
     let t = num(&j["escape"]["time"]);
     assert!(t > 0.0 && t < 60.0);
-    assert!(["occluded", "collision", "distance", "speed"]
-        .contains(&j["escape"]["reason"].as_str().unwrap()));
+    assert_eq!(j["escape"]["reason"], "speed");
     // Steps until the escape, each counted once under its motion.
     let counted: u64 = MOTIONS
         .iter()
