@@ -199,6 +199,8 @@ pub enum Parameter {
     TargetY,
     /// A state's rod angle in radians (`rod angle`).
     RodAngle,
+    /// A target's approach heading in radians (`approach heading`).
+    ApproachHeading,
     /// Directions of an escape-distance locus (`locus directions`).
     LocusDirections,
     /// An escape point (`escape point`).
@@ -350,6 +352,7 @@ impl fmt::Display for Parameter {
             P::TargetX => "target x",
             P::TargetY => "target y",
             P::RodAngle => "rod angle",
+            P::ApproachHeading => "approach heading",
             P::LocusDirections => "locus directions",
             P::EscapePoint => "escape point",
             P::Grid | P::HeatMapGrid => "grid",

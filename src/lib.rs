@@ -20,6 +20,8 @@
 //! * [`nonholonomic`] — the differential-drive observer: speed bounds α and β, admissible
 //!   wheel–rod angles, the strategy u2 = u3, the corner rule and the corner adversary
 //!   (`vigil diffdrive`).
+//! * [`obstacle`] — escape distances among obstacles: time windows from the rod's free sets
+//!   along a straight run, the bracket on L_obs (`vigil table FILE`).
 //! * [`problem`] — problem files (`problems/*.toml`): workspace, speeds, rod length, known
 //!   paths, declared escape points, initial configuration; validated with file, line, field.
 //! * [`geometry`] — the workspace and the rod's free angles: exact free arcs with contact
@@ -56,6 +58,7 @@ pub mod error;
 pub mod game;
 pub mod geometry;
 pub mod nonholonomic;
+pub mod obstacle;
 pub mod path;
 pub mod plane;
 pub mod plot;

@@ -163,6 +163,7 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         | P::TargetX
         | P::TargetY
         | P::RodAngle
+        | P::ApproachHeading
         | P::LocusDirections
         | P::EscapePoint
         | P::Rates

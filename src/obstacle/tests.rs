@@ -1,0 +1,204 @@
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+use super::*;
+use crate::bounds::Goal;
+use crate::geometry::intersect_arcs;
+use crate::plane::SafeArc;
+use crate::socp::{self, SenseChoice, SocpOutcome, SocpSettings};
+
+fn arc(start_deg: f64, end_deg: f64) -> FreeArc {
+    let (s, e) = (start_deg.to_radians(), end_deg.to_radians());
+    let mut v = Vec::new();
+    intersect_arcs(&FreeArc::FULL, s, e - s, &mut v);
+    v.pop().unwrap()
+}
+
+fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Vec2> {
+    vec![
+        Vec2::new(x0, y0),
+        Vec2::new(x1, y0),
+        Vec2::new(x1, y1),
+        Vec2::new(x0, y1),
+    ]
+}
+
+fn bracket(o: &ObstacleOutcome) -> &ObstacleBracket {
+    match o {
+        ObstacleOutcome::Bracket(b) => b,
+        other => panic!("expected a bracket, got {}", other.name()),
+    }
+}
+
+/// An obstacle far from the run and the rod changes nothing (to 1e-9 relative) over a grid
+/// of headings and rod angles; and in free space the bracket agrees with the SOCPs' (Clarabel)
+/// to their tolerance and contains the exact closed form.
+#[test]
+fn far_obstacle_changes_nothing() {
+    let kin = Kinematics::new(0.6, 1.0, 1.0).unwrap();
+    let far = Environment::new(1.0, None, vec![rect(200.0, 200.0, 201.0, 203.0)]).unwrap();
+    let open = Environment::new(1.0, None, vec![]).unwrap();
+    let (sf, so) = (Scene::new(&far, &kin).unwrap(), Scene::new(&open, &kin).unwrap());
+    let safe = [arc(20.0, 80.0)];
+    let st = ObstacleSettings::default();
+    let socp_settings = SocpSettings::default();
+    for hk in 0..6 {
+        let h = 0.37 + hk as f64 * TAU / 6.0;
+        for pk in 0..6 {
+            let phi = 1.1 + pk as f64 * TAU / 6.0;
+            let a = sf.bracket(Vec2::new(1.0, 2.0), h, phi, &safe, &st).unwrap();
+            let b = so.bracket(Vec2::new(1.0, 2.0), h, phi, &safe, &st).unwrap();
+            let (a, b) = (bracket(&a), bracket(&b));
+            let rel = |x: f64, y: f64| (x - y).abs() <= 1e-9 * y.abs().max(1e-300);
+            assert!(rel(a.lower, b.lower) && rel(a.upper, b.upper), "h {h} φ {phi}");
+            assert!(rel(a.windows_lower, b.windows_lower));
+            let (_, exact) = fastest_rotation(&kin, phi, h, &safe).unwrap();
+            assert!(a.windows_lower <= exact.distance * (1.0 + 1e-12));
+            assert!(exact.distance <= a.upper * (1.0 + 1e-12));
+            let theta0 = phi + FRAC_PI_2 - h;
+            let g = SafeArc::new(safe[0].start() + FRAC_PI_2 - h, safe[0].end() + FRAC_PI_2 - h)
+                .unwrap();
+            let s = socp::free_space(&kin, theta0, Goal::Arc(g), SenseChoice::Fastest, &socp_settings)
+                .unwrap();
+            let SocpOutcome::Bracket(s) = s else { panic!("free space has a bracket") };
+            let tol = 1e-6 * exact.distance.max(1e-3);
+            assert!((s.upper.distance - a.upper).abs() <= tol, "{} vs {}", s.upper.distance, a.upper);
+            assert!((s.lower.distance - a.windows_lower).abs() <= tol);
+        }
+    }
+}
+
+/// The wall scene: a long wall parallel to the run at x ∈ [0.5, 0.7] blocks every rod angle
+/// within 60° of +x at every position of the run, so the short (negative) sense from 70° to
+/// the arc [280°, 290°] is impossible and L_obs is the positive-sense free-space distance.
+fn wall_scene(scale: f64) -> (Environment, Kinematics) {
+    let r = rect(0.5, -50.0, 0.7, 50.0);
+    let r: Vec<Vec2> = r.iter().map(|v| v * scale).collect();
+    let env = Environment::new(scale, None, vec![r]).unwrap();
+    (env, Kinematics::new(0.5 * scale, scale, scale).unwrap())
+}
+
+#[test]
+fn wall_blocking_the_short_sense_gives_the_long_sense_closed_form() {
+    let (env, kin) = wall_scene(1.0);
+    let scene = Scene::new(&env, &kin).unwrap();
+    let safe = [arc(280.0, 290.0)];
+    let (h, phi) = (FRAC_PI_2, 70f64.to_radians());
+    let out = scene.bracket(Vec2::zeros(), h, phi, &safe, &ObstacleSettings::default()).unwrap();
+    let b = bracket(&out);
+    let g = SafeArc::new(safe[0].start(), safe[0].end()).unwrap();
+    let long = kin.in_sense(phi, Goal::Arc(g), Sense::Positive).distance;
+    let short = kin.in_sense(phi, Goal::Arc(g), Sense::Negative).distance;
+    assert!(short < 0.8 * long, "the blocked sense is the faster one in free space");
+    assert!(b.lower <= long * (1.0 + 1e-12) && long <= b.upper * (1.0 + 1e-12), "{b:?}");
+    assert!((b.upper - b.lower) / long < 1e-3);
+    assert_eq!(b.sense, Sense::Positive);
+}
+
+/// Units do not matter: the wall scene in millimetres gives the same numbers × 1000.
+#[test]
+fn wall_scene_in_millimetres() {
+    let safe = [arc(280.0, 290.0)];
+    let (h, phi) = (FRAC_PI_2, 70f64.to_radians());
+    let st = ObstacleSettings::default();
+    let (env, kin) = wall_scene(1.0);
+    let m = bracket(&Scene::new(&env, &kin).unwrap().bracket(Vec2::zeros(), h, phi, &safe, &st).unwrap()).clone();
+    let (env, kin) = wall_scene(1000.0);
+    let mm = bracket(&Scene::new(&env, &kin).unwrap().bracket(Vec2::zeros(), h, phi, &safe, &st).unwrap()).clone();
+    assert!((mm.lower / 1000.0 - m.lower).abs() <= 1e-9 * m.lower);
+    assert!((mm.upper / 1000.0 - m.upper).abs() <= 1e-9 * m.upper);
+    assert!((mm.schedule.time - m.schedule.time).abs() <= 1e-9 * m.schedule.time);
+}
+
+/// In a box narrower than the rod, a rod angle through its walls at every position of the
+/// run is `blocked`, and a safe arc that needs the rod to pass the horizontal `escapes`;
+/// beside a wall that ends, the same rod angle is free beyond its end (a bracket from there).
+#[test]
+fn blocked_and_escapes() {
+    let kin = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let st = ObstacleSettings::default();
+    let boxed = Environment::new(1.0, Some(rect(-0.9, -30.0, 0.9, 30.0)), vec![]).unwrap();
+    let scene = Scene::new(&boxed, &kin).unwrap();
+    let out = scene.bracket(Vec2::zeros(), FRAC_PI_2, 0.0, &[arc(80.0, 100.0)], &st).unwrap();
+    assert_eq!(out.name(), "blocked");
+    let out = scene
+        .bracket(Vec2::zeros(), FRAC_PI_2, FRAC_PI_2, &[arc(260.0, 280.0)], &st)
+        .unwrap();
+    assert_eq!(out.name(), "escapes");
+    let (env, kin) = wall_scene(1.0);
+    let scene = Scene::new(&env, &kin).unwrap();
+    let out = scene.bracket(Vec2::zeros(), FRAC_PI_2, 0.0, &[arc(100.0, 120.0)], &st).unwrap();
+    let b = bracket(&out);
+    // The rod at 0° is free once the target is below the wall's end, 50 from E.
+    assert!((b.lower - 50.0).abs() < 1e-6 && b.upper >= b.lower && b.upper < 50.1);
+}
+
+/// An independent computation: earliest arrival over (time left, rod angle) on a grid of
+/// `m` angle cells, moving one cell at the maximal rate (time dφ/|ω| at the cell's middle)
+/// or waiting in steps of `wait` while the rod is free; returns Vt times the least time left
+/// at which the start cell is reached.
+fn reachability(env: &Environment, kin: &Kinematics, h: f64, phi0: f64, safe: &FreeArc, m: usize) -> f64 {
+    let dphi = TAU / m as f64;
+    let wait = 0.5 * dphi / (kin.vo() + kin.vt());
+    let target = |s: f64| -unit(h) * (kin.vt() * s);
+    let free = |c: usize, s: f64| env.is_free(target(s), c as f64 * dphi);
+    let start = ((crate::plane::wrap_2pi(phi0) / dphi).round() as usize) % m;
+    let mut best = vec![f64::INFINITY; m];
+    let mut heap = BinaryHeap::new();
+    for c in 0..m {
+        if safe.contains(c as f64 * dphi) && free(c, 0.0) {
+            best[c] = 0.0;
+            heap.push(Reverse((0u64, c)));
+        }
+    }
+    let key = |s: f64| (s * 1e12) as u64;
+    while let Some(Reverse((ks, c))) = heap.pop() {
+        let s = ks as f64 / 1e12;
+        if s > best[c] + 1e-15 {
+            continue;
+        }
+        if c == start {
+            return kin.vt() * s;
+        }
+        // Depart (in reversed time) now or after waiting while free.
+        let mut depart = s;
+        for _ in 0..400 {
+            for (next, sense) in [((c + 1) % m, Sense::Negative), ((c + m - 1) % m, Sense::Positive)] {
+                // Forward in time the rod turns from `next` to `c`.
+                let mid = (c as f64 + if next == (c + 1) % m { 0.5 } else { -0.5 }) * dphi;
+                let rate = kin.max_rate(mid + FRAC_PI_2 - h, sense).abs();
+                let t = depart + dphi / rate;
+                if t < best[next] && free(next, t) && env.is_free(target(t), mid) {
+                    best[next] = t;
+                    heap.push(Reverse((key(t), next)));
+                }
+            }
+            depart += wait;
+            if !free(c, depart) {
+                break;
+            }
+        }
+    }
+    f64::INFINITY
+}
+
+/// The bracket agrees with the reachability on (time left, rod angle) within the latter's
+/// resolution, which is refined until it stops moving (two refinements agree to 1 %).
+#[test]
+fn bracket_agrees_with_reachability() {
+    let kin = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    // A pillar beside the run, which the rod must wait out or pass.
+    let pillar = Environment::new(1.0, None, vec![rect(-1.2, -2.0, -0.6, -1.4)]).unwrap();
+    let scene = Scene::new(&pillar, &kin).unwrap();
+    let st = ObstacleSettings::default();
+    for (phi_deg, arc_deg) in [(200.0, (20.0, 40.0)), (150.0, (300.0, 320.0))] {
+        let safe = arc(arc_deg.0, arc_deg.1);
+        let phi = f64::to_radians(phi_deg);
+        let b = bracket(&scene.bracket(Vec2::zeros(), FRAC_PI_2, phi, &[safe], &st).unwrap()).clone();
+        let coarse = reachability(&pillar, &kin, FRAC_PI_2, phi, &safe, 720);
+        let fine = reachability(&pillar, &kin, FRAC_PI_2, phi, &safe, 1440);
+        assert!((coarse - fine).abs() <= 0.01 * fine, "refinement moves: {coarse} → {fine}");
+        assert!(fine >= b.lower * 0.99 && fine <= b.upper * 1.01, "{fine} vs [{}, {}]", b.lower, b.upper);
+    }
+}
