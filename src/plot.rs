@@ -25,6 +25,7 @@ mod decomposition;
 mod engine;
 mod game;
 mod map;
+mod obstacle;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -39,6 +40,7 @@ pub use map::{
     diffdrive_run_chart, motion_colour, trajectory_chart, MAX_NUMBERED_ESCAPE_POINTS,
     MAX_TRAJECTORY_POINTS, OBSTACLE_FILL, OUTLINE, ROD_SNAPSHOTS,
 };
+pub use obstacle::{obstacle_chart, ObstacleSeries};
 use plotters::coord::types::RangedCoordf64;
 
 use crate::error::{Error, Parameter, Result};

@@ -1,5 +1,8 @@
 //! `vigil table`: escape distances over sweeps of angles and speeds; also the rows and the
-//! figure of `vigil plot bounds` and of `plot all`'s main figure.
+//! figure of `vigil plot bounds` and of `plot all`'s main figure; with a problem file, the
+//! table among its obstacles (`table_file`).
+
+use std::path::PathBuf;
 
 use vigil::game::BracketSettings;
 use vigil::plot;
@@ -25,6 +28,22 @@ const LSTAR_BAR_ROWS: usize = 10;
     "Also draw L against θ₁ (or θ₀) for each parameter set to this SVG file"
 )))]
 pub struct Args {
+    /// Problem file (TOML): the escape-distance table among its obstacles, per escape point,
+    /// approach heading and rod angle (the free-space sweep flags do not apply).
+    pub file: Option<PathBuf>,
+    /// With FILE: the escape points (indices as `vigil decompose` numbers them), default all.
+    #[arg(long, value_delimiter = ',', requires = "file")]
+    pub point: Vec<usize>,
+    /// With FILE: approach headings in degrees (the target runs at the point along this
+    /// heading).
+    #[arg(long = "heading-deg", value_parser = parse_sweep, allow_hyphen_values = true, requires = "file")]
+    pub heading_deg: Option<NumberList>,
+    /// With FILE: absolute rod angles in degrees at the start.
+    #[arg(long = "rod-deg", value_parser = parse_sweep, allow_hyphen_values = true, requires = "file")]
+    pub rod_deg: Option<NumberList>,
+    /// With FILE and --format json: add each row's upper schedule.
+    #[arg(long, requires = "file")]
+    pub schedule: bool,
     /// Initial relative angles θ₀ in degrees.
     #[arg(long = "theta0-deg", default_value_t = Args::default().theta0_deg, value_parser = parse_sweep, allow_hyphen_values = true)]
     pub theta0_deg: NumberList,
@@ -63,6 +82,11 @@ impl Default for Args {
     /// The defaults of the command line.
     fn default() -> Self {
         Args {
+            file: None,
+            point: Vec::new(),
+            heading_deg: None,
+            rod_deg: None,
+            schedule: false,
             theta0_deg: NumberList::of(&[0.0]),
             theta1_deg: NumberList::range(15.0, 360.0, 15.0),
             ratio: None,
@@ -132,6 +156,9 @@ impl Args {
 /// # Errors
 /// See [`Failure`].
 pub fn run(a: &Args) -> Result<(), Failure> {
+    if let Some(file) = &a.file {
+        return run_file(a, file);
+    }
     let rows = a.rows()?;
     if let Some(path) = &a.svg.svg {
         write_file(path, chart(&rows, a.socp.headings)?.as_bytes())?;
@@ -174,4 +201,115 @@ fn chart_title(rows: &[Row], n: usize) -> String {
             fixed.join(", ")
         )
     }
+}
+
+/// Default approach headings of `vigil table FILE` (degrees): every 15°.
+const FILE_HEADINGS: (f64, f64, f64) = (0.0, 345.0, 15.0);
+
+/// Default rod angles of `vigil table FILE` (degrees): every 30°.
+const FILE_RODS: (f64, f64, f64) = (0.0, 330.0, 30.0);
+
+/// `vigil table FILE`: the table among the file's obstacles.
+///
+/// # Errors
+/// See [`Failure`].
+fn run_file(a: &Args, file: &std::path::Path) -> Result<(), Failure> {
+    use vigil::decomposition::{self, DecompositionSettings};
+    use vigil::obstacle::{table as obs, ObstacleSettings, Scene};
+    if a.schedule && a.output.format() != report::Format::Json {
+        return Err(Failure::Usage("--schedule needs --format json".into()));
+    }
+    let problem = vigil::problem::Problem::load(file)?;
+    let env = &problem.environment;
+    let d = decomposition::decompose_with(env, &DecompositionSettings::default())?;
+    let points = decomposition::escape_points(env, &d, &problem.escape_points);
+    let chosen: Vec<usize> = if a.point.is_empty() {
+        (0..points.len()).collect()
+    } else {
+        a.point.clone()
+    };
+    if let Some(bad) = chosen.iter().find(|&&i| i >= points.len()) {
+        return Err(Failure::Usage(format!(
+            "--point {bad}: {} has {} escape points (0 to {})",
+            file.display(),
+            points.len(),
+            points.len().saturating_sub(1)
+        )));
+    }
+    let list = |l: &Option<NumberList>, (a0, a1, st): (f64, f64, f64)| {
+        l.clone().unwrap_or_else(|| NumberList::range(a0, a1, st))
+    };
+    let (headings, rods) = (
+        list(&a.heading_deg, FILE_HEADINGS),
+        list(&a.rod_deg, FILE_RODS),
+    );
+    let mut inputs: Vec<obs::RowInput> = Vec::new();
+    for &point in &chosen {
+        for &heading_deg in headings.values() {
+            for &rod_deg in rods.values() {
+                inputs.push(obs::RowInput {
+                    point,
+                    heading_deg,
+                    rod_deg,
+                });
+            }
+        }
+    }
+    if inputs.len() > vigil::table::MAX_ROWS {
+        return Err(Failure::Usage(format!(
+            "{} rows: at most {} (fewer points, headings or rod angles)",
+            inputs.len(),
+            vigil::table::MAX_ROWS
+        )));
+    }
+    let settings = ObstacleSettings {
+        headings: a.socp.headings,
+        ..ObstacleSettings::default()
+    };
+    let scene = Scene::new(env, &problem.kinematics)?;
+    let rows = if inputs.len() >= LSTAR_BAR_ROWS {
+        let bar = Bar::new("rows");
+        let rows = obs::compute(&scene, &points, &inputs, &settings, Some(&bar));
+        bar.finish();
+        rows
+    } else {
+        obs::compute(&scene, &points, &inputs, &settings, None)
+    }?;
+    if let Some(path) = &a.svg.svg {
+        write_file(
+            path,
+            file_chart(&rows, &problem.name, rods.values()[0])?.as_bytes(),
+        )?;
+    }
+    let t = obs::Table {
+        rows: &rows,
+        schedule: a.schedule,
+    };
+    to_stdout(|out| report::write(out, &t, a.output.format()))
+}
+
+/// The figure of `vigil table FILE`: per escape point, L_obs (upper) and the free-space L
+/// against the approach heading, at the first rod angle.
+///
+/// # Errors
+/// As [`plot::obstacle_chart`].
+fn file_chart(rows: &[vigil::obstacle::table::Row], name: &str, rod: f64) -> Result<String, Error> {
+    let mut series: Vec<plot::ObstacleSeries> = Vec::new();
+    for r in rows.iter().filter(|r| r.rod_deg == rod) {
+        if series
+            .last()
+            .is_none_or(|s| s.label != format!("point {}", r.point))
+        {
+            series.push(plot::ObstacleSeries {
+                label: format!("point {}", r.point),
+                points: Vec::new(),
+            });
+        }
+        if let Some(s) = series.last_mut() {
+            s.points
+                .push((r.heading_deg, r.free_distance, r.obstacle_upper()));
+        }
+    }
+    let title = format!("{name}: escape distance against the approach heading, rod at {rod}°");
+    plot::obstacle_chart(&series, &title)
 }

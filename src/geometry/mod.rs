@@ -65,8 +65,8 @@ pub use arcs::{FreeArc, FreeArcs};
 pub use curves::{CriticalCurve, CurveKind};
 pub use environment::{Environment, Polygon, ReflexVertex};
 pub(crate) use frame::Frame;
-pub use run::RunInterval;
 pub(crate) use run::intersect as intersect_intervals;
+pub use run::RunInterval;
 pub use sweep::{RodConfig, SweepOutcome};
 pub use validate::{check_layout, check_polygon, LayoutIssue, PolygonIssue};
 

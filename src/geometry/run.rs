@@ -19,11 +19,12 @@
 //! points (isolated free points may be kept): a superset of the free ρ, as a *necessary*
 //! window must be.
 //!
-//! For a fan, P is the triangle T(ρ) + conv{0, ℓ·u(φa − η), ℓ·u(φb + η)},
-//! ℓ = Lss·(1 + η) / cos((φb − φa)/2 + η), η = 10⁻⁹: it contains every rod of the fan, and every
-//! rod point but the target in its interior. Where no edge meets the triangle's interior,
-//! that interior lies in one face of the workspace; if a point of it is free (tested at the
-//! middle of each interval), every rod of the fan is free. The open intervals are widened by
+//! For a fan, P is the triangle T(ρ) + conv{0, ℓ·u(φa), ℓ·u(φb)}, ℓ = Lss / cos((φb − φa)/2):
+//! it contains every rod of the fan (the arc lies inside the chord's tangent line). Where no
+//! edge meets the triangle's interior, that interior lies in one face of the workspace; if a
+//! point of it is free (tested at the middle of each interval), the interior is free space
+//! and every rod of the fan, lying in its closure, is in the closed free space (touching a
+//! wall along the fan's side is allowed, as for a single rod). The open intervals are widened by
 //! 10⁻⁹·Lss so that rounding errs on the blocked side: a subset of the free ρ, as a
 //! *sufficient* window must be.
 
@@ -74,12 +75,11 @@ impl Environment {
 
     /// [`Environment::fan_free_along_run`] for a fan no wider than [`MAX_FAN`].
     fn fan_part(&self, end: Vec2, heading: f64, a: f64, b: f64) -> Vec<RunInterval> {
-        let eta = 1e-9;
-        let half = 0.5 * (b - a) + eta;
-        let reach = self.lss() * (1.0 + eta) / half.cos();
-        let shape = [Vec2::zeros(), unit(a - eta) * reach, unit(b + eta) * reach];
+        let reach = self.lss() / (0.5 * (b - a)).cos();
+        let shape = [Vec2::zeros(), unit(a) * reach, unit(b) * reach];
         let inner = (shape[1] + shape[2]) / 3.0;
         let blocked = self.blocked_along(end, heading, &shape, SLACK * self.lss());
+        // The shape's interior (its centroid) must be free space; the target may touch.
         let test = |p: Vec2| {
             self.locate(p + inner) == PointLocation::Free
                 && self.locate(p) != PointLocation::Forbidden
@@ -179,7 +179,9 @@ fn hull(pts: &[Vec2]) -> Vec<Vec2> {
     for pass in 0..2 {
         let start = h.len();
         for &q in &p {
-            while h.len() >= start + 2 && cross(h[h.len() - 1] - h[h.len() - 2], q - h[h.len() - 2]) <= 0.0 {
+            while h.len() >= start + 2
+                && cross(h[h.len() - 1] - h[h.len() - 2], q - h[h.len() - 2]) <= 0.0
+            {
                 h.pop();
             }
             h.push(q);
@@ -202,11 +204,13 @@ fn clip_open(h: &[Vec2], origin: Vec2, dir: Vec2) -> Option<RunInterval> {
     for k in 0..h.len() {
         let (p, q) = (h[k], h[(k + 1) % h.len()]);
         let e = q - p;
-        // Inside: cross(e, x − p) > 0, i.e. c0 + ρ·c1 > 0.
+        // Inside: cross(e, x − p) > 0, i.e. c0 + ρ·c1 > 0. A ray parallel to a side within
+        // rounding of it runs along the boundary: not inside.
         let c0 = cross(e, origin - p);
         let c1 = cross(e, dir);
-        if c1.abs() <= 1e-300 {
-            if c0 <= 0.0 {
+        let scale = e.norm() * (origin - p).norm().max(e.norm());
+        if c1.abs() <= 1e-13 * e.norm() {
+            if c0 <= 1e-13 * scale {
                 return None;
             }
         } else if c1 > 0.0 {
@@ -305,7 +309,9 @@ mod tests {
                     let rho = 0.0031 * k as f64;
                     let p = end - unit(heading) * rho;
                     let inside = iv.iter().any(|&(a, b)| rho >= a - 1e-7 && rho <= b + 1e-7);
-                    let near = iv.iter().any(|&(a, b)| (rho - a).abs() < 1e-6 || (rho - b).abs() < 1e-6);
+                    let near = iv
+                        .iter()
+                        .any(|&(a, b)| (rho - a).abs() < 1e-6 || (rho - b).abs() < 1e-6);
                     if !near {
                         assert_eq!(inside, env.is_free(p, phi), "h {heading} φ {phi} ρ {rho}");
                     }
@@ -338,7 +344,10 @@ mod tests {
                 }
             }
         }
-        assert!(kept > 100_000, "the fan sets are not trivially empty: {kept}");
+        assert!(
+            kept > 100_000,
+            "the fan sets are not trivially empty: {kept}"
+        );
     }
 
     /// A fan pointing into the square from its left is blocked from where the rod reaches it.
@@ -348,7 +357,7 @@ mod tests {
         // Target running at (1.5, 0) with heading 0, T(ρ) = (1.5 − ρ, 0); rods toward +x.
         let fan = env.fan_free_along_run(Vec2::new(1.5, 0.0), 0.0, -0.01, 0.01);
         // The rod reaches x = 2 when the target is at x ≥ 1 (ρ ≤ 0.5); the enclosing
-        // triangle reaches 1 + 10⁻⁹ along the middle rod.
+        // triangle reaches exactly 1 along the middle rod.
         assert_eq!(fan.len(), 1);
         assert!((fan[0].0 - 0.5).abs() < 1e-8, "{fan:?}");
         assert!(fan[0].1.is_infinite());

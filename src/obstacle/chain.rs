@@ -56,7 +56,10 @@ pub(super) fn upper(steps: &[Set], dwell: &[Set], y: &[f64]) -> Option<Vec<(f64,
     let mut d: Vec<Set> = vec![Vec::new(); n];
     b[n] = vec![(0.0, f64::INFINITY)];
     for j in (0..n).rev() {
-        let shifted: Set = b[j + 1].iter().map(|&(lo, hi)| (lo + y[j], hi + y[j])).collect();
+        let shifted: Set = b[j + 1]
+            .iter()
+            .map(|&(lo, hi)| (lo + y[j], hi + y[j]))
+            .collect();
         let fits: Set = steps[j]
             .iter()
             .filter(|&&(lo, hi)| lo + y[j] <= hi)

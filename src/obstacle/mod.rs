@@ -31,6 +31,7 @@
 
 mod chain;
 mod check;
+pub mod table;
 #[cfg(test)]
 mod tests;
 
@@ -43,7 +44,7 @@ use crate::decomposition::fastest_rotation;
 use crate::error::{require_finite, Error, Parameter, Result};
 use crate::geometry::{Environment, FreeArc, RunInterval};
 use crate::plane::{unit, unit_perp, Sense, Vec2};
-use crate::socp::{Schedule, ScheduleNode, MAX_HEADINGS};
+use crate::socp::{Schedule, MAX_HEADINGS};
 use chain::Set;
 
 /// Settings of the obstacle bracket, with documented defaults.
@@ -299,7 +300,9 @@ impl Run<'_> {
 
     /// Distances to go → times left.
     fn times(&self, set: Vec<RunInterval>) -> Set {
-        set.into_iter().map(|(a, b)| (a / self.k, b / self.k)).collect()
+        set.into_iter()
+            .map(|(a, b)| (a / self.k, b / self.k))
+            .collect()
     }
 
     /// The necessary window of heading `phi` (times left).
@@ -343,11 +346,7 @@ impl Run<'_> {
         let y: Vec<f64> = (0..n)
             .map(|j| grid.dphi * 0.5 * (slowness[j] + slowness[j + 1]))
             .collect();
-        let g: Vec<Set> = grid
-            .phis
-            .windows(2)
-            .map(|w| self.fan(w[0], w[1]))
-            .collect();
+        let g: Vec<Set> = grid.phis.windows(2).map(|w| self.fan(w[0], w[1])).collect();
         let times = if n == 0 {
             // Already on the arc: done at arrival if the rod is free there.
             self.env
@@ -371,7 +370,11 @@ impl Run<'_> {
 fn min_step(a: Vec2, c: Vec2, k: f64) -> f64 {
     let (ac, cc, q) = (a.dot(&c), c.norm_squared(), 1.0 - k * k);
     let root = (ac * ac + q * cc).sqrt();
-    let x = if ac >= 0.0 { (ac + root) / q } else { cc / (root - ac) };
+    let x = if ac >= 0.0 {
+        (ac + root) / q
+    } else {
+        cc / (root - ac)
+    };
     x * (1.0 - 1e-12)
 }
 

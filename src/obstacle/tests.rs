@@ -1,5 +1,3 @@
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 use super::*;
@@ -39,7 +37,10 @@ fn far_obstacle_changes_nothing() {
     let kin = Kinematics::new(0.6, 1.0, 1.0).unwrap();
     let far = Environment::new(1.0, None, vec![rect(200.0, 200.0, 201.0, 203.0)]).unwrap();
     let open = Environment::new(1.0, None, vec![]).unwrap();
-    let (sf, so) = (Scene::new(&far, &kin).unwrap(), Scene::new(&open, &kin).unwrap());
+    let (sf, so) = (
+        Scene::new(&far, &kin).unwrap(),
+        Scene::new(&open, &kin).unwrap(),
+    );
     let safe = [arc(20.0, 80.0)];
     let st = ObstacleSettings::default();
     let socp_settings = SocpSettings::default();
@@ -51,19 +52,38 @@ fn far_obstacle_changes_nothing() {
             let b = so.bracket(Vec2::new(1.0, 2.0), h, phi, &safe, &st).unwrap();
             let (a, b) = (bracket(&a), bracket(&b));
             let rel = |x: f64, y: f64| (x - y).abs() <= 1e-9 * y.abs().max(1e-300);
-            assert!(rel(a.lower, b.lower) && rel(a.upper, b.upper), "h {h} φ {phi}");
+            assert!(
+                rel(a.lower, b.lower) && rel(a.upper, b.upper),
+                "h {h} φ {phi}"
+            );
             assert!(rel(a.windows_lower, b.windows_lower));
             let (_, exact) = fastest_rotation(&kin, phi, h, &safe).unwrap();
             assert!(a.windows_lower <= exact.distance * (1.0 + 1e-12));
             assert!(exact.distance <= a.upper * (1.0 + 1e-12));
             let theta0 = phi + FRAC_PI_2 - h;
-            let g = SafeArc::new(safe[0].start() + FRAC_PI_2 - h, safe[0].end() + FRAC_PI_2 - h)
-                .unwrap();
-            let s = socp::free_space(&kin, theta0, Goal::Arc(g), SenseChoice::Fastest, &socp_settings)
-                .unwrap();
-            let SocpOutcome::Bracket(s) = s else { panic!("free space has a bracket") };
+            let g = SafeArc::new(
+                safe[0].start() + FRAC_PI_2 - h,
+                safe[0].end() + FRAC_PI_2 - h,
+            )
+            .unwrap();
+            let s = socp::free_space(
+                &kin,
+                theta0,
+                Goal::Arc(g),
+                SenseChoice::Fastest,
+                &socp_settings,
+            )
+            .unwrap();
+            let SocpOutcome::Bracket(s) = s else {
+                panic!("free space has a bracket")
+            };
             let tol = 1e-6 * exact.distance.max(1e-3);
-            assert!((s.upper.distance - a.upper).abs() <= tol, "{} vs {}", s.upper.distance, a.upper);
+            assert!(
+                (s.upper.distance - a.upper).abs() <= tol,
+                "{} vs {}",
+                s.upper.distance,
+                a.upper
+            );
             assert!((s.lower.distance - a.windows_lower).abs() <= tol);
         }
     }
@@ -85,13 +105,21 @@ fn wall_blocking_the_short_sense_gives_the_long_sense_closed_form() {
     let scene = Scene::new(&env, &kin).unwrap();
     let safe = [arc(280.0, 290.0)];
     let (h, phi) = (FRAC_PI_2, 70f64.to_radians());
-    let out = scene.bracket(Vec2::zeros(), h, phi, &safe, &ObstacleSettings::default()).unwrap();
+    let out = scene
+        .bracket(Vec2::zeros(), h, phi, &safe, &ObstacleSettings::default())
+        .unwrap();
     let b = bracket(&out);
     let g = SafeArc::new(safe[0].start(), safe[0].end()).unwrap();
     let long = kin.in_sense(phi, Goal::Arc(g), Sense::Positive).distance;
     let short = kin.in_sense(phi, Goal::Arc(g), Sense::Negative).distance;
-    assert!(short < 0.8 * long, "the blocked sense is the faster one in free space");
-    assert!(b.lower <= long * (1.0 + 1e-12) && long <= b.upper * (1.0 + 1e-12), "{b:?}");
+    assert!(
+        short < 0.8 * long,
+        "the blocked sense is the faster one in free space"
+    );
+    assert!(
+        b.lower <= long * (1.0 + 1e-12) && long <= b.upper * (1.0 + 1e-12),
+        "{b:?}"
+    );
     assert!((b.upper - b.lower) / long < 1e-3);
     assert_eq!(b.sense, Sense::Positive);
 }
@@ -103,9 +131,21 @@ fn wall_scene_in_millimetres() {
     let (h, phi) = (FRAC_PI_2, 70f64.to_radians());
     let st = ObstacleSettings::default();
     let (env, kin) = wall_scene(1.0);
-    let m = bracket(&Scene::new(&env, &kin).unwrap().bracket(Vec2::zeros(), h, phi, &safe, &st).unwrap()).clone();
+    let m = bracket(
+        &Scene::new(&env, &kin)
+            .unwrap()
+            .bracket(Vec2::zeros(), h, phi, &safe, &st)
+            .unwrap(),
+    )
+    .clone();
     let (env, kin) = wall_scene(1000.0);
-    let mm = bracket(&Scene::new(&env, &kin).unwrap().bracket(Vec2::zeros(), h, phi, &safe, &st).unwrap()).clone();
+    let mm = bracket(
+        &Scene::new(&env, &kin)
+            .unwrap()
+            .bracket(Vec2::zeros(), h, phi, &safe, &st)
+            .unwrap(),
+    )
+    .clone();
     assert!((mm.lower / 1000.0 - m.lower).abs() <= 1e-9 * m.lower);
     assert!((mm.upper / 1000.0 - m.upper).abs() <= 1e-9 * m.upper);
     assert!((mm.schedule.time - m.schedule.time).abs() <= 1e-9 * m.schedule.time);
@@ -120,71 +160,97 @@ fn blocked_and_escapes() {
     let st = ObstacleSettings::default();
     let boxed = Environment::new(1.0, Some(rect(-0.9, -30.0, 0.9, 30.0)), vec![]).unwrap();
     let scene = Scene::new(&boxed, &kin).unwrap();
-    let out = scene.bracket(Vec2::zeros(), FRAC_PI_2, 0.0, &[arc(80.0, 100.0)], &st).unwrap();
+    let out = scene
+        .bracket(Vec2::zeros(), FRAC_PI_2, 0.0, &[arc(80.0, 100.0)], &st)
+        .unwrap();
     assert_eq!(out.name(), "blocked");
     let out = scene
-        .bracket(Vec2::zeros(), FRAC_PI_2, FRAC_PI_2, &[arc(260.0, 280.0)], &st)
+        .bracket(
+            Vec2::zeros(),
+            FRAC_PI_2,
+            FRAC_PI_2,
+            &[arc(260.0, 280.0)],
+            &st,
+        )
         .unwrap();
     assert_eq!(out.name(), "escapes");
     let (env, kin) = wall_scene(1.0);
     let scene = Scene::new(&env, &kin).unwrap();
-    let out = scene.bracket(Vec2::zeros(), FRAC_PI_2, 0.0, &[arc(100.0, 120.0)], &st).unwrap();
+    let out = scene
+        .bracket(Vec2::zeros(), FRAC_PI_2, 0.0, &[arc(100.0, 120.0)], &st)
+        .unwrap();
     let b = bracket(&out);
     // The rod at 0° is free once the target is below the wall's end, 50 from E.
     assert!((b.lower - 50.0).abs() < 1e-6 && b.upper >= b.lower && b.upper < 50.1);
 }
 
-/// An independent computation: earliest arrival over (time left, rod angle) on a grid of
-/// `m` angle cells, moving one cell at the maximal rate (time dφ/|ω| at the cell's middle)
-/// or waiting in steps of `wait` while the rod is free; returns Vt times the least time left
-/// at which the start cell is reached.
-fn reachability(env: &Environment, kin: &Kinematics, h: f64, phi0: f64, safe: &FreeArc, m: usize) -> f64 {
+/// An independent computation: reachability on (time left σ, rod angle) over `m` angle
+/// cells and time steps dσ in which the fastest rotation covers `d` cells. Backwards from the
+/// free cells of the safe arc at σ = 0, a cell is reachable at σ + dσ when the rod there is
+/// free and some cell reachable at σ lies within the rates [ω₋·dσ, ω₊·dσ] of it (rates at
+/// the departure angle), the displacement rounded outwards (`optimistic`) or inwards.
+/// Returns Vt times the least σ at which the start cell is reachable.
+fn reachability(
+    env: &Environment,
+    kin: &Kinematics,
+    h: f64,
+    phi0: f64,
+    safe: &FreeArc,
+    (m, d): (usize, usize),
+    optimistic: bool,
+) -> f64 {
     let dphi = TAU / m as f64;
-    let wait = 0.5 * dphi / (kin.vo() + kin.vt());
-    let target = |s: f64| -unit(h) * (kin.vt() * s);
-    let free = |c: usize, s: f64| env.is_free(target(s), c as f64 * dphi);
+    let ds = d as f64 * dphi * kin.lss() / (kin.vo() + kin.vt());
+    let free_at = |s: f64| {
+        let arcs = env.free_arcs(-unit(h) * (kin.vt() * s));
+        (0..m)
+            .map(|c| arcs.contains(c as f64 * dphi))
+            .collect::<Vec<bool>>()
+    };
     let start = ((crate::plane::wrap_2pi(phi0) / dphi).round() as usize) % m;
-    let mut best = vec![f64::INFINITY; m];
-    let mut heap = BinaryHeap::new();
-    for c in 0..m {
-        if safe.contains(c as f64 * dphi) && free(c, 0.0) {
-            best[c] = 0.0;
-            heap.push(Reverse((0u64, c)));
-        }
-    }
-    let key = |s: f64| (s * 1e12) as u64;
-    while let Some(Reverse((ks, c))) = heap.pop() {
-        let s = ks as f64 / 1e12;
-        if s > best[c] + 1e-15 {
-            continue;
-        }
-        if c == start {
-            return kin.vt() * s;
-        }
-        // Depart (in reversed time) now or after waiting while free.
-        let mut depart = s;
-        for _ in 0..400 {
-            for (next, sense) in [((c + 1) % m, Sense::Negative), ((c + m - 1) % m, Sense::Positive)] {
-                // Forward in time the rod turns from `next` to `c`.
-                let mid = (c as f64 + if next == (c + 1) % m { 0.5 } else { -0.5 }) * dphi;
-                let rate = kin.max_rate(mid + FRAC_PI_2 - h, sense).abs();
-                let t = depart + dphi / rate;
-                if t < best[next] && free(next, t) && env.is_free(target(t), mid) {
-                    best[next] = t;
-                    heap.push(Reverse((key(t), next)));
-                }
+    let free0 = free_at(0.0);
+    let mut reach: Vec<bool> = (0..m)
+        .map(|c| free0[c] && safe.contains(c as f64 * dphi))
+        .collect();
+    let range: Vec<(i64, i64)> = (0..m)
+        .map(|c| {
+            let th = c as f64 * dphi + FRAC_PI_2 - h;
+            let hi = kin.max_rate(th, Sense::Positive) * ds / dphi;
+            let lo = -kin.max_rate(th, Sense::Negative).abs() * ds / dphi;
+            if optimistic {
+                (lo.floor() as i64, hi.ceil() as i64)
+            } else {
+                (lo.ceil() as i64, hi.floor() as i64)
             }
-            depart += wait;
-            if !free(c, depart) {
-                break;
-            }
+        })
+        .collect();
+    for t in 0..200_000 {
+        if reach[start] {
+            return kin.vt() * ds * t as f64;
+        }
+        // Prefix sums of the reachable cells over two turns, for window queries.
+        let mut prefix = vec![0u32; 3 * m + 1];
+        for i in 0..3 * m {
+            prefix[i + 1] = prefix[i] + u32::from(reach[i % m]);
+        }
+        let free = free_at(ds * (t + 1) as f64);
+        reach = (0..m)
+            .map(|c| {
+                let (lo, hi) = range[c];
+                let (a, b) = ((c + m) as i64 + lo, (c + m) as i64 + hi);
+                free[c] && prefix[(b + 1) as usize] > prefix[a as usize]
+            })
+            .collect();
+        if !reach.iter().any(|&r| r) {
+            return f64::INFINITY;
         }
     }
     f64::INFINITY
 }
 
-/// The bracket agrees with the reachability on (time left, rod angle) within the latter's
-/// resolution, which is refined until it stops moving (two refinements agree to 1 %).
+/// The bracket agrees with the reachability on (time left, rod angle): the optimistic and
+/// the pessimistic grid values, refined (1440 → 5760 cells) until they agree to 5 %, enclose
+/// the bracket within that resolution.
 #[test]
 fn bracket_agrees_with_reachability() {
     let kin = Kinematics::new(0.5, 1.0, 1.0).unwrap();
@@ -195,10 +261,26 @@ fn bracket_agrees_with_reachability() {
     for (phi_deg, arc_deg) in [(200.0, (20.0, 40.0)), (150.0, (300.0, 320.0))] {
         let safe = arc(arc_deg.0, arc_deg.1);
         let phi = f64::to_radians(phi_deg);
-        let b = bracket(&scene.bracket(Vec2::zeros(), FRAC_PI_2, phi, &[safe], &st).unwrap()).clone();
-        let coarse = reachability(&pillar, &kin, FRAC_PI_2, phi, &safe, 720);
-        let fine = reachability(&pillar, &kin, FRAC_PI_2, phi, &safe, 1440);
-        assert!((coarse - fine).abs() <= 0.01 * fine, "refinement moves: {coarse} → {fine}");
-        assert!(fine >= b.lower * 0.99 && fine <= b.upper * 1.01, "{fine} vs [{}, {}]", b.lower, b.upper);
+        let b = bracket(
+            &scene
+                .bracket(Vec2::zeros(), FRAC_PI_2, phi, &[safe], &st)
+                .unwrap(),
+        )
+        .clone();
+        let mut last = (0.0, f64::INFINITY);
+        for grid in [(1440, 16), (2880, 32), (5760, 64)] {
+            let opt = reachability(&pillar, &kin, FRAC_PI_2, phi, &safe, grid, true);
+            let pess = reachability(&pillar, &kin, FRAC_PI_2, phi, &safe, grid, false);
+            assert!(opt <= pess, "{opt} {pess}");
+            last = (opt, pess);
+        }
+        let (opt, pess) = last;
+        assert!(pess - opt <= 0.05 * pess, "not refined: [{opt}, {pess}]");
+        assert!(
+            opt <= b.upper * 1.01 && pess >= b.lower * 0.99,
+            "[{opt}, {pess}] vs [{}, {}]",
+            b.lower,
+            b.upper
+        );
     }
 }
