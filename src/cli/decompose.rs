@@ -72,9 +72,17 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         ..ConditionSettings::default()
     };
     let kin = &problem.kinematics;
-    let assessment = state
+    let mut assessment = state
         .map(|s| decomposition::assess_with(kin, &points, s, &conditions))
         .transpose()?;
+    if let Some(st) = assessment.as_mut() {
+        let scene = vigil::obstacle::Scene::new(env, kin)?;
+        let settings = vigil::obstacle::ObstacleSettings {
+            headings: a.socp.headings,
+            ..vigil::obstacle::ObstacleSettings::default()
+        };
+        vigil::obstacle::assess(&scene, &points, st, &settings)?;
+    }
     let loci = match (&assessment, a.loci) {
         (Some(st), true) => Some(decomposition::escape_loci(
             kin,

@@ -299,6 +299,19 @@ pub struct EscapeDistance {
     pub socp_lower: Option<f64>,
     /// SOCP verified upper bound on L (when computed).
     pub socp_upper: Option<f64>,
+    /// The bracket among the obstacles (when computed: [`crate::obstacle::assess`]).
+    pub obstacle: Option<ObstacleSummary>,
+}
+
+/// The escape distance among the obstacles, free all the way ([`crate::obstacle`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ObstacleSummary {
+    /// `bracket`, `undetermined`, `escapes` or `blocked`.
+    pub outcome: &'static str,
+    /// Certified lower bound on L_obs.
+    pub lower: Option<f64>,
+    /// Verified upper bound on L_obs.
+    pub upper: Option<f64>,
 }
 
 /// The second condition for one escape point.
@@ -436,6 +449,7 @@ fn escape_distance(
         exact,
         socp_lower,
         socp_upper,
+        obstacle: None,
     }))
 }
 

@@ -71,7 +71,7 @@ use sample::Labelled;
 
 pub use escape::{
     assess, assess_with, escape_loci, escape_locus, escape_points, fastest_rotation,
-    ConditionSettings, DeclaredEscape, EscapeDistance, EscapeKind, EscapePoint, EscapeStatus,
+    ConditionSettings, DeclaredEscape, EscapeDistance, EscapeKind, EscapePoint, EscapeStatus, ObstacleSummary,
     Incompatibility, Locus, Motion, StateAssessment,
 };
 pub use sample::SampleGrid;

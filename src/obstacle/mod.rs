@@ -399,3 +399,31 @@ pub fn heading_to(from: Vec2, to: Vec2, phi: f64) -> f64 {
         phi + FRAC_PI_2
     }
 }
+
+/// Fills in the obstacle bracket of every escape distance of `assessment` (its statuses'
+/// `escape.obstacle`), for a target running straight at each point's nearest point from the
+/// assessed configuration (`vigil decompose --at`).
+///
+/// # Errors
+/// As [`Scene::bracket`].
+pub fn assess(
+    scene: &Scene,
+    points: &[crate::decomposition::EscapePoint],
+    assessment: &mut crate::decomposition::StateAssessment,
+    settings: &ObstacleSettings,
+) -> Result<()> {
+    let phi = assessment.state.phi;
+    for st in &mut assessment.statuses {
+        let Some(e) = st.escape.as_mut() else {
+            continue;
+        };
+        let safe = &points[st.point].safe_arcs;
+        let o = scene.bracket(st.nearest, st.heading, phi, safe, settings)?;
+        e.obstacle = Some(crate::decomposition::ObstacleSummary {
+            outcome: o.name(),
+            lower: o.lower(),
+            upper: o.upper(),
+        });
+    }
+    Ok(())
+}

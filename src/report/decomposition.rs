@@ -235,6 +235,8 @@ struct DistanceJson<'a> {
     rotation_deg: f64,
     socp_lower: Option<f64>,
     socp_upper: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    obstacle: Option<crate::decomposition::ObstacleSummary>,
     goal: &'a FreeArc,
 }
 
@@ -252,6 +254,7 @@ impl<'a> From<&'a EscapeStatus> for StatusJson<'a> {
                 rotation_deg: e.exact.delta.to_degrees(),
                 socp_lower: e.socp_lower,
                 socp_upper: e.socp_upper,
+                obstacle: e.obstacle,
                 goal: &e.goal,
             }),
         }
@@ -606,6 +609,18 @@ const STATUS_TEXT: &[Column<EscapeStatus>] = &[
             .as_ref()
             .and_then(|e| e.socp_upper)
             .map_or("-".into(), human)
+    }),
+    Column::new("L obs low", |x| {
+        x.escape
+            .as_ref()
+            .and_then(|e| e.obstacle)
+            .map_or("-".into(), |o| o.lower.map_or(o.outcome.into(), human))
+    }),
+    Column::new("L obs up", |x| {
+        x.escape
+            .as_ref()
+            .and_then(|e| e.obstacle)
+            .map_or("-".into(), |o| o.upper.map_or(o.outcome.into(), human))
     }),
     Column::new("within", |x| {
         if x.within { "yes" } else { "no" }.to_string()

@@ -9,6 +9,7 @@ mod common;
 mod decompose;
 mod diffdrive;
 mod engine;
+mod obstacles;
 mod free_arcs;
 mod game;
 mod plot;
