@@ -9,6 +9,9 @@
 //!   `lstar_upper_distance` column alone in rows per second (one `BracketTable` per speed
 //!   ratio, reused across rows).
 //!
+//! * one obstacle row at N = 256 (windows from geometry, both chains, the dense re-check)
+//!   beside the free-space SOCP row, on one core (target < 10 ms).
+//!
 //! Set `VIGIL_BENCH_QUICK=1` for a short smoke run.
 
 mod common;
@@ -198,9 +201,56 @@ fn lstar_table() {
     );
 }
 
+/// One row of `vigil table problems/pillar.toml` (escape point 1, heading 345°, rod 30°, a
+/// row the walls change) against the same rotation's free-space SOCP bracket.
+fn obstacle_row() {
+    use vigil::decomposition::{decompose, escape_points, fastest_rotation};
+    use vigil::obstacle::{ObstacleSettings, Scene};
+    use vigil::problem::Problem;
+    let p = Problem::load(concat!(env!("CARGO_MANIFEST_DIR"), "/problems/pillar.toml"))
+        .expect("pillar.toml");
+    let env = &p.environment;
+    let d = decompose(env).expect("decomposition");
+    let points = escape_points(env, &d, &p.escape_points);
+    let e = &points[1];
+    let (h, phi) = (345f64.to_radians(), 30f64.to_radians());
+    let scene = Scene::new(env, &p.kinematics).expect("scene");
+    let settings = ObstacleSettings::default();
+    let budget = Duration::from_millis(if quick() { 50 } else { 1000 });
+    let obs = time_per_call(budget, || {
+        black_box(
+            scene
+                .bracket(e.position, h, phi, &e.safe_arcs, &settings)
+                .expect("obstacle bracket"),
+        );
+    });
+    let (goal, _) = fastest_rotation(&p.kinematics, phi, h, &e.safe_arcs).expect("safe arc");
+    let shift = std::f64::consts::FRAC_PI_2 - h;
+    let arc = vigil::plane::SafeArc::new(goal.start() + shift, goal.end() + shift).expect("arc");
+    let socp_settings = SocpSettings::default();
+    let free = time_per_call(budget, || {
+        black_box(
+            socp::free_space(
+                &p.kinematics,
+                phi + shift,
+                Goal::Arc(arc),
+                SenseChoice::Fastest,
+                &socp_settings,
+            )
+            .expect("free-space bracket"),
+        );
+    });
+    println!(
+        "one obstacle row at N = 256 (pillar, point 1, h = 345°, φ = 30°): {:.3} ms; the free-space SOCP row: {:.3} ms (target < 10 ms)",
+        obs * 1e3,
+        free * 1e3
+    );
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; ignore arguments.
     closed_forms();
+    obstacle_row();
     socp_scaling();
     big_table();
     lstar_table();

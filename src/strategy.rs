@@ -225,6 +225,7 @@ pub struct Policy<'a> {
     points: Vec<EscapePoint>,
     settings: StrategySettings,
     conditions: ConditionSettings,
+    obstacle_trigger: Option<std::sync::Arc<crate::obstacle::Trigger>>,
 }
 
 impl<'a> Policy<'a> {
@@ -270,7 +271,19 @@ impl<'a> Policy<'a> {
                 bracket: false,
                 ..ConditionSettings::default()
             },
+            obstacle_trigger: None,
         })
+    }
+
+    /// The same policy triggered by the escape distance among the obstacles (the verified
+    /// upper bound on L_obs, [`crate::obstacle::Trigger`]) instead of the free-space one.
+    ///
+    /// # Errors
+    /// As [`crate::obstacle::Scene::new`].
+    pub fn with_obstacle_trigger(mut self) -> Result<Self> {
+        let t = crate::obstacle::Trigger::new(self.env, &self.kinematics)?;
+        self.obstacle_trigger = Some(std::sync::Arc::new(t));
+        Ok(self)
     }
 
     /// The decomposition the policy's escape points come from.
@@ -338,7 +351,16 @@ impl<'a> Policy<'a> {
     /// # Errors
     /// [`Error::InvalidParameter`] for a non-finite configuration.
     pub fn plan(&self, config: RodConfig) -> Result<Plan> {
-        let a = assess_with(&self.kinematics, &self.points, config, &self.conditions)?;
+        let a = match &self.obstacle_trigger {
+            None => assess_with(&self.kinematics, &self.points, config, &self.conditions)?,
+            Some(t) => crate::decomposition::assess_triggered(
+                &self.kinematics,
+                &self.points,
+                config,
+                &self.conditions,
+                &|i, heading, x| t.distance(&self.points[i], heading, config.phi, x),
+            )?,
+        };
         Ok(match a.motion {
             Assessed::Reactive => Plan::Reactive,
             Assessed::Rotate {

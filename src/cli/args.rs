@@ -352,6 +352,10 @@ pub struct RunArgs {
     /// The observer's policy.
     #[arg(long, value_enum, default_value_t = PolicyName::Seed)]
     pub policy: PolicyName,
+    /// What triggers the seed policy's rotation: the escape distance among the file's
+    /// obstacles (the verified upper bound on L_obs) or the free-space one.
+    #[arg(long, value_enum, default_value_t = TriggerName::Obstacle)]
+    pub trigger: TriggerName,
     /// A kernel file from `vigil synthesize --out` (default: the kernel is computed at
     /// `--cell`/`--angles` when the kernel policy or the kernel adversary needs it).
     #[arg(long, value_name = "KERNEL")]
@@ -359,6 +363,15 @@ pub struct RunArgs {
     /// The kernel's resolution.
     #[command(flatten)]
     pub grid: KernelArgs,
+}
+
+/// What triggers the seed policy's rotation (`--trigger`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TriggerName {
+    /// The free-space exact escape distance (the rod may turn through walls).
+    Free,
+    /// The escape distance among the obstacles, free all the way.
+    Obstacle,
 }
 
 /// The observer's policies of `vigil simulate`.
@@ -395,6 +408,7 @@ impl RunArgs {
             rod_angle_deg: None,
             headings: settings.headings,
             policy: PolicyName::Seed,
+            trigger: TriggerName::Obstacle,
             kernel: None,
             grid: KernelArgs::default(),
         }

@@ -8,7 +8,7 @@ use vigil::simulation::{self, Driver, SimulationSettings, TargetModel};
 use vigil::strategy::{KernelPolicy, KernelPolicySettings, Policy};
 use vigil::Error;
 
-use super::args::{Adversary, OutputArgs, PolicyName, RunArgs, SvgArgs};
+use super::args::{Adversary, OutputArgs, PolicyName, RunArgs, SvgArgs, TriggerName};
 use super::{to_stdout, write_file, Failure};
 
 /// Arguments of `vigil simulate`.
@@ -76,7 +76,10 @@ impl<'p> Simulated<'p> {
     /// The library's errors: an unknown target path, a bad start, bad settings, a kernel
     /// file for another problem or resolution.
     pub fn new(a: &RunArgs, problem: &'p Problem) -> Result<Self, Failure> {
-        let policy = problem.policy()?;
+        let policy = match a.trigger {
+            TriggerName::Obstacle => problem.policy()?.with_obstacle_trigger()?,
+            TriggerName::Free => problem.policy()?,
+        };
         let (model, path_start) = match (&a.target_path, a.adversary) {
             (Some(name), _) => {
                 let p = problem.target_path(name)?;

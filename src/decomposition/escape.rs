@@ -478,6 +478,26 @@ pub fn assess_with(
     state: RodConfig,
     settings: &ConditionSettings,
 ) -> Result<StateAssessment> {
+    assess_triggered(kin, points, state, settings, &|_, _, x| x.exact.distance)
+}
+
+/// The distance at which an escape point triggers the rotation: from the point's index, the
+/// target's heading at it and its escape distance ([`assess_triggered`]).
+pub type TriggerFn<'a> = &'a dyn Fn(usize, f64, &EscapeDistance) -> f64;
+
+/// [`assess_with`] with the target *within* a point when its distance is at most
+/// `trigger(point, heading, escape distance)` instead of the exact straight-line distance
+/// (the seed policy's obstacle trigger, [`crate::strategy::Policy::with_obstacle_trigger`]).
+///
+/// # Errors
+/// As [`assess_with`].
+pub fn assess_triggered(
+    kin: &Kinematics,
+    points: &[EscapePoint],
+    state: RodConfig,
+    settings: &ConditionSettings,
+    trigger: TriggerFn,
+) -> Result<StateAssessment> {
     crate::error::require_finite(Parameter::TargetX, state.target.x)?;
     crate::error::require_finite(Parameter::TargetY, state.target.y)?;
     crate::error::require_finite(Parameter::RodAngle, state.phi)?;
@@ -501,7 +521,7 @@ pub fn assess_with(
         let escape = escape_distance(kin, state.phi, heading, &e.safe_arcs, settings)?;
         let within = escape
             .as_ref()
-            .is_some_and(|x| distance <= x.exact.distance);
+            .is_some_and(|x| distance <= x.exact.distance || distance <= trigger(i, heading, x));
         statuses.push(EscapeStatus {
             point: i,
             nearest,

@@ -427,3 +427,74 @@ pub fn assess(
     }
     Ok(())
 }
+
+/// The seed policy's obstacle trigger: L_obs's verified upper bound at a target heading
+/// and rod angle, read on a grid of [`Trigger::CELL_DEG`] in both angles (the largest of the
+/// cell's four corners, each computed once at N = [`Trigger::HEADINGS`] and cached). The
+/// free-space exact distance where the windows give no bracket. An estimate at the grid's
+/// resolution, not a certified bound between its nodes.
+#[derive(Debug)]
+pub struct Trigger {
+    scene: Scene,
+    cache: std::sync::Mutex<std::collections::HashMap<(usize, i64, i64), Option<f64>>>,
+}
+
+impl Trigger {
+    /// The grid's cell in heading and rod angle (degrees).
+    pub const CELL_DEG: f64 = 2.0;
+    /// N of each bracket.
+    pub const HEADINGS: usize = 64;
+
+    /// The trigger in `env` at `kin`.
+    ///
+    /// # Errors
+    /// As [`Scene::new`].
+    pub fn new(env: &Environment, kin: &Kinematics) -> Result<Trigger> {
+        Ok(Trigger {
+            scene: Scene::new(env, kin)?,
+            cache: std::sync::Mutex::new(std::collections::HashMap::new()),
+        })
+    }
+
+    /// The trigger distance of escape point `e` (index into the policy's points given by
+    /// its position in `EscapeDistance`'s caller) for a target heading `heading` and rod
+    /// angle `phi`, never below the free-space exact distance of `x`.
+    pub fn distance(
+        &self,
+        e: &crate::decomposition::EscapePoint,
+        heading: f64,
+        phi: f64,
+        x: &crate::decomposition::EscapeDistance,
+    ) -> f64 {
+        let cell = Self::CELL_DEG.to_radians();
+        let (hb, pb) = ((heading / cell).floor(), (phi / cell).floor());
+        let key = (e.position.x.to_bits() as usize) ^ (e.position.y.to_bits() as usize);
+        let mut worst = x.exact.distance;
+        for (dh, dp) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
+            let (h, p) = ((hb + dh) as i64, (pb + dp) as i64);
+            let cached = self.cache.lock().ok().and_then(|c| c.get(&(key, h, p)).copied());
+            let v = match cached {
+                Some(v) => v,
+                None => {
+                    let settings = ObstacleSettings {
+                        headings: Self::HEADINGS,
+                        ..ObstacleSettings::default()
+                    };
+                    let v = self
+                        .scene
+                        .bracket(e.position, h as f64 * cell, p as f64 * cell, &e.safe_arcs, &settings)
+                        .ok()
+                        .and_then(|o| o.upper());
+                    if let Ok(mut c) = self.cache.lock() {
+                        c.insert((key, h, p), v);
+                    }
+                    v
+                }
+            };
+            if let Some(v) = v {
+                worst = worst.max(v);
+            }
+        }
+        worst
+    }
+}
