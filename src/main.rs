@@ -33,7 +33,7 @@ enum Command {
     Bound(cli::bound::Args),
     /// A table of escape distances over sweeps of angles and speeds (default: θ₀ = 0°, θ₁ from
     /// 15° to 360°, Vt/Vo ∈ {0.25, 0.5, 0.75, 0.9}, Vo = Lss = 1).
-    Table(cli::table::Args),
+    Table(Box<cli::table::Args>),
     /// Figures (SVG) in the house style; `vigil plot all` redraws every committed figure.
     Plot(cli::plot::Args),
     /// L* as a game: the straight-line numbers beside the exact fixed-sense distance, an

@@ -70,9 +70,9 @@ use crate::plane::Vec2;
 use sample::Labelled;
 
 pub use escape::{
-    assess, assess_triggered, assess_with, escape_loci, escape_locus, escape_points, fastest_rotation,
-    ConditionSettings, DeclaredEscape, EscapeDistance, EscapeKind, EscapePoint, EscapeStatus, ObstacleSummary,
-    Incompatibility, Locus, Motion, StateAssessment, TriggerFn,
+    assess, assess_triggered, assess_with, escape_loci, escape_locus, escape_points,
+    fastest_rotation, ConditionSettings, DeclaredEscape, EscapeDistance, EscapeKind, EscapePoint,
+    EscapeStatus, Incompatibility, Locus, Motion, ObstacleSummary, StateAssessment, TriggerFn,
 };
 pub use sample::SampleGrid;
 

@@ -22,7 +22,7 @@
 //! that a step that starts and ends inside one interval of its step's set is free throughout
 //! — this is the "conservative over the neighbouring half-steps" the SOCP's docs ask for,
 //! taken over whole steps. On a straight run both programmes are chains in one variable per
-//! step, and [`chain`] solves them exactly, over every choice of intervals (a heading free in
+//! step, and the chain solver (`obstacle::chain`, docs/obstacles.md) solves them exactly, over every choice of intervals (a heading free in
 //! several disjoint intervals loses nothing). The upper schedule is then re-checked densely
 //! ([`Environment::sweep`] between samples, speed ≤ Vo at every sample).
 //!
@@ -472,7 +472,11 @@ impl Trigger {
         let mut worst = x.exact.distance;
         for (dh, dp) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
             let (h, p) = ((hb + dh) as i64, (pb + dp) as i64);
-            let cached = self.cache.lock().ok().and_then(|c| c.get(&(key, h, p)).copied());
+            let cached = self
+                .cache
+                .lock()
+                .ok()
+                .and_then(|c| c.get(&(key, h, p)).copied());
             let v = match cached {
                 Some(v) => v,
                 None => {
@@ -482,7 +486,13 @@ impl Trigger {
                     };
                     let v = self
                         .scene
-                        .bracket(e.position, h as f64 * cell, p as f64 * cell, &e.safe_arcs, &settings)
+                        .bracket(
+                            e.position,
+                            h as f64 * cell,
+                            p as f64 * cell,
+                            &e.safe_arcs,
+                            &settings,
+                        )
                         .ok()
                         .and_then(|o| o.upper());
                     if let Ok(mut c) = self.cache.lock() {

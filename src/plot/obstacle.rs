@@ -45,36 +45,23 @@ pub fn obstacle_chart(series: &[ObstacleSeries], title: &str) -> Result<String> 
         )?;
         for (i, s) in series.iter().enumerate() {
             let c = colour(i);
-            for pieces in [runs(&s.points, |p| p.2), runs(&s.points, |p| p.1)]
-                .into_iter()
-                .enumerate()
-            {
-                let (k, runs) = pieces;
-                for (j, run) in runs.into_iter().enumerate() {
-                    let label = (j == 0).then(|| match k {
-                        0 => format!("{}: among obstacles (upper)", s.label),
-                        _ => format!("{}: free space", s.label),
-                    });
-                    if k == 0 {
-                        let a = chart
-                            .draw_series(LineSeries::new(run, c.stroke_width(2)))
-                            .map_err(draw_err)?;
-                        if let Some(l) = label {
-                            a.label(l).legend(legend_line(c));
-                        }
-                    } else {
-                        let a = chart
-                            .draw_series(DashedLineSeries::new(
-                                run,
-                                super::DASH.0,
-                                super::DASH.1,
-                                c.stroke_width(1).into(),
-                            ))
-                            .map_err(draw_err)?;
-                        if let Some(l) = label {
-                            a.label(l).legend(dashed_key!(c, 1));
-                        }
-                    }
+            for (j, run) in runs(&s.points, |p| p.2).into_iter().enumerate() {
+                let a = chart
+                    .draw_series(LineSeries::new(run, c.stroke_width(2)))
+                    .map_err(draw_err)?;
+                if j == 0 {
+                    a.label(format!("{}: among obstacles (upper)", s.label))
+                        .legend(legend_line(c));
+                }
+            }
+            for (j, run) in runs(&s.points, |p| p.1).into_iter().enumerate() {
+                let (on, off) = (super::DASH.0, super::DASH.1);
+                let a = chart
+                    .draw_series(DashedLineSeries::new(run, on, off, c.stroke_width(1)))
+                    .map_err(draw_err)?;
+                if j == 0 {
+                    a.label(format!("{}: free space", s.label))
+                        .legend(dashed_key!(c, 1));
                 }
             }
         }

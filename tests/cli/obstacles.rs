@@ -24,7 +24,14 @@ fn table_file_rows_over_every_problem() {
     for f in FILES {
         let path = format!("problems/{f}.toml");
         let out = ok(&[
-            "table", &path, "--heading-deg", "0:315:45", "--rod-deg", "0:270:90", "--format", "csv",
+            "table",
+            &path,
+            "--heading-deg",
+            "0:315:45",
+            "--rod-deg",
+            "0:270:90",
+            "--format",
+            "csv",
         ]);
         let text = String::from_utf8(out).unwrap();
         let mut lines = text.lines();
@@ -57,8 +64,19 @@ fn table_file_json_schedule_and_svg() {
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("t.svg");
     let args = [
-        "table", "problems/pillar.toml", "--point", "0,7", "--heading-deg", "0:90:45", "--rod-deg",
-        "0", "--format", "json", "--schedule", "--svg", svg.to_str().unwrap(),
+        "table",
+        "problems/pillar.toml",
+        "--point",
+        "0,7",
+        "--heading-deg",
+        "0:90:45",
+        "--rod-deg",
+        "0",
+        "--format",
+        "json",
+        "--schedule",
+        "--svg",
+        svg.to_str().unwrap(),
     ];
     let a = ok(&args);
     assert_eq!(a, ok(&args), "deterministic");
@@ -106,7 +124,13 @@ fn table_file_bad_input() {
 #[test]
 fn decompose_reports_the_obstacle_bracket() {
     let v = json(&[
-        "decompose", "problems/pillar.toml", "--at", "2.5,1.5", "--rod-angle-deg", "60", "--format",
+        "decompose",
+        "problems/pillar.toml",
+        "--at",
+        "2.5,1.5",
+        "--rod-angle-deg",
+        "60",
+        "--format",
         "json",
     ]);
     let statuses = v["state"]["escape_points"].as_array().unwrap();
