@@ -28,12 +28,12 @@ print('' if s is None else f\"--start {s['x']},{s['y']} --rod-angle-deg {s['rod_
     for pol in seed kernel; do
       esc=0
       for seed in $(seq 0 $((SEEDS - 1))); do
-        o=$($V simulate "$p" $s --policy $pol --kernel "$k" --adversary random --seed $seed --duration "$DURATION" --format json | outcome)
+        o=$($V simulate "$p" $s --policy $pol --trigger free --kernel "$k" --adversary random --seed $seed --duration "$DURATION" --format json | outcome)
         [ "$o" = escaped ] && esc=$((esc + 1))
       done
-      g=$($V simulate "$p" $s --policy $pol --kernel "$k" --adversary greedy --duration "$DURATION" --format json | outcome)
-      kk=$($V simulate "$p" $s --policy $pol --kernel "$k" --adversary kernel --duration "$DURATION" --format json | outcome)
-      kept=$($V simulate "$p" $s --policy $pol --kernel "$k" --duration 0.001 --format json | python3 -c "import sys,json; print(json.load(sys.stdin)['start_kept'])")
+      g=$($V simulate "$p" $s --policy $pol --trigger free --kernel "$k" --adversary greedy --duration "$DURATION" --format json | outcome)
+      kk=$($V simulate "$p" $s --policy $pol --trigger free --kernel "$k" --adversary kernel --duration "$DURATION" --format json | outcome)
+      kept=$($V simulate "$p" $s --policy $pol --trigger free --kernel "$k" --duration 0.001 --format json | python3 -c "import sys,json; print(json.load(sys.stdin)['start_kept'])")
       echo "| $f | $which (kept: $kept) | $pol | $esc / $SEEDS | $g | $kk |"
     done
   done
