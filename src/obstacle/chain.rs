@@ -126,7 +126,7 @@ mod tests {
             vec![(0.0, 0.2), (0.9, 1.1), (1.5, 9.0)],
             vec![(0.3, 9.0)],
         ];
-        let steps = [0.4, 0.5];
+        let steps = [1.0, 0.5];
         let got = lower(&w, &steps).unwrap();
         let h = 1e-3;
         let inside = |s: &Set, t: f64| s.iter().any(|iv| t >= iv.0 - 1e-12 && t <= iv.1 + 1e-12);
@@ -148,9 +148,9 @@ mod tests {
                 }
             }
         }
-        // Greedy: g2 = 0.3, g1 = 0.9 (≥ 0.8), g0 = 1.7 (≥ 1.3).
+        // Greedy: g2 = 0.3, g1 = 0.9 (≥ 0.8), g0 = 1.9 (≥ 1.9; 1.7 without the step).
         assert!((got - best).abs() < 2e-3, "{got} vs {best}");
-        assert!((got - 1.7).abs() < 1e-12);
+        assert!((got - 1.9).abs() < 1e-12);
     }
 
     /// The upper chain dwells to wait out a blocked stretch and picks the later interval when
