@@ -169,6 +169,7 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         | P::TargetX
         | P::TargetY
         | P::RodAngle
+        | P::ApproachHeading
         | P::LocusDirections
         | P::EscapePoint
         | P::Rates

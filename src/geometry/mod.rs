@@ -49,6 +49,7 @@ mod clearance;
 mod curves;
 mod environment;
 mod frame;
+mod run;
 mod sweep;
 mod validate;
 
@@ -65,6 +66,8 @@ pub use curves::{CriticalCurve, CurveKind};
 pub use environment::{Environment, Polygon, ReflexVertex};
 pub(crate) use frame::Frame;
 pub use frame::Units;
+pub(crate) use run::intersect as intersect_intervals;
+pub use run::RunInterval;
 pub use sweep::{RodConfig, SweepOutcome};
 pub use validate::{check_layout, check_polygon, LayoutIssue, PolygonIssue};
 

@@ -11,6 +11,7 @@ mod diffdrive;
 mod engine;
 mod free_arcs;
 mod game;
+mod obstacles;
 mod plot;
 mod robust;
 mod simulate;
