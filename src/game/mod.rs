@@ -315,7 +315,7 @@ mod tests {
     fn ordering_of_every_bound() {
         for (&(ratio, ..), g) in CASES.iter().zip(reports()) {
             let l = g.kernel.distance.unwrap();
-            let h = g.kernel.resolution.cell;
+            let h = g.kernel.resolution.as_ref().unwrap().cell;
             let s = g.straight.distance;
             assert!(s <= g.antagonistic.lower * (1.0 + 1e-3), "{ratio}: {g:?}");
             assert!(
@@ -360,11 +360,11 @@ mod tests {
                     ..GameSettings::default()
                 };
                 let kd = kernel_distance(&k, t0, delta, &g.fixed_sense, &settings).unwrap();
-                assert!(kd.resolution.converged);
-                (nodes, kd.distance.unwrap(), kd.resolution.cell)
+                assert!(kd.resolution.as_ref().unwrap().converged);
+                (nodes, kd.distance.unwrap(), kd.resolution.as_ref().unwrap().cell)
             })
             .collect();
-        seq.push((41, g.kernel.distance.unwrap(), g.kernel.resolution.cell));
+        seq.push((41, g.kernel.distance.unwrap(), g.kernel.resolution.as_ref().unwrap().cell));
         for w in seq.windows(2) {
             assert!(w[1].2 < w[0].2, "{seq:?}");
         }
@@ -415,7 +415,7 @@ mod tests {
         let upper = table.upper(t0, t0 + d).unwrap().distance;
         let open = g.antagonistic.lower;
         let r = table.reactive(t0, d, open, upper).unwrap().unwrap();
-        let (l, cell) = (g.kernel.distance.unwrap(), g.kernel.resolution.cell);
+        let (l, cell) = (g.kernel.distance.unwrap(), g.kernel.resolution.as_ref().unwrap().cell);
         assert!(
             r.lower > open && r.lower <= l + cell,
             "{} vs kernel {l} ± {cell}",
