@@ -24,6 +24,7 @@ macro_rules! dashed_key {
 mod decomposition;
 mod engine;
 mod game;
+mod kernel;
 mod map;
 
 use plotters::coord::Shift;
@@ -35,6 +36,10 @@ pub use decomposition::{
 };
 pub use engine::{convergence_chart, heat_map_chart, viridis, COLOUR_BAR_STEPS, COLOUR_BAR_WIDTH};
 pub use game::game_compare_chart;
+pub use kernel::{
+    eliminated_regions, kernel_chart, KernelTitles, ELIMINATED_OUTLINE, FRACTION_KEYS,
+    KERNEL_FIGURE_SIZE, SLICE_BLOCKED, SLICE_KEPT, SLICE_LOST,
+};
 pub use map::{
     diffdrive_run_chart, motion_colour, trajectory_chart, MAX_NUMBERED_ESCAPE_POINTS,
     MAX_TRAJECTORY_POINTS, OBSTACLE_FILL, OUTLINE, ROD_SNAPSHOTS,

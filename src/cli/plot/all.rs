@@ -1,7 +1,10 @@
 //! `vigil plot all`: every committed figure, each built from its command's `Args` with the
 //! command line's defaults.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+use vigil::decomposition::{self, Decision};
+use vigil::problem::Problem;
 
 use vigil::plane::Vec2;
 
@@ -9,7 +12,7 @@ use super::super::args::{Adversary, NumberList, RunArgs};
 use super::super::table::{self as table_cmd, chart};
 use super::super::{write_figure, Failure};
 use super::table::QuantityArg;
-use super::{bounds, convergence, diffdrive, environment, graph, table, trajectory};
+use super::{bounds, convergence, diffdrive, environment, graph, kernel, table, trajectory};
 
 /// Arguments of `vigil plot all`.
 #[derive(Debug, clap::Args)]
@@ -99,5 +102,53 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     diffdrive::run(&diffdrive::Args {
         out: out("diffdrive.svg"),
         ..diffdrive::Args::default()
-    })
+    })?;
+    kernels(a)
+}
+
+/// The kernel figure of every problem file in `--problems` (in name order) whose
+/// decomposition says a strategy may exist, at the default resolution: one kernel
+/// computation and one decomposition per file.
+///
+/// # Errors
+/// See [`Failure`].
+fn kernels(a: &Args) -> Result<(), Failure> {
+    for file in problem_files(&a.problems)? {
+        let problem = Problem::load(&file)?;
+        let args = kernel::Args::new(file.clone());
+        let d =
+            decomposition::decompose_with(&problem.environment, &args.decomposition.settings())?;
+        if matches!(d.decision, Decision::NoStrategy { .. }) {
+            continue;
+        }
+        let stem = file
+            .file_stem()
+            .map_or("problem".into(), |s| s.to_string_lossy());
+        let args = kernel::Args {
+            out: Some(a.out.join(format!("kernel-{stem}.svg"))),
+            ..args
+        };
+        kernel::draw(&args, &problem, &d)?;
+    }
+    Ok(())
+}
+
+/// The `.toml` files in `dir`, sorted by name.
+///
+/// # Errors
+/// [`Failure::Usage`] (`--problems`) when `dir` cannot be read.
+fn problem_files(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let entries = std::fs::read_dir(dir).map_err(|e| {
+        Failure::bad_flag(
+            "problems",
+            format!("must be a readable directory ({e})"),
+            dir.display(),
+        )
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    Ok(files)
 }

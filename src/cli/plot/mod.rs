@@ -7,6 +7,7 @@ pub mod convergence;
 pub mod diffdrive;
 pub mod environment;
 pub mod graph;
+pub mod kernel;
 pub mod table;
 pub mod trajectory;
 
@@ -40,6 +41,9 @@ pub enum Command {
     Environment(environment::Args),
     /// The cell adjacency graph before and after the elimination of escapable cells.
     Graph(graph::Args),
+    /// A room's surveillance kernel: the fraction of rod angles kept per target position,
+    /// the decomposition's eliminated regions, and a φ-slice.
+    Kernel(kernel::Args),
     /// A simulation's trajectories with rod snapshots and the motion coloured along the path
     /// (the run is set up as by `vigil simulate`).
     Trajectory(trajectory::Args),
@@ -61,6 +65,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         Command::Convergence(a) => convergence::run(a),
         Command::Environment(a) => environment::run(a),
         Command::Graph(a) => graph::run(a),
+        Command::Kernel(a) => kernel::run(a),
         Command::Trajectory(a) => trajectory::run(a),
         Command::Diffdrive(a) => diffdrive::run(a),
         Command::All(a) => all::run(a),
