@@ -255,7 +255,7 @@ impl RodArgs {
 }
 
 /// The resolution of a surveillance kernel: `--cell H --angles M`.
-#[derive(Debug, Clone, Default, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct KernelArgs {
     /// Cell size of the surveillance kernel's grid in x and y (default Lss/8).
     #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
@@ -263,6 +263,16 @@ pub struct KernelArgs {
     /// Rod-angle nodes of the surveillance kernel's grid over one turn.
     #[arg(long, default_value_t = SurveillanceSettings::default().angles)]
     pub angles: usize,
+}
+
+impl Default for KernelArgs {
+    /// The defaults of the command line (the library's: cell Lss/8, 96 angles).
+    fn default() -> Self {
+        KernelArgs {
+            cell: None,
+            angles: SurveillanceSettings::default().angles,
+        }
+    }
 }
 
 impl KernelArgs {

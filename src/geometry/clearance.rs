@@ -85,6 +85,21 @@ impl Environment {
         }
         best
     }
+
+    /// The nearest point of every edge of the boundary and the obstacles that lies within
+    /// `reach` of `p` (and not at `p`), in edge order: the foot of the perpendicular from `p`
+    /// when it falls on the edge, else the nearer end, q = a + t·clamp((p − a)·t, 0, |E|).
+    /// These are the points a target runs at to hit a wall head-on.
+    pub fn nearest_wall_points(&self, p: Vec2, reach: f64) -> Vec<Vec2> {
+        self.edges
+            .iter()
+            .map(|e| e.a + e.t * (p - e.a).dot(&e.t).clamp(0.0, e.len))
+            .filter(|q| {
+                let d = (q - p).norm();
+                d > 0.0 && d <= reach
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -106,6 +121,28 @@ mod tests {
         assert_eq!(env.point_clearance(Vec2::new(2.0, 1.0)), 0.0);
         let open = Environment::new(1.0, None, vec![]).unwrap();
         assert_eq!(open.point_clearance(Vec2::new(1.0, 1.0)), f64::INFINITY);
+    }
+
+    #[test]
+    fn nearest_wall_points_by_hand() {
+        // The square obstacle [0, 2]² seen from (3, 1): its right side at (2, 1), 1 away;
+        // the top and bottom sides' nearest points are the corners (2, 2) and (2, 0), √2
+        // away; the left side's are the same corners.
+        let sq = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(2.0, 2.0),
+            Vec2::new(0.0, 2.0),
+        ];
+        let env = Environment::new(1.0, None, vec![sq]).unwrap();
+        let p = Vec2::new(3.0, 1.0);
+        assert_eq!(env.nearest_wall_points(p, 1.2), vec![Vec2::new(2.0, 1.0)]);
+        let mut all = env.nearest_wall_points(p, 1.5);
+        all.sort_by(|a, b| (a.x, a.y).partial_cmp(&(b.x, b.y)).unwrap());
+        all.dedup();
+        let want = [(2.0, 0.0), (2.0, 1.0), (2.0, 2.0)].map(|(x, y)| Vec2::new(x, y));
+        assert_eq!(all, want);
+        assert!(env.nearest_wall_points(p, 0.5).is_empty());
     }
 
     /// Distance from point `p` to segment [a, b], by projection.

@@ -144,7 +144,11 @@ fn draw_columns(
     let mut rects = Vec::new();
     for iy in 0..r.ny {
         let row = &per_column[iy * r.nx..(iy + 1) * r.nx];
-        let y = r.origin[1] + iy as f64 * h;
+        // Both edges from the row's index, so that neighbouring rows share theirs exactly.
+        let (ya, yb) = (
+            r.origin[1] + (iy as f64 - 0.5) * h,
+            r.origin[1] + (iy as f64 + 0.5) * h,
+        );
         let mut ix = 0;
         while ix < r.nx {
             let v = row[ix];
@@ -159,10 +163,7 @@ fn draw_columns(
             let xa = r.origin[0] + (start as f64 - 0.5) * h;
             let xb = r.origin[0] + (ix as f64 - 0.5) * h;
             let style = fill(v).filled();
-            rects.push(Rectangle::new(
-                [(xa, y - 0.5 * h), (xb, y + 0.5 * h)],
-                style,
-            ));
+            rects.push(Rectangle::new([(xa, ya), (xb, yb)], style));
         }
     }
     chart.draw_series(rects).map_err(draw_err)?;

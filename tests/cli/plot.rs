@@ -37,13 +37,12 @@ fn read(p: &Path) -> String {
 
 #[test]
 fn plot_all_is_deterministic_and_matches_the_committed_figures() {
+    // One run: matching the committed figures, drawn by an earlier run, is the determinism
+    // check (a second run here would add a minute of kernels, issue 15).
     let a = tmp("plot-all-a");
-    let b = tmp("plot-all-b");
-    for dir in [&a, &b] {
-        let o = vigil(&["plot", "all", "--out", dir.to_str().unwrap()]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        assert!(o.stdout.is_empty(), "plot all prints nothing on stdout");
-    }
+    let o = vigil(&["plot", "all", "--out", a.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.stdout.is_empty(), "plot all prints nothing on stdout");
     let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("plots");
     let mut names: Vec<String> = std::fs::read_dir(&a)
         .unwrap()
@@ -64,9 +63,27 @@ fn plot_all_is_deterministic_and_matches_the_committed_figures() {
     for main in ["escape-distance.svg", "unsafe.svg"] {
         assert!(names.iter().any(|n| n == main), "{main} missing: {names:?}");
     }
+    for stem in [
+        "convex-corner",
+        "corridor",
+        "diffdrive-corner",
+        "diffdrive-open",
+        "nonconvex-corner",
+        "open-room",
+        "pillar",
+    ] {
+        let name = format!("kernel-{stem}.svg");
+        assert!(
+            names.contains(&name),
+            "{name}: one kernel per file with a strategy"
+        );
+    }
+    assert!(
+        !names.iter().any(|n| n == "kernel-rectangle.svg"),
+        "no strategy, no kernel"
+    );
     for name in &names {
-        let (x, y) = (read(&a.join(name)), read(&b.join(name)));
-        assert_eq!(x, y, "{name} differs between two runs");
+        let x = read(&a.join(name));
         assert_eq!(
             x,
             read(&committed.join(name)),
@@ -666,5 +683,176 @@ fn bad_map_plot_arguments() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(flag), "{args:?}: {err}");
         assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+    }
+}
+
+/// A filled rectangle of a figure: x, y, width, height (px) and fill.
+type SvgRect = (f64, f64, f64, f64, String);
+
+/// The filled rectangles of `svg` outside its legend boxes (the rectangles outlined in the
+/// legend's grey) and the white canvas.
+fn data_rects(svg: &str) -> Vec<SvgRect> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    let num = |n: &roxmltree::Node, k: &str| -> f64 { n.attribute(k).unwrap().parse().unwrap() };
+    let rects: Vec<SvgRect> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect"))
+        .map(|n| {
+            let fill = n.attribute("fill").unwrap_or("none").to_string();
+            let kind = if n.attribute("stroke") == Some("#BBBBBB") {
+                "legend".to_string()
+            } else {
+                fill
+            };
+            (
+                num(&n, "x"),
+                num(&n, "y"),
+                num(&n, "width"),
+                num(&n, "height"),
+                kind,
+            )
+        })
+        .collect();
+    let legends: Vec<&SvgRect> = rects.iter().filter(|r| r.4 == "legend").collect();
+    let inside = |r: &SvgRect| {
+        legends
+            .iter()
+            .any(|l| r.0 >= l.0 && r.1 >= l.1 && r.0 + r.2 <= l.0 + l.2 && r.1 + r.3 <= l.1 + l.3)
+    };
+    rects
+        .iter()
+        .filter(|r| r.4 != "legend" && r.4 != "none" && r.4 != "#FFFFFF" && !inside(r))
+        .cloned()
+        .collect()
+}
+
+/// One panel of the kernel figure decoded into lattice columns: for each row of `nx`
+/// columns (bottom to top), each column's fill. Rows of the panel are the rectangles' y;
+/// a run's width gives its number of columns (the panel spans `nx` columns exactly).
+fn kernel_columns(rects: &[SvgRect], nx: usize) -> Vec<Vec<String>> {
+    let left = rects.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
+    let right = rects.iter().map(|r| r.0 + r.2).fold(0.0, f64::max);
+    let cell = (right - left) / nx as f64;
+    let mut ys: Vec<f64> = rects.iter().map(|r| r.1).collect();
+    ys.sort_by(f64::total_cmp);
+    ys.dedup();
+    ys.reverse(); // SVG y grows downwards: the lattice's first row is the lowest.
+    ys.iter()
+        .map(|&y| {
+            let mut row: Vec<&SvgRect> = rects.iter().filter(|r| r.1 == y).collect();
+            row.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut cols = Vec::new();
+            for r in row {
+                let from = ((r.0 - left) / cell).round() as usize;
+                let to = ((r.0 + r.2 - left) / cell).round() as usize;
+                assert_eq!(from, cols.len(), "runs of a row follow each other");
+                cols.extend(std::iter::repeat_n(r.4.clone(), to - from));
+            }
+            cols
+        })
+        .collect()
+}
+
+/// The kernel figure's upper panel is the kernel's kept-angle fraction (its share of
+/// target positions with a kept angle is `synthesize`'s `keepable_fraction`), the lower one
+/// a slice whose kept positions all have a kept angle above, the outlined regions are
+/// exactly the decomposition's regions with eliminated cells, and the rectangle (no
+/// strategy) keeps nothing in either panel.
+#[test]
+fn kernel_figure_shows_the_kernels_fractions_slice_and_eliminated_regions() {
+    let dir = tmp("plot-kernel");
+    let grid = ["--cell", "0.25", "--angles", "48"];
+    for (name, phi) in [("nonconvex-corner", "90"), ("rectangle", "0")] {
+        let file = problem(&format!("{name}.toml"));
+        let k = dir.join(format!("{name}.kernel"));
+        let (k, svg) = (k.to_str().unwrap(), dir.join(format!("{name}.svg")));
+        let mut args = vec!["synthesize", &file, "--format", "json", "--out", k];
+        args.extend(grid);
+        let s = json(&args);
+        let (nx, ny) = (
+            s["resolution"]["nx"].as_u64().unwrap() as usize,
+            s["resolution"]["ny"].as_u64().unwrap() as usize,
+        );
+        let o = vigil(&[
+            "plot",
+            "kernel",
+            &file,
+            "--kernel",
+            k,
+            "--phi-deg",
+            phi,
+            "--out",
+            svg.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = read(&svg);
+        let rects = data_rects(&text);
+        let (top, bottom): (Vec<SvgRect>, Vec<SvgRect>) =
+            rects.into_iter().partition(|r| r.1 < 600.0);
+        // Viridis at 0 (no rod angle kept), as the legend's first swatch; the slice's kept.
+        let (none, kept_slice) = ("#440154", "#56B4E9");
+        if name == "rectangle" {
+            assert_eq!(
+                s["keepable_fraction"].as_f64(),
+                Some(0.0),
+                "nothing is kept"
+            );
+            assert!(
+                !top.is_empty() && top.iter().all(|r| r.4 == none),
+                "{top:?}"
+            );
+            assert!(!bottom.is_empty() && bottom.iter().all(|r| r.4 != kept_slice));
+            continue;
+        }
+        let top = kernel_columns(&top, nx);
+        let bottom = kernel_columns(&bottom, nx);
+        // Every lattice column of these rooms is a target position: ny full rows.
+        assert_eq!(top.len(), ny, "{name}: rows");
+        assert_eq!(bottom.len(), ny, "{name}: rows of the slice");
+        assert!(
+            top.iter().chain(&bottom).all(|r| r.len() == nx),
+            "{name}: columns"
+        );
+        let cols = (nx * ny) as f64;
+        let keepable = top.iter().flatten().filter(|c| *c != none).count() as f64 / cols;
+        let expected = s["keepable_fraction"].as_f64().unwrap();
+        assert!(
+            (keepable - expected).abs() < 1e-12,
+            "{name}: {keepable} vs {expected}"
+        );
+        let mut kept = 0;
+        for (rt, rb) in top.iter().zip(&bottom) {
+            for (ct, cb) in rt.iter().zip(rb) {
+                if cb == kept_slice {
+                    kept += 1;
+                    assert_ne!(ct, none, "{name}: kept in the slice, no angle kept above");
+                }
+            }
+        }
+        let d = json(&["decompose", &file, "--format", "json"]);
+        assert!(
+            kept > 0 && (kept as f64) < cols,
+            "{name}: the slice has both states ({kept})"
+        );
+        // The labels of the outlined regions: every region with eliminated cells, with
+        // their number.
+        let mut expected_labels = std::collections::BTreeMap::<u64, usize>::new();
+        for c in d["eliminated"].as_array().unwrap() {
+            *expected_labels
+                .entry(c["region"].as_u64().unwrap())
+                .or_default() += 1;
+        }
+        let mut labels: Vec<String> = texts(&text)
+            .into_iter()
+            .filter(|t| t.starts_with('R') && t.ends_with("✕)"))
+            .collect();
+        labels.sort();
+        let mut want: Vec<String> = expected_labels
+            .iter()
+            .map(|(r, n)| format!("R{r} ({n}✕)"))
+            .collect();
+        want.sort();
+        assert!(!want.is_empty());
+        assert_eq!(labels, want, "{name}: outlined regions");
     }
 }

@@ -198,8 +198,8 @@ pub(super) fn greedy(
 }
 
 /// The kernel adversary's velocity ([`TargetModel::Kernel`](super::TargetModel)): the
-/// candidate after which the observer's best kernel margin is smallest; ties go to the
-/// straight target's velocity `v_straight`, then standing.
+/// candidate of [`kernel_candidates`] after which the observer's best kernel margin is
+/// smallest; ties go to the straight target's velocity `v_straight`, then standing.
 pub(super) fn kernel(
     policy: &Policy,
     kernel: &KernelPolicy,
@@ -211,14 +211,13 @@ pub(super) fn kernel(
 ) -> Vec2 {
     let env = policy.environment();
     let p = config.target;
-    let lss = policy.kinematics().lss();
-    let mut extra = vec![v_straight, Vec2::zeros()];
-    extra.extend(policy.escape_points().iter().filter_map(|e| {
-        let d = e.position - p;
-        (d.norm() > 0.0 && d.norm() <= 2.0 * lss).then(|| d * (vt / d.norm()))
-    }));
+    let escapes: Vec<Vec2> = policy.escape_points().iter().map(|e| e.position).collect();
+    let reach = KERNEL_REACH * policy.kinematics().lss();
     let mut best: Option<(f64, Vec2)> = None;
-    for (i, v) in candidates(k, vt, &extra).into_iter().enumerate() {
+    for (i, v) in kernel_candidates(env, &escapes, p, vt, k, v_straight, reach)
+        .into_iter()
+        .enumerate()
+    {
         if !(i == 0 || v.norm() == 0.0 || env.segment_is_free(p, p + v * dt)) {
             continue;
         }
@@ -228,4 +227,71 @@ pub(super) fn kernel(
         }
     }
     best.map_or(Vec2::zeros(), |b| b.1)
+}
+
+/// How far (in Lss) the kernel adversary looks for escape points and walls to run at.
+pub(super) const KERNEL_REACH: f64 = 2.0;
+
+/// The kernel adversary's candidate velocities from `p`, in order: the straight target's
+/// `v_straight`, standing, full speed toward each escape point in `escapes` and toward the
+/// nearest point of each wall (edge of the boundary or an obstacle) within `reach`, then
+/// `k` headings at full speed.
+pub(super) fn kernel_candidates(
+    env: &Environment,
+    escapes: &[Vec2],
+    p: Vec2,
+    vt: f64,
+    k: usize,
+    v_straight: Vec2,
+    reach: f64,
+) -> Vec<Vec2> {
+    let toward = |q: Vec2| {
+        let d = q - p;
+        (d.norm() > 0.0 && d.norm() <= reach).then(|| d * (vt / d.norm()))
+    };
+    let mut extra = vec![v_straight, Vec2::zeros()];
+    extra.extend(escapes.iter().filter_map(|&q| toward(q)));
+    extra.extend(
+        env.nearest_wall_points(p, reach)
+            .into_iter()
+            .filter_map(toward),
+    );
+    candidates(k, vt, &extra)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// In a room turned by 10°, no one of the 16 headings runs head-on at a wall: the
+    /// kernel adversary's candidates hold the run perpendicular to the nearest wall (the
+    /// head-on-wall case), and the runs at the walls within reach only.
+    #[test]
+    fn kernel_candidates_run_head_on_at_the_walls_within_reach() {
+        let turn = 10f64.to_radians();
+        let room: Vec<Vec2> = [(0.0, 0.0), (6.0, 0.0), (6.0, 5.0), (0.0, 5.0)]
+            .iter()
+            .map(|&(x, y)| {
+                let (s, c) = turn.sin_cos();
+                Vec2::new(c * x - s * y, s * x + c * y)
+            })
+            .collect();
+        let env = Environment::new(1.0, Some(room), vec![]).unwrap();
+        // 0.8 from the first wall (along x before the turn), 2.5 from the others' nearest.
+        let p = Vec2::new(3.0, 0.8);
+        let p = Vec2::new(
+            turn.cos() * p.x - turn.sin() * p.y,
+            turn.sin() * p.x + turn.cos() * p.y,
+        );
+        let head_on = -unit(turn + std::f64::consts::FRAC_PI_2);
+        let c = kernel_candidates(&env, &[], p, 1.0, 16, Vec2::zeros(), 2.0);
+        let runs = |c: &[Vec2]| c.iter().filter(|v| (*v - head_on).norm() < 1e-12).count();
+        assert_eq!(runs(&c), 1, "{c:?}");
+        assert_eq!(runs(&candidates(16, 1.0, &[])), 0, "no heading is head-on");
+        // Within 2 Lss of the point only the first wall: 2 extras + 1 wall + 16 headings.
+        assert_eq!(c.len(), 19);
+        assert!(c
+            .iter()
+            .all(|v| (v.norm() - 1.0).abs() < 1e-12 || v.norm() == 0.0));
+    }
 }
