@@ -4,10 +4,11 @@
 # kernel's `start` and from the file's `[initial]`, DURATION simulated seconds each.
 # Run by hand from the crate's root after `cargo build --release`:
 #   SEEDS=20 DURATION=30 bash benches/escapes.sh
+# V=path runs another build of vigil; each row's CPU seconds go to stderr.
 set -eu
 SEEDS=${SEEDS:-100}
 DURATION=${DURATION:-60}
-V=./target/release/vigil
+V=${V:-./target/release/vigil}
 DIR=$(mktemp -d)
 outcome() { python3 -c "import sys,json; d=json.load(sys.stdin); print(d['outcome'])"; }
 echo "| problem | start | policy | random escapes | greedy | kernel |"
@@ -26,6 +27,7 @@ print('' if s is None else f\"--start {s['x']},{s['y']} --rod-angle-deg {s['rod_
       s=""
     fi
     for pol in seed kernel; do
+      t0=$(date +%s)
       esc=0
       for seed in $(seq 0 $((SEEDS - 1))); do
         o=$($V simulate "$p" $s --policy $pol --kernel "$k" --adversary random --seed $seed --duration "$DURATION" --format json | outcome)
@@ -35,6 +37,7 @@ print('' if s is None else f\"--start {s['x']},{s['y']} --rod-angle-deg {s['rod_
       kk=$($V simulate "$p" $s --policy $pol --kernel "$k" --adversary kernel --duration "$DURATION" --format json | outcome)
       kept=$($V simulate "$p" $s --policy $pol --kernel "$k" --duration 0.001 --format json | python3 -c "import sys,json; print(json.load(sys.stdin)['start_kept'])")
       echo "| $f | $which (kept: $kept) | $pol | $esc / $SEEDS | $g | $kk |"
+      echo "$f $which $pol: $(($(date +%s) - t0)) s wall" >&2
     done
   done
 done

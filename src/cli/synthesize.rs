@@ -22,6 +22,10 @@ pub struct Args {
     /// Write the kernel to this file (versioned; it records the problem and the resolution).
     #[arg(long, value_name = "KERNEL")]
     pub out: Option<PathBuf>,
+    /// List this many lost states (rod free, not kept), spread evenly over the lattice's
+    /// lost nodes, to test the kernel from (JSON `lost_starts`).
+    #[arg(long = "lost-starts", value_name = "N", default_value_t = 0)]
+    pub lost_starts: usize,
     /// Output format.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -51,6 +55,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         kernel: &kernel,
         seconds,
         out: out.as_deref(),
+        lost_starts: &kernel.lost_starts(a.lost_starts),
     };
     to_stdout(|o| report::write(o, &synthesis, format))
 }

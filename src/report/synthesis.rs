@@ -20,6 +20,9 @@ pub struct Synthesis<'a> {
     pub seconds: f64,
     /// The kernel file written, if any.
     pub out: Option<&'a str>,
+    /// Lost starts to list ([`Surveillance::lost_starts`]; JSON `lost_starts` when not
+    /// empty).
+    pub lost_starts: &'a [KernelStart],
 }
 
 /// The document of `vigil synthesize`.
@@ -39,6 +42,8 @@ struct SynthesisJson<'a> {
     initial: Option<InitialJson>,
     #[serde(skip_serializing_if = "Option::is_none")]
     kernel_file: Option<&'a str>,
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    lost_starts: &'a [KernelStart],
 }
 
 /// The file's `[initial]` rod configuration, assessed.
@@ -121,6 +126,9 @@ impl Report for Synthesis<'_> {
         if let Some(f) = self.out {
             rows.push(("kernel file", f.to_string()));
         }
+        for l in self.lost_starts {
+            rows.push(("lost start", state_text(l)));
+        }
         write_key_values(out, &rows)
     }
 
@@ -143,6 +151,7 @@ impl Report for Synthesis<'_> {
             start: k.start(),
             initial: self.initial(),
             kernel_file: self.out,
+            lost_starts: self.lost_starts,
         };
         write_json(out, &doc)
     }

@@ -211,3 +211,59 @@ fn kernel_adversary_escapes_from_lost_starts() {
     assert_eq!(g["rod_free"], true);
     assert!(num(&g["max_observer_speed"]) <= 2.0 * (1.0 + 1e-9));
 }
+
+/// `--lost-starts N`: N states outside the kernel, each a valid start that `simulate`
+/// reads back as not kept; the kernel adversary wins from some of them against each
+/// policy (docs/simulate.md reports how many over every room: outside the kernel V is 0,
+/// so the adversary has no gradient to follow and many lost starts are held).
+#[test]
+fn lost_starts_are_outside_the_kernel_and_some_are_won() {
+    let k = scratch("lost.kernel");
+    let k = k.to_str().unwrap();
+    let file = "problems/nonconvex-corner.toml";
+    let g = json(&[
+        "synthesize",
+        file,
+        "--cell",
+        "0.25",
+        "--angles",
+        "48",
+        "--lost-starts",
+        "6",
+        "--out",
+        k,
+        "--format",
+        "json",
+    ]);
+    let starts = g["lost_starts"].as_array().expect("lost_starts");
+    assert_eq!(starts.len(), 6);
+    let mut won = [0, 0];
+    for s in starts {
+        assert!(num(&s["margin"]) <= num(&g["resolution"]["threshold"]));
+        let at = format!("{},{}", num(&s["x"]), num(&s["y"]));
+        let deg = num(&s["rod_angle_deg"]).to_string();
+        for (i, policy) in ["seed", "kernel"].into_iter().enumerate() {
+            let r = json(&[
+                "simulate",
+                file,
+                "--start",
+                &at,
+                "--rod-angle-deg",
+                &deg,
+                "--policy",
+                policy,
+                "--kernel",
+                k,
+                "--adversary",
+                "kernel",
+                "--duration",
+                "4",
+                "--format",
+                "json",
+            ]);
+            assert_eq!(r["start_kept"], false, "{at} {deg}°");
+            won[i] += usize::from(r["outcome"] == "escaped");
+        }
+    }
+    assert!(won[0] > 0 && won[1] > 0, "{won:?}");
+}

@@ -538,6 +538,31 @@ impl Surveillance {
         })
     }
 
+    /// `n` lost states to test the kernel against: the lattice nodes where the rod is free
+    /// (c > 0) at a target position but V ≤ τ, every ⌈m/n⌉-th of the m such nodes in
+    /// lattice order (deterministic, spread over the room and the angles), each with its V.
+    /// Fewer when there are fewer lost nodes.
+    pub fn lost_starts(&self, n: usize) -> Vec<KernelStart> {
+        let nphi = self.lattice.nphi;
+        let tau = self.threshold() as f32;
+        let lost: Vec<usize> = (0..self.lattice.columns())
+            .filter(|&c| self.allowed[c])
+            .flat_map(|c| c * nphi..(c + 1) * nphi)
+            .filter(|&i| self.clearance[i] > 0.0 && self.values[i] <= tau)
+            .collect();
+        if n == 0 || lost.is_empty() {
+            return Vec::new();
+        }
+        let stride = lost.len().div_ceil(n);
+        lost.iter()
+            .step_by(stride)
+            .map(|&i| KernelStart {
+                config: RodConfig::new(self.lattice.point(i / nphi), self.lattice.angle(i % nphi)),
+                margin: self.values[i] as f64,
+            })
+            .collect()
+    }
+
     /// Per lattice column, row-major in y then x (`out[iy·nx + ix]` at origin + (ix, iy)·cell),
     /// the fraction of its φ nodes that are kept; NaN where the column is not a target
     /// position or no rod fits.

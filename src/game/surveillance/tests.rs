@@ -161,3 +161,33 @@ fn kernel_files_round_trip_and_refuse_other_problems() {
     assert!(Surveillance::load(&path, &p.environment, p.kinematics, Some(&finer)).is_err());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The lost starts are free, not kept (read back through the trilinear value), distinct,
+/// as many as asked for, and every lost node is counted: brute force over the lattice.
+#[test]
+fn lost_starts_are_free_unkept_nodes_spread_over_all_of_them() {
+    let (p, k) = kernel_of("nonconvex-corner", &coarse());
+    let tau = k.threshold() as f32;
+    let n = k.lattice.nphi;
+    let lost = (0..k.lattice.columns())
+        .filter(|&c| k.allowed[c])
+        .flat_map(|c| (0..n).map(move |j| c * n + j))
+        .filter(|&i| k.clearance[i] > 0.0 && k.values[i] <= tau)
+        .count();
+    assert!(lost > 100, "{lost}");
+    let starts = k.lost_starts(10);
+    assert_eq!(starts.len(), 10);
+    for s in &starts {
+        assert!(
+            p.environment.is_free(s.config.target, s.config.phi),
+            "{s:?}"
+        );
+        assert!(!k.keeps(s.config), "{s:?}");
+    }
+    for (a, b) in starts.iter().zip(starts.iter().skip(1)) {
+        assert_ne!(a.config, b.config);
+    }
+    // Asking for more than there are gives every one of them.
+    assert_eq!(k.lost_starts(lost + 5).len(), lost);
+    assert!(k.lost_starts(0).is_empty());
+}
