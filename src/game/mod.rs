@@ -361,10 +361,18 @@ mod tests {
                 };
                 let kd = kernel_distance(&k, t0, delta, &g.fixed_sense, &settings).unwrap();
                 assert!(kd.resolution.as_ref().unwrap().converged);
-                (nodes, kd.distance.unwrap(), kd.resolution.as_ref().unwrap().cell)
+                (
+                    nodes,
+                    kd.distance.unwrap(),
+                    kd.resolution.as_ref().unwrap().cell,
+                )
             })
             .collect();
-        seq.push((41, g.kernel.distance.unwrap(), g.kernel.resolution.as_ref().unwrap().cell));
+        seq.push((
+            41,
+            g.kernel.distance.unwrap(),
+            g.kernel.resolution.as_ref().unwrap().cell,
+        ));
         for w in seq.windows(2) {
             assert!(w[1].2 < w[0].2, "{seq:?}");
         }
@@ -415,7 +423,10 @@ mod tests {
         let upper = table.upper(t0, t0 + d).unwrap().distance;
         let open = g.antagonistic.lower;
         let r = table.reactive(t0, d, open, upper).unwrap().unwrap();
-        let (l, cell) = (g.kernel.distance.unwrap(), g.kernel.resolution.as_ref().unwrap().cell);
+        let (l, cell) = (
+            g.kernel.distance.unwrap(),
+            g.kernel.resolution.as_ref().unwrap().cell,
+        );
         assert!(
             r.lower > open && r.lower <= l + cell,
             "{} vs kernel {l} ± {cell}",
