@@ -240,11 +240,13 @@ impl FixedSenseSolver {
     /// # Errors
     /// As [`fixed_sense`].
     pub fn distance(&self, theta0: f64, delta: f64) -> Result<f64> {
-        let (lo, hi) = self.span(theta0, delta)?;
+        let (lo, len) = self.span(theta0, delta)?;
         Ok(if delta == 0.0 {
             0.0
         } else {
-            self.fine.radial_scanned(lo, hi, FRAC_PI_2, DISTANCE_SCAN).0
+            self.fine
+                .radial_scanned(lo, len, FRAC_PI_2, DISTANCE_SCAN)
+                .0
         })
     }
 
@@ -254,7 +256,7 @@ impl FixedSenseSolver {
     /// # Errors
     /// As [`fixed_sense`].
     pub fn solve(&self, theta0: f64, delta: f64) -> Result<FixedSense> {
-        let (lo, hi) = self.span(theta0, delta)?;
+        let (lo, len) = self.span(theta0, delta)?;
         let heading = FRAC_PI_2;
         let (phi0, phi1) = (theta0, theta0 + self.sense.sign() * delta);
         if delta == 0.0 {
@@ -271,8 +273,8 @@ impl FixedSenseSolver {
                 }],
             });
         }
-        let (distance, normal) = self.fine.radial(lo, hi, heading);
-        let (coarse, _) = self.fine.every_other().radial(lo, hi, heading);
+        let (distance, normal) = self.fine.radial(lo, len, heading);
+        let (coarse, _) = self.fine.every_other().radial(lo, len, heading);
         let (path, time) = optimal_path(&self.inner, phi0, phi1, normal, &self.settings);
         Ok(FixedSense {
             distance,
@@ -283,7 +285,7 @@ impl FixedSenseSolver {
         })
     }
 
-    /// The rod angles [lo, hi] the rotation sweeps, after checking the input.
+    /// The rod angles [lo, lo + len] the rotation sweeps, as (lo, len), after checking the input.
     fn span(&self, theta0: f64, delta: f64) -> Result<(f64, f64)> {
         crate::error::require_finite(Parameter::Theta0Deg, theta0)?;
         if !(0.0..=TAU).contains(&delta) {
@@ -293,10 +295,17 @@ impl FixedSenseSolver {
                 delta.to_degrees(),
             ));
         }
-        Ok(match self.sense {
-            Sense::Positive => (theta0, theta0 + delta),
-            Sense::Negative => (theta0 - delta, theta0),
-        })
+        Ok((start_of(self.sense, theta0, delta), delta))
+    }
+}
+
+/// The smaller end of the swept interval of headings when the rod turns by `delta` ≥ 0
+/// from φ in `sense`: the interval is [start, start + delta], its length kept apart so that
+/// tiny rotations are not rounded away against the angle's magnitude.
+fn start_of(sense: Sense, phi: f64, delta: f64) -> f64 {
+    match sense {
+        Sense::Positive => phi,
+        Sense::Negative => phi - delta,
     }
 }
 
@@ -448,16 +457,51 @@ impl Table {
         Self::from_nodes(2.0 * self.h, g, dg)
     }
 
+    /// The cell (i, j = i + 1 mod M) holding χ and the position t ∈ [0, 1] in it, with the
+    /// number of whole turns below χ.
+    fn locate(&self, chi: f64) -> (usize, usize, f64, f64) {
+        let m = self.g.len();
+        let turns = (chi / TAU).floor();
+        let x = (chi - turns * TAU) / self.h;
+        let i = (x.floor() as usize).min(m - 1);
+        (i, (i + 1) % m, (x - i as f64).clamp(0.0, 1.0), turns)
+    }
+
+    /// G(χ), the cubic Hermite interpolant of the nodes (the derivative of
+    /// [`Table::antiderivative`]).
+    fn value(&self, chi: f64) -> f64 {
+        let (i, j, t, _) = self.locate(chi);
+        let (t2, t3) = (t * t, t * t * t);
+        self.g[i] * (2.0 * t3 - 3.0 * t2 + 1.0)
+            + self.h * self.dg[i] * (t3 - 2.0 * t2 + t)
+            + self.g[j] * (3.0 * t2 - 2.0 * t3)
+            + self.h * self.dg[j] * (t3 - t2)
+    }
+
+    /// ∫ₐ^{a+len} G for 0 ≤ len ≤ one cell, without differencing the antiderivative (whose
+    /// values are O(1) and would cancel to a relative error of ε/len): two-point
+    /// Gauss–Legendre on each cubic piece of the interpolant, exact for cubics, so it is the
+    /// same integral as [`Table::antiderivative`]'s to rounding.
+    fn short_integral(&self, a: f64, len: f64) -> f64 {
+        let (_, _, t, _) = self.locate(a);
+        // The length left in a's cell (measured from t, not by differencing angles).
+        let room = (1.0 - t) * self.h;
+        let gauss = |from: f64, len: f64| {
+            let half = 0.5 * len;
+            let d = half / 3f64.sqrt();
+            half * (self.value(from + half - d) + self.value(from + half + d))
+        };
+        if len <= room {
+            gauss(a, len)
+        } else {
+            gauss(a, room) + gauss(a + room, len - room)
+        }
+    }
+
     /// ∫₀^χ G for any real χ, from the Hermite interpolant.
     fn antiderivative(&self, chi: f64) -> f64 {
-        let m = self.g.len();
-        let period = self.cum[m];
-        let turns = (chi / TAU).floor();
-        let rem = chi - turns * TAU;
-        let x = rem / self.h;
-        let i = (x.floor() as usize).min(m - 1);
-        let t = (x - i as f64).clamp(0.0, 1.0);
-        let j = (i + 1) % m;
+        let period = self.cum[self.g.len()];
+        let (i, j, t, turns) = self.locate(chi);
         let (t2, t3, t4) = (t * t, t * t * t, t * t * t * t);
         let part = self.h
             * (self.g[i] * (t4 / 2.0 - t3 + t)
@@ -467,22 +511,27 @@ impl Table {
         turns * period + self.cum[i] + part
     }
 
-    /// Support function h_K(ψ) of the rotation φ₀ → φ₁.
-    fn support(&self, phi0: f64, phi1: f64, psi: f64) -> f64 {
-        self.antiderivative(phi1 - psi) - self.antiderivative(phi0 - psi)
+    /// Support function h_K(ψ) of the rotation sweeping the headings [lo, lo + len].
+    fn support(&self, lo: f64, len: f64, psi: f64) -> f64 {
+        let a = lo - psi;
+        if len <= self.h {
+            self.short_integral(a, len)
+        } else {
+            self.antiderivative(a + len) - self.antiderivative(a)
+        }
     }
 
     /// (D*, ψ*): the radial function towards `heading` and the optimal normal, the normals
     /// scanned at [`RADIAL_SCAN`] angles before the golden-section refinement.
-    fn radial(&self, phi0: f64, phi1: f64, heading: f64) -> (f64, f64) {
-        self.radial_scanned(phi0, phi1, heading, RADIAL_SCAN)
+    fn radial(&self, lo: f64, len: f64, heading: f64) -> (f64, f64) {
+        self.radial_scanned(lo, len, heading, RADIAL_SCAN)
     }
 
     /// [`Table::radial`] with `scan` samples of the normal over the half circle facing
     /// `heading`: the ratio h_K(u)/⟨u, ĥ⟩ is quasi-convex in ψ, so the scan only has to land
     /// in the minimum's basin; the golden section then refines to 1e-12 rad.
-    fn radial_scanned(&self, phi0: f64, phi1: f64, heading: f64, scan: usize) -> (f64, f64) {
-        let ratio = |psi: f64| self.support(phi0, phi1, psi) / (psi - heading).cos();
+    fn radial_scanned(&self, lo: f64, len: f64, heading: f64, scan: usize) -> (f64, f64) {
+        let ratio = |psi: f64| self.support(lo, len, psi) / (psi - heading).cos();
         let step = PI / scan as f64;
         let at = |i: usize| heading - FRAC_PI_2 + step * i as f64;
         let (mut best_i, mut best) = (1, f64::INFINITY);
@@ -553,11 +602,8 @@ impl SupportTable {
         if delta <= 0.0 {
             return y.norm();
         }
-        let (lo, hi) = match self.sense {
-            Sense::Positive => (phi, phi + delta),
-            Sense::Negative => (phi - delta, phi),
-        };
-        let f = |psi: f64| unit(psi).dot(&y) - self.table.support(lo, hi, psi);
+        let lo = start_of(self.sense, phi, delta);
+        let f = |psi: f64| unit(psi).dot(&y) - self.table.support(lo, delta, psi);
         const SCAN: usize = 64;
         let step = TAU / SCAN as f64;
         let (mut best_i, mut best) = (0, f64::NEG_INFINITY);
@@ -657,8 +703,8 @@ mod tests {
                     for j in 1..=24 {
                         let d = TAU * j as f64 / 24.0 - 1e-3;
                         let fast = solver.distance(t0, d).unwrap();
-                        let (lo, hi) = solver.span(t0, d).unwrap();
-                        let full = solver.fine.radial(lo, hi, FRAC_PI_2).0;
+                        let (lo, len) = solver.span(t0, d).unwrap();
+                        let full = solver.fine.radial(lo, len, FRAC_PI_2).0;
                         assert!(
                             (fast - full).abs() <= 1e-12 * full,
                             "{ratio} {sense} {t0} {d}: {fast} vs {full}"
@@ -683,6 +729,57 @@ mod tests {
                     assert!(fs.distance <= guaranteed * (1.0 + 1e-9), "{ratio} {t0} {d}");
                     assert!(fs.error <= 1e-6 * fs.distance, "error {}", fs.error);
                 }
+            }
+        }
+    }
+
+    /// Tiny rotations (down to 1e-13 rad, where rebuilding the end angle θ₀ + Δ and
+    /// differencing the O(1) antiderivative put the distance 5e-3 below the straight run's):
+    /// the distance agrees with the first-order straight-line distance Vt·Δ/φ̇_max(θ₀)
+    /// (the max-rate closed form, [`Kinematics::max_rate`]; the fixed-sense and straight
+    /// distances differ by O(Δ) relative) and stays below the guaranteed Vt·Lss·Δ/(Vo − Vt).
+    #[test]
+    fn tiny_rotations_keep_the_ordering() {
+        for ratio in [0.25, 0.5, 0.9] {
+            let k = kin(ratio);
+            for sense in [Sense::Positive, Sense::Negative] {
+                let solver = FixedSenseSolver::new(&k, sense, &FixedSenseSettings::default())
+                    .expect("valid settings");
+                for t0 in [-2.0, 0.0, 0.7, 3.0] {
+                    for d in [1e-13, 1e-11, 1e-9, 1e-7] {
+                        let fs = solver.distance(t0, d).unwrap();
+                        let first_order = k.vt() * d / k.max_rate(t0, sense);
+                        let guaranteed = k.vt() * k.lss() * d / (k.vo() - k.vt());
+                        let tol = 1e-10 + 20.0 * d; // the table interpolates G to about 1e-11
+                        assert!(
+                            (fs / first_order - 1.0).abs() <= tol,
+                            "{ratio} {sense} {t0} {d}: {fs} vs {first_order}"
+                        );
+                        assert!(fs <= guaranteed * (1.0 + 1e-12), "{ratio} {sense} {t0} {d}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The short-span integral is the interpolant's integral: it agrees with differencing
+    /// the antiderivative where that is accurate (spans of a tenth of a cell to one cell).
+    #[test]
+    fn short_integral_agrees_with_the_antiderivative() {
+        let solver =
+            FixedSenseSolver::new(&kin(0.75), Sense::Positive, &FixedSenseSettings::default())
+                .expect("valid settings");
+        let table = &solver.fine;
+        for i in 0..50 {
+            let a = -7.0 + 0.29 * i as f64;
+            for frac in [0.1, 0.37, 0.8, 1.0] {
+                let len = frac * table.h;
+                let short = table.short_integral(a, len);
+                let long = table.antiderivative(a + len) - table.antiderivative(a);
+                assert!(
+                    (short - long).abs() <= 1e-9 * long.abs(),
+                    "{a} {frac}: {short} vs {long}"
+                );
             }
         }
     }
