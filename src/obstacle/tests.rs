@@ -284,3 +284,50 @@ fn bracket_agrees_with_reachability() {
         );
     }
 }
+
+/// The dense re-check can fail, and for the reason it names: in the wall scene the negative
+/// sense (through 0°, into the wall at x ∈ [0.5, 0.7]) has a valid schedule in free space,
+/// which the re-check passes there and refuses among the walls ("blocked"); the wall scene's
+/// own schedule passes, and the same schedule run 1 % faster (times and slownesses × 0.99) is
+/// refused for its speed.
+#[test]
+fn dense_recheck_refuses_a_bad_schedule() {
+    let (walls, kin) = wall_scene(1.0);
+    let free = Environment::new(1.0, None, vec![]).unwrap();
+    let (walls, free) = (
+        Scene::new(&walls, &kin).unwrap(),
+        Scene::new(&free, &kin).unwrap(),
+    );
+    fn run(scene: &Scene) -> Run<'_> {
+        Run {
+            env: &scene.unit_env,
+            end: Vec2::zeros(),
+            heading: FRAC_PI_2,
+            k: scene.unit.vt(),
+        }
+    }
+    let (safe, phi) = (arc(280.0, 290.0), 70f64.to_radians());
+    let grid = |sense| {
+        let delta = safe.as_safe_arc().delta_from(phi, sense);
+        Grid::new(phi, delta, sense, 64)
+    };
+    let samples = ObstacleSettings::default().check_samples;
+
+    let good = run(&walls).upper(&grid(Sense::Positive), safe).unwrap();
+    check::verify(&run(&walls), &good, samples).expect("the chain's own schedule passes");
+    let mut fast = run(&walls).upper(&grid(Sense::Positive), safe).unwrap();
+    for n in &mut fast.schedule.nodes {
+        n.arrive *= 0.99;
+        n.depart *= 0.99;
+    }
+    for s in &mut fast.schedule.slowness {
+        *s *= 0.99;
+    }
+    let err = check::verify(&run(&walls), &fast, samples).unwrap_err();
+    assert!(err.to_string().contains("speed"), "{err}");
+
+    let through = run(&free).upper(&grid(Sense::Negative), safe).unwrap();
+    check::verify(&run(&free), &through, samples).expect("valid in free space");
+    let err = check::verify(&run(&walls), &through, samples).unwrap_err();
+    assert!(err.to_string().contains("blocked"), "{err}");
+}
