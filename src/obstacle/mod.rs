@@ -41,10 +41,12 @@ use serde::Serialize;
 
 use crate::bounds::Kinematics;
 use crate::decomposition::fastest_rotation;
-use crate::error::{require_finite, Error, Parameter, Result};
+use crate::error::{require_finite, Parameter, Result};
 use crate::geometry::{Environment, FreeArc, RunInterval};
 use crate::plane::{unit, unit_perp, Sense, Vec2};
-use crate::socp::{Schedule, MAX_HEADINGS};
+use crate::socp::{check_headings, Schedule};
+#[cfg(doc)]
+use crate::{error::Error, socp::MAX_HEADINGS};
 use chain::Set;
 
 /// Settings of the obstacle bracket, with documented defaults.
@@ -71,14 +73,7 @@ impl ObstacleSettings {
     /// # Errors
     /// [`Error::InvalidParameter`] naming `headings` when N is 0 or above [`MAX_HEADINGS`].
     pub fn validate(&self) -> Result<()> {
-        if self.headings == 0 || self.headings > MAX_HEADINGS {
-            return Err(Error::invalid(
-                Parameter::Headings,
-                format!("must be between 1 and {MAX_HEADINGS}"),
-                self.headings,
-            ));
-        }
-        Ok(())
+        check_headings(self.headings)
     }
 }
 

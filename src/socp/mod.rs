@@ -92,6 +92,22 @@ use upper::upper_schedule;
 /// The largest number of headings accepted; larger programmes would need gigabytes.
 pub const MAX_HEADINGS: usize = 1 << 20;
 
+/// Checks a number of discretised headings N against 1 ≤ N ≤ [`MAX_HEADINGS`] (shared by
+/// every programme over headings, here and in `obstacle`).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `headings` otherwise.
+pub(crate) fn check_headings(n: usize) -> Result<()> {
+    if n == 0 || n > MAX_HEADINGS {
+        return Err(Error::invalid(
+            Parameter::Headings,
+            format!("must be between 1 and {MAX_HEADINGS}"),
+            n,
+        ));
+    }
+    Ok(())
+}
+
 /// Sparse LDLᵀ factorisation used inside Clarabel's interior-point iterations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -160,13 +176,7 @@ impl SocpSettings {
     /// [`Error::InvalidParameter`] naming `headings` when N is 0 or above [`MAX_HEADINGS`],
     /// or the tolerance that is not a positive finite number.
     pub fn validate(&self) -> Result<()> {
-        if self.headings == 0 || self.headings > MAX_HEADINGS {
-            return Err(Error::invalid(
-                Parameter::Headings,
-                format!("must be between 1 and {MAX_HEADINGS}"),
-                self.headings,
-            ));
-        }
+        check_headings(self.headings)?;
         for (name, v) in [
             (Parameter::TolGapAbs, self.tol_gap_abs),
             (Parameter::TolGapRel, self.tol_gap_rel),
