@@ -139,6 +139,19 @@ const BULIRSCH_MIN_KC: f64 = 0.2;
 /// argument would be huge.
 const BULIRSCH_EDGE: f64 = 1e-3;
 
+/// Rotations shorter than this (radians, and than an eighth of the integrand's analytic
+/// radius, [`Kinematics::short_rotation`]) are timed by quadrature, not by the closed form.
+const SHORT_ROTATION: f64 = 1.0 / 16.0;
+
+/// The positive nodes of 8-point Gauss–Legendre on [−1, 1] and their weights (the rule is
+/// symmetric).
+const GAUSS_LEGENDRE_8: [(f64, f64); 4] = [
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+];
+
 /// The target speed Vt = `ratio`·Vo of the speed ratio `ratio` = Vt/Vo.
 ///
 /// # Errors
@@ -367,6 +380,9 @@ impl Kinematics {
         if delta.is_nan() || delta < 0.0 {
             return f64::NAN;
         }
+        if delta < SHORT_ROTATION && delta < self.short_rotation() {
+            return self.short_time(a, delta, sense);
+        }
         let b = a + sense.sign() * delta;
         let de = self.elliptic_e_between(a, b);
         // sin b − sin a without cancellation for small Δ.
@@ -382,6 +398,48 @@ impl Kinematics {
         } else {
             t
         }
+    }
+
+    /// The longest rotation [`Kinematics::short_time`] integrates (at most
+    /// [`SHORT_ROTATION`]): an eighth of y = arcosh(1/√m) = ln((1 + kc)/√m), the distance
+    /// of the integrand's nearest complex singularity (√(1 − m sin²θ) = 0 at θ = π/2 ± iy)
+    /// from the real axis.
+    fn short_rotation(&self) -> f64 {
+        (((1.0 + self.kc) / self.m.sqrt()).ln() / 8.0).min(SHORT_ROTATION)
+    }
+
+    /// [`Kinematics::time_from`] for a short rotation, integrated directly instead of
+    /// through θ₀ ± Δ: the closed form differences O(1) values at both ends, so its relative
+    /// error grows as ε/Δ, and for Δ of a few ulps of θ₀ it is exact only for the rounded
+    /// rotation. With the conjugate (design §2.2) the integrand is smooth,
+    ///
+    /// ```text
+    /// t = Lss/(Vo² − Vt²) · ∫₀^Δ Vo √(1 − m sin²(θ₀ ± s)) ± Vt cos(θ₀ ± s) ds,
+    /// ```
+    ///
+    /// and 8-point Gauss–Legendre in s (weights times Δ/2, so Δ enters exactly) is exact to
+    /// rounding: Δ ≤ y/8 puts the nearest singularity 16 half-lengths away, a Bernstein
+    /// ellipse of parameter > 32 and an error below 32⁻¹⁶ relative. Each node evaluates
+    /// 1/|ω| in the form whose two terms have the same sign (the conjugate above where
+    /// ±cos θ ≥ 0, Lss/(√(Vo² − Vt² sin²θ) ∓ Vt cos θ) elsewhere), so nothing cancels even
+    /// as Vt/Vo → 1.
+    fn short_time(&self, a: f64, delta: f64, sense: Sense) -> f64 {
+        let (sign, half) = (sense.sign(), 0.5 * delta);
+        let inverse_rate = |theta: f64| {
+            let (s, c) = theta.sin_cos();
+            let root = (self.vo * self.vo - self.vt * self.vt * s * s).sqrt();
+            if sign * c >= 0.0 {
+                self.scale * (root + sign * self.vt * c)
+            } else {
+                self.lss / (root - sign * self.vt * c)
+            }
+        };
+        let integral: f64 = GAUSS_LEGENDRE_8
+            .iter()
+            .flat_map(|&(x, w)| [(x, w), (-x, w)])
+            .map(|(x, w)| w * inverse_rate(a + sign * half * (1.0 + x)))
+            .sum();
+        half * integral
     }
 
     /// Checked form of [`Kinematics::time`].
@@ -495,6 +553,63 @@ mod tests {
             }
         }
         total
+    }
+
+    /// The hard-coded 8-point rule of [`Kinematics::short_time`] is Newton's.
+    #[test]
+    fn short_rule_is_gauss_legendre() {
+        let mut newton = gauss_legendre(8);
+        newton.sort_by(|p, q| p.0.total_cmp(&q.0));
+        for (i, &(x, w)) in GAUSS_LEGENDRE_8.iter().enumerate() {
+            let (xn, wn) = newton[4 + i];
+            assert!((x - xn).abs() < 1e-15 && (w - wn).abs() < 1e-15, "{i}");
+        }
+    }
+
+    /// Tiny rotations keep their length: down to Δ = 1e-16 rad (a fraction of an ulp of
+    /// θ₀ = 3, where rebuilding θ₀ + Δ rounds the rotation itself), the time agrees with
+    /// the second-order expansion Δ/ω(θ₀)·(1 − σΔ·ω′(θ₀)/(2ω(θ₀))), ω′ by a central
+    /// difference of [`Kinematics::max_rate`], to 1e-13 + (1000 Δ)² relative; and short
+    /// rotations up to the switch to the closed form match composite quadrature to 1e-13.
+    /// With the closed form throughout, Δ = 1e-16 from θ₀ = −2 takes no time at all.
+    #[test]
+    fn tiny_rotations_keep_their_length() {
+        for ratio in [0.05, 0.5, 0.9, 0.999] {
+            let k = Kinematics::new(ratio * 1.3, 1.3, 0.7).unwrap();
+            for sense in [Sense::Positive, Sense::Negative] {
+                let sign = sense.sign();
+                for t0 in [-2.0, 0.0, 0.7, FRAC_PI_2, 3.0] {
+                    let w = k.max_rate(t0, sense);
+                    let h = 1e-5;
+                    let dw = (k.max_rate(t0 + h, sense) - k.max_rate(t0 - h, sense)) / (2.0 * h);
+                    for d in [1e-16, 1e-15, 1e-13, 1e-11, 1e-9] {
+                        let want = d / w * (1.0 - sign * d * dw / (2.0 * w));
+                        let got = k.time(t0, d, sense);
+                        let tol = 1e-13 + (1000.0 * d).powi(2);
+                        assert!(
+                            (got / want - 1.0).abs() <= tol,
+                            "{ratio} {sense} {t0} {d}: {got} vs {want}"
+                        );
+                    }
+                    // Beyond the edge the closed form, to its own 1e-10
+                    // (`closed_form_matches_quadrature`; 7e-12 at 0.999, θ₀ = −2).
+                    let edge = k.short_rotation();
+                    for (d, tol) in [
+                        (1e-6, 1e-13),
+                        (1e-3, 1e-13),
+                        (0.999_999 * edge, 1e-13),
+                        (1.000_001 * edge, 1e-10),
+                    ] {
+                        let q = quadrature_time(&k, t0, d, sense);
+                        let got = k.time(t0, d, sense);
+                        assert!(
+                            (got / q - 1.0).abs() <= tol,
+                            "{ratio} {sense} {t0} {d}: {got} vs {q}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]
