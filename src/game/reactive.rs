@@ -46,8 +46,14 @@ pub struct ReactiveSettings {
     /// Phase-1 headings searched, spread evenly over ±90° about the direction to E
     /// (default 9: every 22.5°).
     pub headings: usize,
-    /// Phase-1 durations searched: t₁ = (i/n)·D/(2 Vt), i = 1…n (default 4).
+    /// Phase-1 durations searched: t₁ = (i/n)·`longest`·D/Vt, i = 1…n (default 4).
     pub durations: usize,
+    /// The longest phase-1 run as a fraction of D/Vt (default 0.5).
+    pub longest: f64,
+    /// Curved phase-1 runs: either sense's fixed-sense optimal path (scaled to end at E)
+    /// resampled to n equal legs, and its first i legs, i = 1…n − 1, tried besides the
+    /// straight runs (default 32; 0 or 1: none).
+    pub prefixes: usize,
     /// Blend weights tried between the straight chord and a fixed-sense path, i/n for
     /// i = 1…n (default 8).
     pub blends: usize,
@@ -64,6 +70,8 @@ impl Default for ReactiveSettings {
             stages: 16,
             headings: 9,
             durations: 4,
+            longest: 0.5,
+            prefixes: 32,
             blends: 8,
             bisection: 10,
             margin: 1e-4,
@@ -95,6 +103,20 @@ impl ReactiveSettings {
                 return Err(Error::invalid(p, "must be between 1 and 1024", n));
             }
         }
+        if !(self.longest > 0.0 && self.longest < 1.0) {
+            return Err(Error::invalid(
+                Parameter::Pieces,
+                "the longest phase-1 run must lie in (0, 1) of D/Vt",
+                self.longest,
+            ));
+        }
+        if self.prefixes > 1024 {
+            return Err(Error::invalid(
+                Parameter::Pieces,
+                "at most 1024 prefixes",
+                self.prefixes,
+            ));
+        }
         if !(0.0..1.0).contains(&self.margin) {
             return Err(Error::invalid(
                 Parameter::WinMargin,
@@ -120,10 +142,13 @@ pub struct Piece {
 pub struct Reactive {
     /// D from which the strategy beats every observer (caller's units).
     pub lower: f64,
-    /// Phase-1 heading (radians, absolute, E on +y from the start).
+    /// Heading of phase 1's first leg (radians, absolute, E on +y from the start).
     pub heading: f64,
     /// Phase-1 duration (caller's time unit).
     pub duration: f64,
+    /// Vertices of the phase-1 path from the start (the origin), caller's units: two for
+    /// a straight run, more for a prefix of a fixed-sense optimal path.
+    pub phase1: Vec<[f64; 2]>,
     /// The pieces, in order of rod angle, covering [φ⁻, φ⁺].
     pub pieces: Vec<Piece>,
 }
@@ -205,11 +230,13 @@ impl ReactiveSolver {
             Ok(arc) if width > 0.0 => Goal::Arc(arc),
             _ => Goal::Angle(end),
         };
-        let game = Game {
+        let mut game = Game {
             solver: self,
             phi0: theta0,
             goal,
+            curves: Vec::new(),
         };
+        game.curves = game.curves();
         let (lo, hi) = (floor / self.lss, ceiling / self.lss);
         Ok(game.search(lo, hi).map(|w| self.scaled(&w)))
     }
@@ -219,8 +246,9 @@ impl ReactiveSolver {
         let s = self.lss;
         Reactive {
             lower: w.distance * s,
-            heading: w.stage.heading,
-            duration: w.stage.duration * self.time_unit,
+            heading: w.stages[0].heading,
+            duration: w.stages.iter().map(|t| t.duration).sum::<f64>() * self.time_unit,
+            phase1: w.phase1.iter().map(|q| [q[0] * s, q[1] * s]).collect(),
             pieces: w
                 .pieces
                 .iter()
@@ -237,7 +265,8 @@ impl ReactiveSolver {
 #[derive(Debug, Clone)]
 struct Win {
     distance: f64,
-    stage: Stage,
+    stages: Vec<Stage>,
+    phase1: Vec<[f64; 2]>,
     config: usize,
     pieces: Vec<Piece>,
 }
@@ -248,6 +277,17 @@ struct Game<'a> {
     solver: &'a ReactiveSolver,
     phi0: f64,
     goal: Goal,
+    /// The fixed-sense optimal paths of both senses from the start, scaled to end at
+    /// (0, 1), resampled to `prefixes` legs (the curved phase-1 candidates).
+    curves: Vec<Vec<Vec2>>,
+}
+
+/// A phase-1 configuration: a straight run (heading relative to +y, fraction of D/Vt) or
+/// the first `legs` legs of the curve `curve`.
+#[derive(Debug, Clone, Copy)]
+enum Phase1 {
+    Straight(f64, f64),
+    Prefix { curve: usize, legs: usize },
 }
 
 impl Game<'_> {
@@ -284,8 +324,30 @@ impl Game<'_> {
         best
     }
 
-    /// Phase-1 configurations (heading relative to +y, fraction of D/(2 Vt)).
-    fn configs(&self) -> Vec<(f64, f64)> {
+    /// The fixed-sense optimal paths of both senses from φ₀, scaled to end at (0, 1) and
+    /// resampled (none when `prefixes` < 2).
+    fn curves(&self) -> Vec<Vec<Vec2>> {
+        if self.settings().prefixes < 2 {
+            return Vec::new();
+        }
+        let (e, m) = (Vec2::new(0.0, 1.0), self.settings().prefixes);
+        [Sense::Positive, Sense::Negative]
+            .into_iter()
+            .filter_map(|sense| {
+                let solver = match sense {
+                    Sense::Positive => &self.solver.positive,
+                    Sense::Negative => &self.solver.negative,
+                };
+                let fs = solver
+                    .solve(self.phi0, self.goal.delta_from(self.phi0, sense))
+                    .ok()?;
+                Some(resample(&placed(&fs.path, Vec2::new(0.0, 0.0), e)?, m))
+            })
+            .collect()
+    }
+
+    /// Phase-1 configurations: the straight runs, then the curved prefixes.
+    fn configs(&self) -> Vec<Phase1> {
         let s = self.settings();
         let headings: Vec<f64> = (0..s.headings)
             .map(|i| match s.headings {
@@ -296,22 +358,43 @@ impl Game<'_> {
         let mut out = Vec::new();
         for j in 1..=s.durations {
             for &h in &headings {
-                out.push((h, 0.5 * j as f64 / s.durations as f64));
+                out.push(Phase1::Straight(
+                    h,
+                    s.longest * j as f64 / s.durations as f64,
+                ));
+            }
+        }
+        for curve in 0..self.curves.len() {
+            for legs in 1..s.prefixes {
+                out.push(Phase1::Prefix { curve, legs });
             }
         }
         out
     }
 
+    /// The phase-1 path of `config` from distance `d`, as vertices from the origin.
+    fn phase1(&self, d: f64, config: Phase1) -> Vec<Vec2> {
+        match config {
+            Phase1::Straight(h, frac) => {
+                vec![Vec2::new(0.0, 0.0), unit(FRAC_PI_2 + h) * (frac * d)]
+            }
+            Phase1::Prefix { curve, legs } => {
+                self.curves[curve][..=legs].iter().map(|p| p * d).collect()
+            }
+        }
+    }
+
     /// The two-phase strategy with phase-1 configuration `config` from distance `d`, if
     /// every piece is won.
-    fn at(&self, d: f64, index: usize, config: (f64, f64)) -> Option<Win> {
+    fn at(&self, d: f64, index: usize, config: Phase1) -> Option<Win> {
         let k = self.k();
-        let stage = Stage {
-            heading: FRAC_PI_2 + config.0,
-            duration: config.1 * d / k.vt(),
-        };
-        let (lo, hi) = self.interval(stage)?;
-        let x1 = unit(stage.heading) * (k.vt() * stage.duration);
+        let run = self.phase1(d, config);
+        let phase1 = stages(&run, k.vt());
+        if phase1.is_empty() {
+            return None;
+        }
+        let (lo, hi) = self.interval(&phase1)?;
+        let x1 = run[run.len() - 1];
         let e = Vec2::new(0.0, d);
         if (e - x1).norm() <= 1e-12 * d {
             return None;
@@ -334,7 +417,8 @@ impl Game<'_> {
         let pieces = self.cover(x1, e, lo, hi, self.settings().depth)?;
         Some(Win {
             distance: d,
-            stage,
+            stages: phase1,
+            phase1: vertices(&run),
             config: index,
             pieces,
         })
@@ -355,13 +439,13 @@ impl Game<'_> {
         Some(left)
     }
 
-    /// [φ⁻, φ⁺] after the phase-1 stage (rounded outwards by the closed forms), or `None`
-    /// when an extreme rotation reaches the goal during it.
-    fn interval(&self, stage: Stage) -> Option<(f64, f64)> {
+    /// [φ⁻, φ⁺] after the phase-1 stages (rounded outwards by the closed forms), or `None`
+    /// when an extreme rotation reaches the goal during them.
+    fn interval(&self, phase1: &[Stage]) -> Option<(f64, f64)> {
         let k = self.k();
         let turned = |sense: Sense| {
             let delta = self.goal.delta_from(self.phi0, sense);
-            match advance(k, self.phi0, delta, &[stage], sense) {
+            match advance(k, self.phi0, delta, phase1, sense) {
                 Progress::Turning(t) if t < delta => Some(t),
                 _ => None,
             }
@@ -515,7 +599,7 @@ fn vertices(pts: &[Vec2]) -> Vec<[f64; 2]> {
 mod tests {
     use super::*;
     use crate::game::{BracketSettings, BracketTable};
-    use std::f64::consts::{PI, TAU};
+    use std::f64::consts::TAU;
 
     /// The open-loop bracket (no reactive search) and the reactive bound for one case.
     fn case(k: &Kinematics, t0: f64, d: f64) -> (f64, f64, Option<Reactive>) {
@@ -554,33 +638,47 @@ mod tests {
         (phi, clock)
     }
 
-    /// Brute force on a coarse case (Vt/Vo = 0.75, θ₀ = 90°, Δ = 180°, in units where
-    /// Vo = 1.3, Lss = 0.7): the phase-1 extremes integrated by RK4 lie inside the pieces,
-    /// the pieces are contiguous, and from 81 rod angles spread over the reachable interval
-    /// the maximal-rate rotations of both senses (RK4, the only rotations an observer can
-    /// beat, by the comparison theorem) are still short of the goal when the target
-    /// reaches E along its piece's path. The bound also beats the open-loop one by 10 %.
+    /// Brute force on two cases, in units where Vo = 1.3, Lss = 0.7: Vt/Vo = 0.75, θ₀ = 90°,
+    /// Δ = 180° (a straight phase 1) and Vt/Vo = 0.9, θ₀ = 90°, Δ = 120° (a curved one, a
+    /// prefix of the fixed-sense optimal path). The phase-1 extremes integrated by RK4 lie
+    /// inside the pieces, the pieces are contiguous, and from 81 rod angles spread over the
+    /// reachable interval the maximal-rate rotations of both senses (RK4, the only
+    /// rotations an observer can beat, by the comparison theorem) are still short of the
+    /// goal when the target reaches E along its piece's path. Each bound also beats the
+    /// open-loop one by 10 %.
     #[test]
     fn every_sampled_observer_is_too_late() {
-        let k = Kinematics::new(0.75 * 1.3, 1.3, 0.7).unwrap();
-        let (t0, d) = (FRAC_PI_2, PI);
-        let (open, upper, r) = case(&k, t0, d);
-        let r = r.expect("a two-phase target beats the open-loop bound here");
-        assert!(
-            r.lower > 1.1 * open && r.lower < upper,
-            "{open} {upper} {r:?}"
-        );
-        let goal = t0 + d;
-        let x1 = unit(r.heading) * (k.vt() * r.duration);
-        let run = [[0.0, 0.0], [x1.x, x1.y]];
-        let (hi, _) = rk4(&k, t0, &run, Sense::Positive);
-        let (lo, _) = rk4(&k, t0, &run, Sense::Negative);
+        for (ratio, t0, d, curved) in [(0.75, 90.0, 180.0, false), (0.9, 90.0, 120.0, true)] {
+            let k = Kinematics::new(ratio * 1.3, 1.3, 0.7).unwrap();
+            let (t0, d) = (f64::to_radians(t0), f64::to_radians(d));
+            let (open, upper, r) = case(&k, t0, d);
+            let r = r.expect("a two-phase target beats the open-loop bound here");
+            assert!(
+                r.lower > 1.1 * open && r.lower < upper,
+                "{open} {upper} {r:?}"
+            );
+            assert!(!curved || r.phase1.len() > 2, "{:?}", r.phase1);
+            brute_force(&k, t0, t0 + d, &r);
+        }
+    }
+
+    /// The checks of [`every_sampled_observer_is_too_late`] on one strategy.
+    fn brute_force(k: &Kinematics, t0: f64, goal: f64, r: &Reactive) {
+        let end = r.phase1[r.phase1.len() - 1];
+        let x1 = Vec2::new(end[0], end[1]);
+        let (hi, _) = rk4(k, t0, &r.phase1, Sense::Positive);
+        let (lo, _) = rk4(k, t0, &r.phase1, Sense::Negative);
         assert!(
             hi < goal && lo > goal - TAU,
             "goal reached in phase 1: {lo} {hi}"
         );
         let (first, last) = (&r.pieces[0], &r.pieces[r.pieces.len() - 1]);
-        assert!(first.rod[0] <= lo + 1e-9 && last.rod[1] >= hi - 1e-9);
+        assert!(
+            first.rod[0] <= lo + 1e-9 && last.rod[1] >= hi - 1e-9,
+            "{lo} {hi} {:?} {:?}",
+            first.rod,
+            last.rod
+        );
         for w in r.pieces.windows(2) {
             assert_eq!(w[0].rod[1], w[1].rod[0]);
         }
@@ -598,8 +696,8 @@ mod tests {
                 .iter()
                 .find(|p| p.rod[0] <= phi && phi <= p.rod[1])
                 .expect("covered");
-            let (up, arrival) = rk4(&k, phi, &p.path, Sense::Positive);
-            let (down, _) = rk4(&k, phi, &p.path, Sense::Negative);
+            let (up, arrival) = rk4(k, phi, &p.path, Sense::Positive);
+            let (down, _) = rk4(k, phi, &p.path, Sense::Negative);
             let at = format!("start {phi}, piece {:?}, arrival {arrival}", p.rod);
             assert!(up < goal - 1e-6, "positive reaches the goal: {up} {at}");
             assert!(down > goal - TAU + 1e-6, "negative reaches it: {down} {at}");
