@@ -50,9 +50,9 @@ pub struct ReactiveSettings {
     pub durations: usize,
     /// The longest phase-1 run as a fraction of D/Vt (default 0.5).
     pub longest: f64,
-    /// Curved phase-1 runs: either sense's fixed-sense optimal path (scaled to end at E)
-    /// resampled to n equal legs, and its first i legs, i = 1…n − 1, tried besides the
-    /// straight runs (default 32; 0 or 1: none).
+    /// Curved phase-1 runs: the fixed-sense optimal path (scaled to end at E) of the sense
+    /// with the smaller fixed-sense distance, resampled to n equal legs, and its first i
+    /// legs, i = 1…n − 1, tried besides the straight runs (default 32; 0 or 1: none).
     pub prefixes: usize,
     /// Blend weights tried between the straight chord and a fixed-sense path, i/n for
     /// i = 1…n (default 8).
@@ -261,6 +261,10 @@ impl ReactiveSolver {
     }
 }
 
+/// Relative difference of the two senses' fixed-sense distances below which no curved
+/// phase-1 run is tried.
+const SYMMETRIC: f64 = 1e-3;
+
 /// A verified win in unit scale.
 #[derive(Debug, Clone)]
 struct Win {
@@ -277,8 +281,8 @@ struct Game<'a> {
     solver: &'a ReactiveSolver,
     phi0: f64,
     goal: Goal,
-    /// The fixed-sense optimal paths of both senses from the start, scaled to end at
-    /// (0, 1), resampled to `prefixes` legs (the curved phase-1 candidates).
+    /// The curved phase-1 candidates: at most one fixed-sense optimal path from the start,
+    /// scaled to end at (0, 1), resampled to `prefixes` legs.
     curves: Vec<Vec<Vec2>>,
 }
 
@@ -324,26 +328,37 @@ impl Game<'_> {
         best
     }
 
-    /// The fixed-sense optimal paths of both senses from φ₀, scaled to end at (0, 1) and
-    /// resampled (none when `prefixes` < 2).
+    /// The fixed-sense optimal path of the sense that threatens more (the smaller
+    /// fixed-sense distance) from φ₀, scaled to end at (0, 1) and resampled; none when
+    /// `prefixes` < 2 or the two distances agree to `SYMMETRIC` (a path that follows
+    /// one sense's optimum is then answered by the other: near Δ = 180° this found nothing
+    /// and cost twice the time).
     fn curves(&self) -> Vec<Vec<Vec2>> {
         if self.settings().prefixes < 2 {
             return Vec::new();
         }
         let (e, m) = (Vec2::new(0.0, 1.0), self.settings().prefixes);
-        [Sense::Positive, Sense::Negative]
-            .into_iter()
-            .filter_map(|sense| {
-                let solver = match sense {
-                    Sense::Positive => &self.solver.positive,
-                    Sense::Negative => &self.solver.negative,
-                };
-                let fs = solver
-                    .solve(self.phi0, self.goal.delta_from(self.phi0, sense))
-                    .ok()?;
-                Some(resample(&placed(&fs.path, Vec2::new(0.0, 0.0), e)?, m))
-            })
-            .collect()
+        let fs = |sense: Sense| {
+            let solver = match sense {
+                Sense::Positive => &self.solver.positive,
+                Sense::Negative => &self.solver.negative,
+            };
+            let delta = self.goal.delta_from(self.phi0, sense);
+            Some((solver.distance(self.phi0, delta).ok()?, solver, delta))
+        };
+        let (Some(pos), Some(neg)) = (fs(Sense::Positive), fs(Sense::Negative)) else {
+            return Vec::new();
+        };
+        if (pos.0 - neg.0).abs() <= SYMMETRIC * pos.0.min(neg.0) {
+            return Vec::new();
+        }
+        let (_, solver, delta) = if pos.0 <= neg.0 { pos } else { neg };
+        solver
+            .solve(self.phi0, delta)
+            .ok()
+            .and_then(|path| placed(&path.path, Vec2::new(0.0, 0.0), e))
+            .map(|path| vec![resample(&path, m)])
+            .unwrap_or_default()
     }
 
     /// Phase-1 configurations: the straight runs, then the curved prefixes.
