@@ -26,7 +26,11 @@
 //! and every rod of the fan, lying in its closure, is in the closed free space (touching a
 //! wall along the fan's side is allowed, as for a single rod). The open intervals are widened by
 //! 10⁻⁹·Lss so that rounding errs on the blocked side: a subset of the free ρ, as a
-//! *sufficient* window must be.
+//! *sufficient* window must be. An open interval shorter than 10⁻⁹·Lss is dropped instead: no
+//! point of a chord is deeper in M_e than half its length, so the fan penetrates the edge by
+//! less than 0.5·10⁻⁹·Lss there, a contact within the sweep tolerance (10⁻⁹·Lss), not a block.
+//! (Widened, such a touch — the fan's side passing a vertex, the target running along a wall
+//! in rounding — cut every fan's set at that instant and left no schedule at all.)
 
 use super::{Environment, PointLocation};
 use crate::plane::{unit, Vec2};
@@ -87,6 +91,53 @@ impl Environment {
         self.complement_tested(end, heading, &blocked, &test)
     }
 
+    /// Per edge (in the order of [`Environment::polygons`]), the open ρ-interval at which
+    /// the rod at angle `phi` crosses the edge's interior transversally, narrowed by 10⁻⁹·Lss
+    /// at both ends; `None` where it never does. The input of
+    /// [`Environment::some_rod_free_along_run`].
+    pub fn rod_crossings_along_run(
+        &self,
+        end: Vec2,
+        heading: f64,
+        phi: f64,
+    ) -> Vec<Option<RunInterval>> {
+        let shape = [Vec2::zeros(), unit(phi) * self.lss()];
+        self.crossings_along(end, heading, &shape, -SLACK * self.lss())
+    }
+
+    /// A superset of the distances ρ ≥ 0 still to go at which *some* rod angle of a fan of
+    /// width below π is free, given the fan's two side rods' [`rod_crossings_along_run`]
+    /// (`a`, `b`): [0, ∞) minus the ρ at which one edge crosses both side rods, and minus
+    /// the ρ at which the target is inside forbidden space.
+    ///
+    /// # The maths
+    /// If one edge e crosses the interiors of both side rods, at p and q, the segment pq lies
+    /// in e's relative interior and in the (convex) sector of the fan, at distance below Lss
+    /// from the target and not through it; every rod between the sides meets pq, not
+    /// parallel to it, so it crosses e's interior transversally and is blocked. Up to
+    /// boundary points, which no motion of positive duration can use.
+    ///
+    /// [`rod_crossings_along_run`]: Environment::rod_crossings_along_run
+    pub fn some_rod_free_along_run(
+        &self,
+        end: Vec2,
+        heading: f64,
+        a: &[Option<RunInterval>],
+        b: &[Option<RunInterval>],
+    ) -> Vec<RunInterval> {
+        let blocked: Vec<RunInterval> = a
+            .iter()
+            .zip(b)
+            .filter_map(|(x, y)| {
+                let ((a0, a1), (b0, b1)) = ((*x)?, (*y)?);
+                let (lo, hi) = (a0.max(b0), a1.min(b1));
+                (lo < hi).then_some((lo, hi))
+            })
+            .collect();
+        let test = |p: Vec2| self.locate(p) != PointLocation::Forbidden;
+        self.complement_tested(end, heading, &blocked, &test)
+    }
+
     /// The open ρ-intervals at which `shape` (attached to the target) meets an edge's
     /// interior transversally, each widened by `slack` at both ends (narrowed if negative).
     fn blocked_along(
@@ -96,17 +147,34 @@ impl Environment {
         shape: &[Vec2],
         slack: f64,
     ) -> Vec<RunInterval> {
+        self.crossings_along(end, heading, shape, slack)
+            .into_iter()
+            .flatten()
+            .collect()
+    }
+
+    /// [`Environment::blocked_along`] per edge, `None` for an edge never met.
+    fn crossings_along(
+        &self,
+        end: Vec2,
+        heading: f64,
+        shape: &[Vec2],
+        slack: f64,
+    ) -> Vec<Option<RunInterval>> {
         let dir = -unit(heading);
         let mut out = Vec::new();
         for (_, poly) in self.polygons() {
             for j in 0..poly.len() {
                 let (a, b) = poly.edge(j);
                 let pts: Vec<Vec2> = shape.iter().flat_map(|p| [a - p, b - p]).collect();
-                if let Some((lo, hi)) = clip_open(&hull(&pts), end, dir) {
-                    if hi - lo > -2.0 * slack {
-                        out.push((lo - slack, hi + slack));
-                    }
-                }
+                // Narrowed: kept if still open. Widened (a fan): an interval shorter than
+                // `slack` is a penetration below slack/2 (no point of a chord is deeper than
+                // half its length), a contact within the sweep tolerance, not a block.
+                out.push(
+                    clip_open(&hull(&pts), end, dir)
+                        .filter(|(lo, hi)| hi - lo > (-2.0 * slack).max(slack))
+                        .map(|(lo, hi)| (lo - slack, hi + slack)),
+                );
             }
         }
         out
@@ -347,6 +415,46 @@ mod tests {
         assert!(
             kept > 100_000,
             "the fan sets are not trivially empty: {kept}"
+        );
+    }
+
+    /// The some-rod set is necessary: wherever one of 21 rods of a fan is free, ρ is in it
+    /// (brute force); and it excludes something (the square blocks whole fans).
+    #[test]
+    fn some_rod_intervals_are_necessary() {
+        let env = square();
+        let end = Vec2::new(0.0, 0.2);
+        let mut excluded = 0usize;
+        for hk in 0..12 {
+            let heading = PI + 0.3 * hk as f64;
+            for pk in 0..16 {
+                let (a, b) = (0.4 * pk as f64, 0.4 * pk as f64 + 0.3);
+                let set = env.some_rod_free_along_run(
+                    end,
+                    heading,
+                    &env.rod_crossings_along_run(end, heading, a),
+                    &env.rod_crossings_along_run(end, heading, b),
+                );
+                for k in 0..1500 {
+                    let rho = 0.004 * k as f64;
+                    if set
+                        .iter()
+                        .any(|&(lo, hi)| rho >= lo - 1e-7 && rho <= hi + 1e-7)
+                    {
+                        continue;
+                    }
+                    excluded += 1;
+                    let p = end - unit(heading) * rho;
+                    for m in 0..=20 {
+                        let phi = a + (b - a) * m as f64 / 20.0;
+                        assert!(!env.is_free(p, phi), "h {heading} φ {phi} ρ {rho}");
+                    }
+                }
+            }
+        }
+        assert!(
+            excluded > 1000,
+            "the sets exclude almost nothing: {excluded}"
         );
     }
 

@@ -31,6 +31,7 @@
 
 mod chain;
 mod check;
+mod line;
 pub mod table;
 #[cfg(test)]
 mod tests;
@@ -41,12 +42,12 @@ use serde::Serialize;
 
 use crate::bounds::Kinematics;
 use crate::decomposition::fastest_rotation;
-use crate::error::{require_finite, Parameter, Result};
+use crate::error::{require_finite, Error, Parameter, Result};
 use crate::geometry::{Environment, FreeArc, RunInterval};
 use crate::plane::{unit, unit_perp, Sense, Vec2};
-use crate::socp::{check_headings, Schedule};
 #[cfg(doc)]
-use crate::{error::Error, socp::MAX_HEADINGS};
+use crate::socp::MAX_HEADINGS;
+use crate::socp::{check_headings, Schedule};
 use chain::Set;
 
 /// Settings of the obstacle bracket, with documented defaults.
@@ -82,7 +83,8 @@ impl ObstacleSettings {
 pub struct ObstacleBracket {
     /// Certified lower bound on L_obs: max(windows lower bound, free-space exact distance).
     pub lower: f64,
-    /// The lower chain's own bound (necessary windows alone).
+    /// The windows' own bound: the larger of the node chain's and the line's (necessary
+    /// windows alone, without the free-space distance).
     pub windows_lower: f64,
     /// Verified upper bound on L_obs: the start distance of `schedule`.
     pub upper: f64,
@@ -186,8 +188,9 @@ impl Scene {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a non-finite input or bad settings;
-    /// [`Error::Verification`] when the dense re-check of the upper schedule fails (not
-    /// expected; reported rather than turned into a number).
+    /// [`Error::Verification`] when the dense re-check of the upper schedule fails, or when
+    /// the certified lower bound contradicts the verified schedule (above it, or no motion
+    /// where the schedule is one); not expected, reported rather than turned into a number.
     pub fn bracket(
         &self,
         point: Vec2,
@@ -229,6 +232,18 @@ impl Scene {
                 }
             }
         }
+        if let Some(line) = run.line(phi, safe, settings.headings) {
+            lower = match line.lower() {
+                Some(v) => lower.map(|l| l.max(v)),
+                None if upper.is_some() => {
+                    return Err(Error::Verification(
+                        "obstacle bracket: a verified schedule where the line bound finds none"
+                            .into(),
+                    ))
+                }
+                None => None,
+            };
+        }
         let Some(windows_lower) = lower else {
             return Ok(ObstacleOutcome::Escapes);
         };
@@ -239,10 +254,16 @@ impl Scene {
             return Ok(ObstacleOutcome::Undetermined { lower: certified });
         };
         check::verify(&run, &c, settings.check_samples)?;
+        let verified = c.start * self.unit.vt() * length;
+        if certified > verified * (1.0 + 1e-9) {
+            return Err(Error::Verification(format!(
+                "obstacle bracket: lower bound {certified} above the verified schedule's {verified}"
+            )));
+        }
         Ok(ObstacleOutcome::Bracket(ObstacleBracket {
             lower: certified,
             windows_lower,
-            upper: (c.start * self.unit.vt() * length).max(certified),
+            upper: verified.max(certified),
             sense: c.schedule.sense,
             goal: c.goal,
             schedule: check::rescaled(c.schedule, time, length),
@@ -300,9 +321,14 @@ impl Run<'_> {
             .collect()
     }
 
-    /// The necessary window of heading `phi` (times left).
+    /// The necessary window of heading `phi` (times left), with the arrival σ = 0 kept when
+    /// the rod is free there even as an isolated point (a rod already on a safe arc at E).
     fn rod(&self, phi: f64) -> Set {
-        self.times(self.env.rod_free_along_run(self.end, self.heading, phi))
+        let mut set = self.times(self.env.rod_free_along_run(self.end, self.heading, phi));
+        if set.first().is_none_or(|iv| iv.0 > 0.0) && self.env.is_free(self.end, phi) {
+            set.insert(0, (0.0, 0.0));
+        }
+        set
     }
 
     /// The sufficient set of the step between headings `a` and `b` (times left).
@@ -321,6 +347,54 @@ impl Run<'_> {
             .map(|w| min_step(a, unit(w[1]) - unit(w[0]), self.k))
             .collect();
         chain::lower(&windows, &steps)
+    }
+
+    /// The line of nodes between the nearest safe-arc ends below and above `phi`, N steps
+    /// on either side (`line` module); `None` when `phi` is on a safe arc.
+    fn line(&self, phi: f64, safe: &[FreeArc], n: usize) -> Option<line::Line> {
+        let near = |sense| {
+            safe.iter()
+                .map(|a| a.as_safe_arc().delta_from(phi, sense))
+                .min_by(f64::total_cmp)
+                .filter(|&d| d > 0.0)
+        };
+        let (below, above) = (near(Sense::Negative)?, near(Sense::Positive)?);
+        let psi: Vec<f64> = (0..=n)
+            .rev()
+            .map(|i| phi - below * i as f64 / n as f64)
+            .chain((1..=n).map(|i| phi + above * i as f64 / n as f64))
+            .collect();
+        let h: Vec<Set> = psi.iter().map(|&p| self.rod(p)).collect();
+        let cross: Vec<_> = psi
+            .iter()
+            .map(|&p| self.env.rod_crossings_along_run(self.end, self.heading, p))
+            .collect();
+        let a = unit(self.heading) * self.k;
+        let (mut cells, mut up, mut down) = (Vec::new(), Vec::new(), Vec::new());
+        for k in 0..psi.len() - 1 {
+            let some = if psi[k + 1] - psi[k] < 1.0 {
+                let s = self.env.some_rod_free_along_run(
+                    self.end,
+                    self.heading,
+                    &cross[k],
+                    &cross[k + 1],
+                );
+                self.times(s)
+            } else {
+                vec![(0.0, f64::INFINITY)]
+            };
+            cells.push(chain::union(&chain::union(&some, &h[k]), &h[k + 1]));
+            let c = unit(psi[k + 1]) - unit(psi[k]);
+            up.push(min_step(a, c, self.k));
+            down.push(min_step(a, -c, self.k));
+        }
+        Some(line::Line {
+            h,
+            cells,
+            up,
+            down,
+            start: n,
+        })
     }
 
     /// The upper chain's schedule for `grid`, reaching `goal`.

@@ -331,3 +331,46 @@ fn dense_recheck_refuses_a_bad_schedule() {
     let err = check::verify(&run(&walls), &through, samples).unwrap_err();
     assert!(err.to_string().contains("blocked"), "{err}");
 }
+
+/// The line bound closes the gap the node chain left where the rod must wait (open-room,
+/// point 5, h = 105°, φ = 330°: the old worst row, [4.75, 6.60]): the node chains alone stay
+/// below 0.75 × upper, the reported lower bound is within 10⁻² of the verified upper one.
+#[test]
+fn line_bound_closes_the_waiting_gap() {
+    use crate::decomposition::{self, DecompositionSettings};
+    let problem = crate::problem::Problem::load("problems/open-room.toml").unwrap();
+    let env = &problem.environment;
+    let d = decomposition::decompose_with(env, &DecompositionSettings::default()).unwrap();
+    let e = &decomposition::escape_points(env, &d, &problem.escape_points)[5];
+    let scene = Scene::new(env, &problem.kinematics).unwrap();
+    let (h, phi) = (105f64.to_radians(), 330f64.to_radians());
+    let st = ObstacleSettings::default();
+    let out = scene
+        .bracket(e.position, h, phi, &e.safe_arcs, &st)
+        .unwrap();
+    let b = bracket(&out);
+    assert!(
+        b.upper - b.lower <= 1e-2 * b.upper,
+        "{} {}",
+        b.lower,
+        b.upper
+    );
+    let run = Run {
+        env: &scene.unit_env,
+        end: e.position / env.lss(),
+        heading: h,
+        k: scene.unit.vt(),
+    };
+    let chains = e
+        .safe_arcs
+        .iter()
+        .flat_map(|a| [Sense::Positive, Sense::Negative].map(|s| (a, s)))
+        .filter_map(|(a, s)| run.lower(&Grid::new(phi, a.as_safe_arc().delta_from(phi, s), s, 256)))
+        .fold(f64::INFINITY, f64::min);
+    let chains = chains * scene.unit.vt() * env.lss();
+    assert!(
+        chains < 0.75 * b.upper,
+        "node chains {chains} vs upper {}",
+        b.upper
+    );
+}

@@ -18,9 +18,13 @@ const FILES: [&str; 8] = [
 
 /// Over every problem file (on a coarse grid of headings and rod angles): the header
 /// verbatim, the outcomes named as documented, obstacles only restrict the observer
-/// (obstacle_lower ≥ free exact − 1e-9), lower ≤ upper, and no numbers without a bracket.
+/// (obstacle_lower ≥ free exact − 1e-9), lower ≤ upper, and no numbers without a bracket;
+/// the gap (upper − lower)/upper above 10⁻² in at most 1 of the 1,276 brackets (as measured
+/// with the line bound and the fans' contacts, docs/obstacles.md; 6 with the line bound
+/// alone), never above 3·10⁻².
 #[test]
 fn table_file_rows_over_every_problem() {
+    let (mut brackets, mut wide) = (0, Vec::new());
     for f in FILES {
         let path = format!("problems/{f}.toml");
         let out = ok(&[
@@ -46,6 +50,11 @@ fn table_file_rows_over_every_problem() {
                     assert!(lo >= free - 1e-9, "{f}: {line}");
                     assert!(lo <= up, "{f}: {line}");
                     assert!(!c[9].is_empty());
+                    brackets += 1;
+                    if up - lo > 1e-2 * up {
+                        assert!(up - lo <= 3e-2 * up, "{f}: {line}");
+                        wide.push(line.to_string());
+                    }
                 }
                 "escapes" | "blocked" | "undetermined" => {
                     assert!(c[8].is_empty() && c[9].is_empty(), "{f}: {line}");
@@ -54,6 +63,8 @@ fn table_file_rows_over_every_problem() {
             }
         }
     }
+    assert_eq!(brackets, 1276);
+    assert!(wide.len() <= 1, "{} gaps above 1e-2: {wide:?}", wide.len());
 }
 
 /// JSON: the same keys per row plus, with --schedule, the upper schedule, whose start is the
