@@ -12,9 +12,10 @@
 //! ρ-interval (clipping a line against a convex polygon). For the rod, an interior point of
 //! M_e is a crossing of e's interior by the rod's interior, which enters forbidden space; the
 //! other ways for a free rod to become blocked (the target itself entering forbidden space,
-//! a vertex on the rod) happen only where T(ρ) crosses an edge or on the boundary of some
-//! M_e. So on each ρ-interval left after removing the open intervals and cut at the ρ where
-//! T(ρ) crosses an edge, the rod's status is constant and one exact test at its middle
+//! a vertex on the rod) happen only where T(ρ) or the rod's tip crosses an edge or on the
+//! boundary of some M_e. So on each ρ-interval left after removing the open intervals and cut
+//! at the ρ where T(ρ) or the tip crosses an edge (the tip's cuts matter for a rod along the
+//! run that passes exactly through a vertex, on ∂M_e all the way), the rod's status is constant and one exact test at its middle
 //! decides it ([`Environment::is_free`]). The result is the free set up to its boundary
 //! points (isolated free points may be kept): a superset of the free ρ, as a *necessary*
 //! window must be.
@@ -53,7 +54,10 @@ impl Environment {
         let shape = [Vec2::zeros(), unit(phi) * self.lss()];
         let blocked = self.blocked_along(end, heading, &shape, -SLACK * self.lss());
         let test = |p: Vec2| self.is_free(p, phi);
-        self.complement_tested(end, heading, &blocked, &test)
+        // Also cut where the rod's tip crosses an edge: a rod along the run that passes
+        // through a vertex enters forbidden space there without crossing an edge's interior.
+        let tip = self.target_crossings(end + shape[1], -unit(heading));
+        self.complement_tested(end, heading, &blocked, &tip, &test)
     }
 
     /// The distances ρ ≥ 0 still to go at which every rod angle of the fan [`phi_a`, `phi_b`]
@@ -88,7 +92,7 @@ impl Environment {
             self.locate(p + inner) == PointLocation::Free
                 && self.locate(p) != PointLocation::Forbidden
         };
-        self.complement_tested(end, heading, &blocked, &test)
+        self.complement_tested(end, heading, &blocked, &[], &test)
     }
 
     /// Per edge (in the order of [`Environment::polygons`]), the open ρ-interval at which
@@ -135,7 +139,7 @@ impl Environment {
             })
             .collect();
         let test = |p: Vec2| self.locate(p) != PointLocation::Forbidden;
-        self.complement_tested(end, heading, &blocked, &test)
+        self.complement_tested(end, heading, &blocked, &[], &test)
     }
 
     /// The open ρ-intervals at which `shape` (attached to the target) meets an edge's
@@ -180,17 +184,19 @@ impl Environment {
         out
     }
 
-    /// [0, ∞) minus the open `blocked` intervals, cut where the target crosses an edge, each
-    /// piece kept when `test` holds at its middle target position.
+    /// [0, ∞) minus the open `blocked` intervals, cut where the target crosses an edge and
+    /// at `extra` cuts, each piece kept when `test` holds at its middle target position.
     fn complement_tested(
         &self,
         end: Vec2,
         heading: f64,
         blocked: &[RunInterval],
+        extra: &[f64],
         test: &dyn Fn(Vec2) -> bool,
     ) -> Vec<RunInterval> {
         let dir = -unit(heading);
         let mut cuts = self.target_crossings(end, dir);
+        cuts.extend_from_slice(extra);
         cuts.sort_by(f64::total_cmp);
         let mut pieces = subtract_open(&[(0.0, f64::INFINITY)], blocked);
         pieces = split_at(&pieces, &cuts);

@@ -293,6 +293,82 @@ fn convex_corner_crossover_lies_in_the_engines_bracket() {
     );
 }
 
+/// The crossover with walls that matter: the convex corner (4, 0) approached straight from
+/// below (h = 60°) with the rod up (90°), turning in the negative sense into the safe arc
+/// [270°, 360°] (through 0°, the arc's end). In free space the rod turns within 0.82; here
+/// the rod's tip must clear the square's floor while it turns, so L_obs ≈ 1.35 (65 % more;
+/// the same sense; the start itself is free down to 1.15). The seed policy with the obstacle
+/// trigger holds the straight target from just beyond L_obs's upper bound and loses it from
+/// just inside the lower bound.
+#[test]
+fn obstacle_trigger_crossover_with_walls_that_matter() {
+    use crate::obstacle::{ObstacleSettings, Scene};
+    let p = load("convex-corner");
+    let free_policy = p.policy().unwrap();
+    let policy = p.policy().unwrap().with_obstacle_trigger().unwrap();
+    let (h, phi) = (60f64.to_radians(), FRAC_PI_2);
+    let e = policy
+        .escape_points()
+        .iter()
+        .find(|e| (e.position - Vec2::new(4.0, 0.0)).norm() < 1e-9)
+        .expect("the corner (4, 0) is an escape point");
+    let scene = Scene::new(&p.environment, &p.kinematics).unwrap();
+    let out = scene
+        .bracket(
+            e.position,
+            h,
+            phi,
+            &e.safe_arcs,
+            &ObstacleSettings::default(),
+        )
+        .unwrap();
+    let (lower, upper) = (out.lower().unwrap(), out.upper().unwrap());
+    let free = crate::decomposition::fastest_rotation(&p.kinematics, phi, h, &e.safe_arcs)
+        .unwrap()
+        .1
+        .distance;
+    assert!(
+        lower > 1.01 * free,
+        "the walls matter: {free} vs [{lower}, {upper}]"
+    );
+    let dt = 1e-3;
+    let escaped = |policy: &crate::strategy::Policy<'_>, d: f64| {
+        let start = RodConfig::new(e.position - unit(h) * d, phi);
+        let run = simulate(
+            policy,
+            &TargetModel::Straight,
+            start,
+            &settings(dt, d + 1.5),
+        )
+        .unwrap();
+        assert_invariants(&p, &run, &format!("corner (4, 0) from {d}"));
+        (run.escaped(), format!("{d}: {:?}", run.outcome))
+    };
+    let probe: Vec<String> = [lower - 0.1, lower - 0.02, upper + 0.02, upper + 0.1]
+        .iter()
+        .flat_map(|&d| {
+            [
+                escaped(&policy, d).1,
+                format!("free {}", escaped(&free_policy, d).1),
+            ]
+        })
+        .collect();
+    let escaped = |policy: &crate::strategy::Policy<'_>, d: f64| escaped(policy, d).0;
+    let margin = 20.0 * p.kinematics.vt() * dt;
+    assert!(
+        !escaped(&policy, upper + margin),
+        "held beyond L_obs ({upper}): {probe:?}"
+    );
+    assert!(
+        escaped(&policy, lower - margin),
+        "lost inside L_obs ({lower}): {probe:?}"
+    );
+    assert!(
+        escaped(&free_policy, upper + margin),
+        "the free trigger starts too late"
+    );
+}
+
 #[test]
 fn greedy_never_does_worse_than_straight() {
     for (name, starts) in [
