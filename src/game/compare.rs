@@ -51,10 +51,11 @@ use super::{
 use crate::bounds::{Kinematics, Rotation};
 use crate::decomposition::{
     assess_with, decompose, escape_locus, escape_points, ConditionSettings, DeclaredEscape,
-    EscapeKind, EscapePoint,
+    EscapeKind, EscapePoint, ObstacleSummary,
 };
 use crate::error::{Error, Parameter, Result};
 use crate::geometry::{Environment, RodConfig};
+use crate::obstacle::ObstacleSettings;
 use crate::plane::Sense;
 use crate::plane::{unit, Vec2};
 use crate::progress::{Progress, Steps};
@@ -174,6 +175,10 @@ pub struct PointComparison {
     pub guaranteed: Option<f64>,
     /// L* with the workspace's obstacles (`None` without safe arcs: no distance is safe).
     pub kernel: Option<KernelDistance>,
+    /// L_obs among the walls for the same straight approach (heading and rod angle): the
+    /// obstacle bracket of [`crate::obstacle`] at its default N, `None` without safe arcs.
+    /// A straight target is one of the kernel's target paths, so L_obs ≤ L* (to a cell).
+    pub obstacle: Option<ObstacleSummary>,
     /// `straight` lies below L* by more than one grid cell.
     pub straight_below_kernel: bool,
     /// `paper` lies below L* by more than one grid cell.
@@ -456,6 +461,13 @@ fn compare_point(
         return Ok((row, None));
     }
     let straight = straight(kin, e, start, phi)?;
+    let scene = crate::obstacle::Scene::new(env, kin)?;
+    let o = scene.bracket(q, h, phi, &e.safe_arcs, &ObstacleSettings::default())?;
+    row.obstacle = Some(ObstacleSummary {
+        outcome: o.name(),
+        lower: o.lower(),
+        upper: o.upper(),
+    });
     // The positive-sense rotation into the nearest arc, and that arc's width.
     let (delta, width) = e
         .safe_arcs
@@ -521,6 +533,7 @@ fn empty_row(index: usize, e: &EscapePoint) -> PointComparison {
         fixed_sense: None,
         guaranteed: None,
         kernel: None,
+        obstacle: None,
         straight_below_kernel: false,
         paper_below_kernel: false,
     }

@@ -15,8 +15,8 @@
 //! a vertex on the rod) happen only where T(ρ) or the rod's tip crosses an edge or on the
 //! boundary of some M_e. So on each ρ-interval left after removing the open intervals and cut
 //! at the ρ where T(ρ) or the tip crosses an edge (the tip's cuts matter for a rod along the
-//! run that passes exactly through a vertex, on ∂M_e all the way), the rod's status is constant and one exact test at its middle
-//! decides it ([`Environment::is_free`]). The result is the free set up to its boundary
+//! run that passes exactly through a vertex, on ∂M_e all the way), the rod's status is
+//! constant and one exact test at its middle decides it ([`Environment::is_free`]). The result is the free set up to its boundary
 //! points (isolated free points may be kept): a superset of the free ρ, as a *necessary*
 //! window must be.
 //!

@@ -58,6 +58,10 @@ impl Ord for Label {
     }
 }
 
+/// A transition of the search: the node reached, its intervals' component indices in the
+/// set that joins the two states, the popped state's index there, the least duration.
+type Move<'a> = (usize, &'a [Option<usize>], Option<usize>, f64);
+
 /// The index of the interval of `set` that contains `iv`.
 fn component(set: &Set, iv: (f64, f64)) -> Option<usize> {
     set.iter().position(|c| c.0 <= iv.0 && iv.1 <= c.1)
@@ -109,14 +113,12 @@ impl Line {
             if j == self.start {
                 return Some(b);
             }
-            // (node, its component index of the popped state, step) for each neighbour.
-            let mut moves: Vec<(usize, &Vec<Option<usize>>, Option<usize>, f64)> =
-                vec![(j, &both[j], both[j][p], 0.0)];
+            let mut moves: Vec<Move> = vec![(j, both[j].as_slice(), both[j][p], 0.0)];
             if j > 0 {
-                moves.push((j - 1, &above[j - 1], below[j][p], self.up[j - 1]));
+                moves.push((j - 1, above[j - 1].as_slice(), below[j][p], self.up[j - 1]));
             }
             if j < m {
-                moves.push((j + 1, &below[j + 1], above[j][p], self.down[j]));
+                moves.push((j + 1, below[j + 1].as_slice(), above[j][p], self.down[j]));
             }
             for (k, comps, c, step) in moves {
                 let Some(c) = c else { continue };

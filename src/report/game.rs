@@ -7,7 +7,7 @@ use serde::{Serialize, Serializer};
 
 use super::{human, optional, shown, write_csv, write_json, write_text, Column, Report};
 use crate::bounds::Rotation;
-use crate::decomposition::EscapeKind;
+use crate::decomposition::{EscapeKind, ObstacleSummary};
 use crate::game::{
     Antagonistic, Approach, ApproachState, FixedSense, GameReport, KernelDistance, PointComparison,
     Resolution,
@@ -270,6 +270,15 @@ pub const COMPARE_CSV: &[Column<PointComparison>] = &[
         optional(r.straight.map(|s| s.distance))
     }),
     Column::new("straight_sense", |r| optional(r.straight.map(|s| s.sense))),
+    Column::new("obstacle_lower_distance", |r| {
+        optional(r.obstacle.and_then(|o| o.lower))
+    }),
+    Column::new("obstacle_upper_distance", |r| {
+        optional(r.obstacle.and_then(|o| o.upper))
+    }),
+    Column::new("obstacle_outcome", |r| {
+        optional(r.obstacle.map(|o| o.outcome))
+    }),
     Column::new("paper_distance", |r| optional(r.paper.map(|s| s.distance))),
     Column::new("antagonistic_lower", |r| optional(r.antagonistic)),
     Column::new("kernel_distance", |r| {
@@ -327,6 +336,12 @@ pub const COMPARE_TEXT: &[Column<PointComparison>] = &[
     Column::degrees("Δ₊", |r| degrees_or_dash(r.rotation)),
     Column::new("straight", |r| {
         human_or_dash(r.straight.map(|s| s.distance))
+    }),
+    Column::new("L obs low", |r| {
+        human_or_dash(r.obstacle.and_then(|o| o.lower))
+    }),
+    Column::new("L obs up", |r| {
+        human_or_dash(r.obstacle.and_then(|o| o.upper))
     }),
     Column::new("paper", |r| human_or_dash(r.paper.map(|s| s.distance))),
     Column::new("antagonistic", |r| human_or_dash(r.antagonistic)),
@@ -400,6 +415,7 @@ struct PointJson<'a> {
     approach: Option<&'a ApproachState>,
     rotation_deg: Option<f64>,
     straight: Option<&'a Rotation>,
+    obstacle: Option<&'a ObstacleSummary>,
     paper: Option<&'a Rotation>,
     antagonistic: Lower,
     kernel: Option<&'a KernelDistance>,
@@ -437,6 +453,7 @@ impl<'a> From<&'a PointComparison> for PointJson<'a> {
             approach: r.approach.as_ref(),
             rotation_deg: r.rotation.map(f64::to_degrees),
             straight: r.straight.as_ref(),
+            obstacle: r.obstacle.as_ref(),
             paper: r.paper.as_ref(),
             antagonistic: Lower {
                 lower: r.antagonistic,

@@ -299,7 +299,8 @@ fn convex_corner_crossover_lies_in_the_engines_bracket() {
 /// the rod's tip must clear the square's floor while it turns, so L_obs ≈ 1.35 (65 % more;
 /// the same sense; the start itself is free down to 1.15). The seed policy with the obstacle
 /// trigger holds the straight target from just beyond L_obs's upper bound and loses it from
-/// just inside the lower bound.
+/// just inside the lower bound; with the free trigger it loses from beyond L_obs too (it
+/// waits for the free-space distance), which is what the walls change.
 #[test]
 fn obstacle_trigger_crossover_with_walls_that_matter() {
     use crate::obstacle::{ObstacleSettings, Scene};
@@ -342,26 +343,16 @@ fn obstacle_trigger_crossover_with_walls_that_matter() {
         )
         .unwrap();
         assert_invariants(&p, &run, &format!("corner (4, 0) from {d}"));
-        (run.escaped(), format!("{d}: {:?}", run.outcome))
+        run.escaped()
     };
-    let probe: Vec<String> = [lower - 0.1, lower - 0.02, upper + 0.02, upper + 0.1]
-        .iter()
-        .flat_map(|&d| {
-            [
-                escaped(&policy, d).1,
-                format!("free {}", escaped(&free_policy, d).1),
-            ]
-        })
-        .collect();
-    let escaped = |policy: &crate::strategy::Policy<'_>, d: f64| escaped(policy, d).0;
     let margin = 20.0 * p.kinematics.vt() * dt;
     assert!(
         !escaped(&policy, upper + margin),
-        "held beyond L_obs ({upper}): {probe:?}"
+        "held beyond L_obs ({upper})"
     );
     assert!(
         escaped(&policy, lower - margin),
-        "lost inside L_obs ({lower}): {probe:?}"
+        "lost inside L_obs ({lower})"
     );
     assert!(
         escaped(&free_policy, upper + margin),

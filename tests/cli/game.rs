@@ -131,7 +131,7 @@ fn free_space_game_json_speaks_degrees() {
 
 /// `--compare --format json --svg`: one row per escape point with the straight-line and
 /// kernel numbers, L* never more than a cell below the straight-line number, flags that say
-/// what the numbers say; the SVG is well-formed with an `<svg>` root and draws the loci.
+/// what the numbers say, the obstacle bracket L_obs ≤ L* (+ one cell); the SVG is well-formed with an `<svg>` root and draws the loci.
 /// The CSV of a second run carries the same numbers (the output is deterministic).
 #[test]
 fn compare_on_the_convex_corner_in_json_csv_and_svg() {
@@ -152,6 +152,13 @@ fn compare_on_the_convex_corner_in_json_csv_and_svg() {
         assert_eq!(p["straight_below_kernel"].as_bool().unwrap(), s < l - cell);
         assert_eq!(p["paper_below_kernel"].as_bool().unwrap(), paper < l - cell);
         assert!(num(&p["approach"]["ray"]) >= num(&p["approach"]["distance"]));
+        // L_obs among the walls for the same approach: at least the free-space number, and a
+        // straight target is one of the kernel's paths, so L_obs ≤ L* (+ one cell).
+        let o = &p["obstacle"];
+        assert_eq!(o["outcome"], "bracket", "{p}");
+        let (lo, up) = (num(&o["lower"]), num(&o["upper"]));
+        assert!(lo >= s - 1e-9 && lo <= up, "{p}");
+        assert!(lo <= l + cell, "L_obs {lo} above L* {l} + {cell}");
         assert!(num(&p["fixed_sense"]["distance"]) <= num(&p["guaranteed"]["upper"]) * 1.000001);
     }
 
@@ -183,6 +190,8 @@ fn compare_on_the_convex_corner_in_json_csv_and_svg() {
             ("straight_distance", &p["straight"]["distance"]),
             ("kernel_distance", &p["kernel"]["distance"]),
             ("antagonistic_lower", &p["antagonistic"]["lower"]),
+            ("obstacle_lower_distance", &p["obstacle"]["lower"]),
+            ("obstacle_upper_distance", &p["obstacle"]["upper"]),
             ("fixed_sense_distance", &p["fixed_sense"]["distance"]),
         ] {
             let x: f64 = row[col(c)].parse().unwrap();

@@ -19,9 +19,9 @@ const FILES: [&str; 8] = [
 /// Over every problem file (on a coarse grid of headings and rod angles): the header
 /// verbatim, the outcomes named as documented, obstacles only restrict the observer
 /// (obstacle_lower ≥ free exact − 1e-9), lower ≤ upper, and no numbers without a bracket;
-/// the gap (upper − lower)/upper above 10⁻² in at most 1 of the 1,276 brackets (as measured
-/// with the line bound and the fans' contacts, docs/obstacles.md; 6 with the line bound
-/// alone), never above 3·10⁻².
+/// the gap (upper − lower)/upper ≤ 10⁻² in every one of the 1,276 brackets of this
+/// sample (measured: at most 4.9·10⁻³; the full count over the default grid in
+/// docs/obstacles.md).
 #[test]
 fn table_file_rows_over_every_problem() {
     let (mut brackets, mut wide) = (0, Vec::new());
@@ -52,7 +52,6 @@ fn table_file_rows_over_every_problem() {
                     assert!(!c[9].is_empty());
                     brackets += 1;
                     if up - lo > 1e-2 * up {
-                        assert!(up - lo <= 3e-2 * up, "{f}: {line}");
                         wide.push(line.to_string());
                     }
                 }
@@ -64,7 +63,7 @@ fn table_file_rows_over_every_problem() {
         }
     }
     assert_eq!(brackets, 1276);
-    assert!(wide.len() <= 1, "{} gaps above 1e-2: {wide:?}", wide.len());
+    assert!(wide.is_empty(), "{} gaps above 1e-2: {wide:?}", wide.len());
 }
 
 /// JSON: the same keys per row plus, with --schedule, the upper schedule, whose start is the
