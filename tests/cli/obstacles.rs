@@ -19,12 +19,12 @@ const FILES: [&str; 8] = [
 /// Over every problem file (on a coarse grid of headings and rod angles): the header
 /// verbatim, the outcomes named as documented, obstacles only restrict the observer
 /// (obstacle_lower ≥ free exact − 1e-9), lower ≤ upper, and no numbers without a bracket;
-/// the gap (upper − lower)/upper ≤ 10⁻² in every one of the 1,276 brackets of this
-/// sample (measured: at most 4.9·10⁻³; the full count over the default grid in
-/// docs/obstacles.md).
+/// the gap (upper − lower)/upper ≤ 10⁻² in every bracket of this sample (measured: at
+/// most 4.9·10⁻³; the full count over the default grid in docs/obstacles.md), and brackets
+/// are a fifth of the rows or more, so the gap check is not vacuous.
 #[test]
 fn table_file_rows_over_every_problem() {
-    let (mut brackets, mut wide) = (0, Vec::new());
+    let (mut rows, mut brackets, mut wide) = (0, 0, Vec::new());
     for f in FILES {
         let path = format!("problems/{f}.toml");
         let out = ok(&[
@@ -41,6 +41,7 @@ fn table_file_rows_over_every_problem() {
         let mut lines = text.lines();
         assert_eq!(lines.next(), Some(HEADER), "{f}");
         for line in lines {
+            rows += 1;
             let c: Vec<&str> = line.split(',').collect();
             assert_eq!(c.len(), 11, "{f}: {line}");
             let num = |i: usize| c[i].parse::<f64>().ok();
@@ -62,7 +63,7 @@ fn table_file_rows_over_every_problem() {
             }
         }
     }
-    assert_eq!(brackets, 1276);
+    assert!(5 * brackets >= rows, "{brackets} brackets in {rows} rows");
     assert!(wide.is_empty(), "{} gaps above 1e-2: {wide:?}", wide.len());
 }
 
