@@ -69,7 +69,7 @@ pub use kernel::{
 pub use reactive::{Piece, Reactive, ReactiveSettings, ReactiveSolver};
 pub use surveillance::{
     surveillance, Fingerprint, KernelStart, Rule, Surveillance, SurveillanceResolution,
-    SurveillanceSettings, KERNEL_FILE_VERSION, MAX_NODES,
+    SurveillanceSettings, KERNEL_FILE_VERSION, MAX_NODES, START_TOLERANCE_CELLS,
 };
 
 use std::f64::consts::{PI, TAU};

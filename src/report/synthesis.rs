@@ -63,6 +63,7 @@ impl Synthesis<'_> {
             state: KernelStart {
                 config,
                 margin: self.kernel.value(config),
+                time_to_loss: self.kernel.time_to_loss(config),
             },
             kept: self.kernel.keeps(config),
         })
@@ -72,11 +73,12 @@ impl Synthesis<'_> {
 /// A state as text: `(x, y), φ = A°, margin M`.
 fn state_text(s: &KernelStart) -> String {
     format!(
-        "({}, {}), φ = {}°, margin {}",
+        "({}, {}), φ = {}°, margin {}, time to loss {}",
         human(s.config.target.x),
         human(s.config.target.y),
         human(s.config.phi.to_degrees()),
-        human(s.margin)
+        human(s.margin),
+        human(s.time_to_loss)
     )
 }
 

@@ -167,6 +167,23 @@ impl<'a> KernelPolicy<'a> {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// The observer's best time to loss after the look-ahead from `config` against `v`: the
+    /// largest [`Surveillance::time_to_loss`] over its candidates for a step `dt`, read where
+    /// [`KernelPolicy::look_ahead`] reads V (what the kernel adversary minimises outside the
+    /// kernel, where V is 0 or flat).
+    pub fn best_time(&self, config: RodConfig, v: Vec2, dt: f64) -> f64 {
+        let tau = self.settings.look_ahead * self.kernel.time_step();
+        self.candidates(config, v, dt)
+            .into_iter()
+            .map(|w| {
+                self.kernel.time_to_loss(RodConfig::new(
+                    config.target + v * tau,
+                    config.phi + w * tau,
+                ))
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// True when the rod at `config` moved for `dt` at the target's `v` and rate `omega` stays
     /// free along the whole step.
     fn free_step(&self, config: RodConfig, v: Vec2, omega: f64, dt: f64) -> bool {

@@ -82,10 +82,33 @@ fn synthesize_writes_a_kernel_file() {
         "--angles",
         "48",
     ]);
-    // One byte per column, two f32 per node, after the header.
-    assert!(path.metadata().unwrap().len() > 25 * 21 * (1 + 48 * 8));
-    let head = std::fs::read(&path).unwrap();
-    assert!(head.starts_with(b"vigil-kernel 1\n"));
+    // One byte per column, three f32 per node (clearance, value, time to loss), after the
+    // header.
+    assert!(path.metadata().unwrap().len() > 25 * 21 * (1 + 48 * 12));
+    let bytes = std::fs::read(&path).unwrap();
+    assert!(bytes.starts_with(b"vigil-kernel 2\n"));
+    // A version-1 file (no time to loss) is refused with one line, exit 2.
+    let mut old = b"vigil-kernel 1\n".to_vec();
+    old.extend_from_slice(&bytes[b"vigil-kernel 2\n".len()..]);
+    std::fs::write(&path, &old).unwrap();
+    let out = vigil(&[
+        "simulate",
+        "problems/nonconvex-corner.toml",
+        "--policy",
+        "kernel",
+        "--kernel",
+        file,
+        "--cell",
+        "0.25",
+        "--angles",
+        "48",
+        "--duration",
+        "0.01",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("version 1"), "{err}");
     std::fs::remove_file(&path).unwrap();
 }
 

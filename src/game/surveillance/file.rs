@@ -1,15 +1,18 @@
 //! Kernel files: a computed [`Surveillance`] on disk, with the problem and the resolution it
 //! was computed for, so that it is never used for another.
 //!
-//! # Format (version 1)
+//! # Format (version 2)
 //!
 //! ```text
-//! vigil-kernel 1\n                 magic and version
+//! vigil-kernel 2\n                 magic and version
 //! {JSON header}\n                  problem name, fingerprint, settings, resolution
 //! allowed                          one byte per lattice column (1: a target position)
 //! clearance                        one little-endian f32 per node, node order
 //! values                           likewise
+//! time to loss                     likewise
 //! ```
+//!
+//! Version 1 had no time to loss; a version-1 file is refused (compute the kernel again).
 //!
 //! Loading checks the version, compares the fingerprint (speeds, rod length, boundary and
 //! obstacles) with the problem at hand and, when asked, the settings with the requested
@@ -30,7 +33,7 @@ use crate::error::{Error, Parameter, Result};
 use crate::geometry::Environment;
 
 /// The version of the kernel file format this build writes and reads.
-pub const KERNEL_FILE_VERSION: u32 = 1;
+pub const KERNEL_FILE_VERSION: u32 = 2;
 
 /// The first line of a kernel file, before the version.
 const MAGIC: &str = "vigil-kernel";
@@ -185,7 +188,7 @@ impl Surveillance {
         serde_json::to_writer(&mut bytes, &header).map_err(|e| io_error(path, e.into()))?;
         bytes.push(b'\n');
         bytes.extend(self.allowed.iter().map(|&a| u8::from(a)));
-        for f in [&self.clearance, &self.values] {
+        for f in [&self.clearance, &self.values, &self.loss] {
             for x in f.iter() {
                 bytes.extend_from_slice(&x.to_le_bytes());
             }
@@ -229,7 +232,7 @@ impl Surveillance {
                 "does not match the lattice of its own settings",
             ));
         };
-        let (allowed, clearance, values) = payload_of(path, payload, &lattice)?;
+        let (allowed, [clearance, values, loss]) = payload_of(path, payload, &lattice)?;
         Ok(Surveillance {
             lattice,
             kinematics,
@@ -238,6 +241,7 @@ impl Surveillance {
             allowed,
             clearance,
             values,
+            loss,
             resolution: header.resolution,
             fingerprint: here,
         })
@@ -279,14 +283,15 @@ fn split<'b>(path: &Path, bytes: &'b [u8]) -> Result<(Header, &'b [u8])> {
     Ok((header, lines.next().unwrap_or(&[])))
 }
 
-/// The allowed columns, the clearance and the values from `payload`, sized for `lattice`.
+/// The allowed columns, the clearance, the values and the times to loss from `payload`,
+/// sized for `lattice`.
 fn payload_of(
     path: &Path,
     payload: &[u8],
     lattice: &Lattice,
-) -> Result<(Vec<bool>, Vec<f32>, Vec<f32>)> {
+) -> Result<(Vec<bool>, [Vec<f32>; 3])> {
     let (columns, nodes) = (lattice.columns(), lattice.nodes());
-    if payload.len() != columns + 8 * nodes {
+    if payload.len() != columns + 12 * nodes {
         return Err(refused(
             path,
             "is truncated or corrupt (payload of the wrong length)",
@@ -299,7 +304,7 @@ fn payload_of(
             .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
             .collect()
     };
-    Ok((allowed, floats(columns), floats(columns + 4 * nodes)))
+    Ok((allowed, [0, 1, 2].map(|i| floats(columns + 4 * i * nodes))))
 }
 
 /// Why a kernel computed with `have` does not answer a request for `want`, if it does not.

@@ -78,12 +78,14 @@ mod clearance;
 mod file;
 mod lattice;
 mod rules;
+mod start;
 mod sweep;
 
 use serde::{Deserialize, Serialize};
 
 pub use self::file::{Fingerprint, KERNEL_FILE_VERSION};
 pub use self::rules::Rule;
+pub use self::start::START_TOLERANCE_CELLS;
 
 use self::lattice::Lattice;
 use self::rules::Tables;
@@ -252,6 +254,7 @@ pub struct Surveillance {
     allowed: Vec<bool>,
     clearance: Vec<f32>,
     values: Vec<f32>,
+    loss: Vec<f32>,
     resolution: SurveillanceResolution,
     fingerprint: Fingerprint,
 }
@@ -264,24 +267,28 @@ impl std::fmt::Debug for Surveillance {
     }
 }
 
-/// A rod configuration with its kernel margin (the kept state with the largest one, or a
-/// start to assess). Its output form is `x`, `y`, `rod_angle_deg`, `margin`.
+/// A rod configuration with its kernel margin and time to loss (the deployable start, a
+/// lost start, or a start to assess). Its output form is `x`, `y`, `rod_angle_deg`,
+/// `margin`, `time_to_loss`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KernelStart {
     /// The rod configuration.
     pub config: RodConfig,
     /// Its value V (length).
     pub margin: f64,
+    /// Its time to loss ([`Surveillance::time_to_loss`]).
+    pub time_to_loss: f64,
 }
 
 impl Serialize for KernelStart {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let mut st = s.serialize_struct("KernelStart", 4)?;
+        let mut st = s.serialize_struct("KernelStart", 5)?;
         st.serialize_field("x", &self.config.target.x)?;
         st.serialize_field("y", &self.config.target.y)?;
         st.serialize_field("rod_angle_deg", &self.config.phi.to_degrees())?;
         st.serialize_field("margin", &self.margin)?;
+        st.serialize_field("time_to_loss", &self.time_to_loss)?;
         st.end()
     }
 }
@@ -317,10 +324,12 @@ pub fn surveillance(
         moves: &moves,
         clearance: &field.clearance,
         beyond: beyond(&lattice, settings, &kinematics),
+        offset: 0.0,
     };
     let tol = (settings.tolerance * lattice.h) as f32;
     let sweeps = (settings.horizon / lattice.dt).ceil().max(1.0) as usize;
     let run = sweep::iterate(&s, tol, sweeps, progress);
+    let loss = time_to_loss(&s, settings, sweeps);
     let resolution = resolution(&lattice, settings, &kinematics, rules.len(), &run);
     Ok(Surveillance {
         lattice,
@@ -330,9 +339,35 @@ pub fn surveillance(
         allowed: field.allowed,
         clearance: field.clearance,
         values: run.values,
+        loss,
         resolution,
         fingerprint: Fingerprint::of(env, &kinematics),
     })
+}
+
+/// The time to loss on the lattice of `s` (module `sweep`, *Time to loss*), over at most
+/// `sweeps` + 1 sweeps, capped at T_max = (sweeps + 1) Δt.
+fn time_to_loss(s: &sweep::Sweep, settings: &SurveillanceSettings, sweeps: usize) -> Vec<f32> {
+    let dt = s.lattice.dt as f32;
+    let never = never_lost(sweeps, s.lattice.dt);
+    let mask: Vec<f32> = s
+        .clearance
+        .iter()
+        .map(|&c| if c > 0.0 { never } else { 0.0 })
+        .collect();
+    let t = sweep::Sweep {
+        clearance: &mask,
+        beyond: if s.lattice.open { never } else { 0.0 },
+        offset: dt,
+        ..*s
+    };
+    let tol = (settings.tolerance * s.lattice.dt) as f32;
+    sweep::iterate(&t, tol, sweeps + 1, None).values
+}
+
+/// T_max, the time to loss of a node never lost: (`sweeps` + 1) Δt.
+fn never_lost(sweeps: usize, dt: f64) -> f32 {
+    (sweeps + 1) as f32 * dt as f32
 }
 
 /// The lattice of `settings` over `env`.
@@ -453,16 +488,40 @@ impl Surveillance {
         self.read(&self.clearance, config)
     }
 
+    /// The time to loss at `config`: the time in which the target forces the rod to be
+    /// blocked against the observer's best answers (the minimum-time game of module
+    /// `sweep`, *Time to loss*), read as [`Surveillance::value`]; capped at
+    /// [`Surveillance::never_lost`], which the open plane beyond the lattice also reads
+    /// (0 beyond a room's box). It ranks the lost states, where V is 0 or flat. An estimate
+    /// at the lattice's resolution (cell, Δt).
+    pub fn time_to_loss(&self, config: RodConfig) -> f64 {
+        self.read_or(&self.loss, config, self.never_lost())
+    }
+
+    /// The time to loss of a node the target does not win within the horizon:
+    /// T_max = (⌈H/Δt⌉ + 1) Δt.
+    pub fn never_lost(&self) -> f64 {
+        let sweeps = (self.settings.horizon / self.lattice.dt).ceil().max(1.0) as usize;
+        never_lost(sweeps, self.lattice.dt) as f64
+    }
+
     /// True when the observer keeps the target from `config`: V > τ.
     pub fn keeps(&self, config: RodConfig) -> bool {
         self.value(config) > self.threshold()
     }
 
-    /// Trilinear reading of node values `f` at `config`.
+    /// Trilinear reading of node values `f` at `config` (beyond the lattice the cap in the
+    /// open plane, 0 otherwise).
     fn read(&self, f: &[f32], config: RodConfig) -> f64 {
+        self.read_or(f, config, self.resolution.cap)
+    }
+
+    /// Trilinear reading of node values `f` at `config`; beyond the lattice `open` in the
+    /// open plane, 0 otherwise.
+    fn read_or(&self, f: &[f32], config: RodConfig, open: f64) -> f64 {
         let l = &self.lattice;
         let Some(cell) = l.cell(config.target) else {
-            return if l.open { self.resolution.cap } else { 0.0 };
+            return if l.open { open } else { 0.0 };
         };
         let n = l.nphi;
         let u = l.coord(config.phi);
@@ -516,28 +575,6 @@ impl Surveillance {
         ratio(keepable, positions)
     }
 
-    /// The kept node with the largest value (ties: the column with the most kept angles,
-    /// then the first in lattice order); `None` when nothing is kept.
-    pub fn start(&self) -> Option<KernelStart> {
-        let n = self.lattice.nphi;
-        let tau = self.threshold() as f32;
-        let mut best: Option<(f32, usize, usize)> = None;
-        for c in (0..self.lattice.columns()).filter(|&c| self.allowed[c]) {
-            let vs = &self.values[c * n..(c + 1) * n];
-            let kept = vs.iter().filter(|&&x| x > tau).count();
-            for (j, &v) in vs.iter().enumerate() {
-                let better = best.is_none_or(|(bv, bk, _)| v > bv || (v == bv && kept > bk));
-                if v > tau && better {
-                    best = Some((v, kept, c * n + j));
-                }
-            }
-        }
-        best.map(|(v, _, idx)| KernelStart {
-            config: RodConfig::new(self.lattice.point(idx / n), self.lattice.angle(idx % n)),
-            margin: v as f64,
-        })
-    }
-
     /// `n` lost states to test the kernel against: the lattice nodes where the rod is free
     /// (c > 0) at a target position but V ≤ τ, every ⌈m/n⌉-th of the m such nodes in
     /// lattice order (deterministic, spread over the room and the angles), each with its V.
@@ -559,6 +596,7 @@ impl Surveillance {
             .map(|&i| KernelStart {
                 config: RodConfig::new(self.lattice.point(i / nphi), self.lattice.angle(i % nphi)),
                 margin: self.values[i] as f64,
+                time_to_loss: self.loss[i] as f64,
             })
             .collect()
     }

@@ -24,6 +24,24 @@
 //! the columns within one step of a column that changed in the sweep before; the iteration
 //! stops when no value moves by more than the tolerance. Two buffers are swapped after
 //! every sweep, as in [`crate::game::kernel`].
+//!
+//! # Time to loss
+//!
+//! The minimum-time game on the same lattice, moves and rules: T = 0 where the rod is
+//! blocked (c = 0), and
+//!
+//! ```text
+//! T(p, j) = min( T_max, min over allowed v of max over reached j′ of option(v, j′) )
+//! option(v, j′) = Δt + T̃(p + v Δt, φ_j′)      (0 when the rule sweeps a blocked node)
+//! ```
+//!
+//! the time in which the target forces the rod to be blocked against the observer's best
+//! answers, capped at T_max = H + Δt (never within the horizon). It is the same operator
+//! with the landing raised by Δt and the clearance replaced by the mask T_max / 0
+//! (free / blocked): min(landing, least mask over the sweep) is the landing when the sweep
+//! is free and 0 when it is not. Iterated from T₀ = the mask, it only decreases, as V does.
+//! It ranks the lost states, where V is 0 or flat: the kernel adversary descends it
+//! ([`crate::strategy::KernelPolicy::best_time`]).
 
 use rayon::prelude::*;
 
@@ -45,6 +63,8 @@ pub(super) struct Sweep<'a> {
     pub clearance: &'a [f32],
     /// The value beyond the lattice (the cap in the open plane, 0 in a room).
     pub beyond: f32,
+    /// Added to every landing's value: 0 for V, Δt for the time to loss.
+    pub offset: f32,
 }
 
 /// Per-thread scratch space.
@@ -108,7 +128,7 @@ impl Sweep<'_> {
                 continue;
             }
             match self.land(old, p + v * l.dt, s) {
-                Landing::Inside => {}
+                Landing::Inside => s.column[..n].iter_mut().for_each(|x| *x += self.offset),
                 Landing::Dead => s.column[..n].fill(0.0),
                 Landing::Beyond => s.column[..n].fill(self.beyond),
             }
@@ -261,3 +281,4 @@ pub(super) fn iterate(
         converged,
     }
 }
+

@@ -199,7 +199,10 @@ pub(super) fn greedy(
 
 /// The kernel adversary's velocity ([`TargetModel::Kernel`](super::TargetModel)): the
 /// candidate of [`kernel_candidates`] after which the observer's best kernel margin is
-/// smallest; ties go to the straight target's velocity `v_straight`, then standing.
+/// smallest when `config` is kept; outside the kernel (V ≤ τ, where V is 0 or flat) the one
+/// after which the observer's best time to loss is smallest
+/// ([`KernelPolicy::best_time`]), ties by the margin. Ties go to the straight target's
+/// velocity `v_straight`, then standing.
 pub(super) fn kernel(
     policy: &Policy,
     kernel: &KernelPolicy,
@@ -213,7 +216,8 @@ pub(super) fn kernel(
     let p = config.target;
     let escapes: Vec<Vec2> = policy.escape_points().iter().map(|e| e.position).collect();
     let reach = KERNEL_REACH * policy.kinematics().lss();
-    let mut best: Option<(f64, Vec2)> = None;
+    let lost = !kernel.kernel().keeps(config);
+    let mut best: Option<((f64, f64), Vec2)> = None;
     for (i, v) in kernel_candidates(env, &escapes, p, vt, k, v_straight, reach)
         .into_iter()
         .enumerate()
@@ -221,12 +225,26 @@ pub(super) fn kernel(
         if !(i == 0 || v.norm() == 0.0 || env.segment_is_free(p, p + v * dt)) {
             continue;
         }
-        let margin = kernel.best_margin(config, v, dt);
-        if best.is_none_or(|(m, _)| margin < m - 1e-12) {
-            best = Some((margin, v));
+        let time = if lost {
+            kernel.best_time(config, v, dt)
+        } else {
+            0.0
+        };
+        let key = (time, kernel.best_margin(config, v, dt));
+        if best.is_none_or(|(m, _)| lower(key, m)) {
+            best = Some((key, v));
         }
     }
     best.map_or(Vec2::zeros(), |b| b.1)
+}
+
+/// `a` below `b` by more than 1e-12, the first component first.
+fn lower(a: (f64, f64), b: (f64, f64)) -> bool {
+    if (a.0 - b.0).abs() > 1e-12 {
+        a.0 < b.0
+    } else {
+        a.1 < b.1 - 1e-12
+    }
 }
 
 /// How far (in Lss) the kernel adversary looks for escape points and walls to run at.
