@@ -521,3 +521,52 @@ fn target_models_run_against_the_observers_they_watch() {
         "{e}"
     );
 }
+
+/// The time to loss gives the kernel adversary a gradient outside the kernel, where V is 0:
+/// in the rectangle (no strategy; a coarse kernel, every state lost), from 8 lost starts
+/// spread over the lattice, the kernel adversary escapes within 10 s against the kernel
+/// policy from at least 6, and from at least 3 of those from which it does not escape with
+/// the time to loss dropped (the adversary before it: all candidates tie at V = 0 and it
+/// falls back to the straight run). Measured when written: 7 of 8 against 2 of 8.
+#[test]
+fn the_kernel_adversary_descends_the_time_to_loss() {
+    use crate::game::{surveillance, SurveillanceSettings};
+    use crate::strategy::{KernelPolicy, KernelPolicySettings};
+    let p = load("rectangle");
+    let policy = p.policy().unwrap();
+    let coarse = SurveillanceSettings {
+        cell: Some(0.25),
+        angles: 48,
+        ..SurveillanceSettings::default()
+    };
+    let kernel = surveillance(&p.environment, p.kinematics, &coarse, None).unwrap();
+    assert_eq!(kernel.kept_fraction(), 0.0);
+    let flat = kernel.without_time_to_loss();
+    let starts: Vec<_> = kernel.lost_starts(16).into_iter().step_by(2).collect();
+    assert_eq!(starts.len(), 8);
+    let wins = |k| -> Vec<bool> {
+        let kp = KernelPolicy::new(&p.environment, k, KernelPolicySettings::default()).unwrap();
+        starts
+            .iter()
+            .map(|s| {
+                let run = simulate_with(
+                    &policy,
+                    Some(&kp),
+                    Driver::Kernel,
+                    &TargetModel::Kernel,
+                    s.config,
+                    &settings(1e-3, 10.0),
+                )
+                .unwrap();
+                assert_invariants(&p, &run, "kernel adversary");
+                run.escaped()
+            })
+            .collect()
+    };
+    let (new, old) = (wins(&kernel), wins(&flat));
+    let count = |w: &[bool]| w.iter().filter(|&&x| x).count();
+    let gained = new.iter().zip(&old).filter(|&(&n, &o)| n && !o).count();
+    let ctx = format!("new {new:?}, old {old:?}");
+    assert!(count(&new) >= 6, "{ctx}");
+    assert!(gained >= 3, "{ctx}");
+}

@@ -505,6 +505,17 @@ impl Surveillance {
         never_lost(sweeps, self.lattice.dt) as f64
     }
 
+    /// The kernel with its time to loss dropped (T_max everywhere): against it the kernel
+    /// adversary ranks by the margin alone, as it did before the time to loss (for the
+    /// comparisons that show what the time to loss adds).
+    pub fn without_time_to_loss(&self) -> Surveillance {
+        let never = self.never_lost() as f32;
+        Surveillance {
+            loss: vec![never; self.loss.len()],
+            ..self.clone()
+        }
+    }
+
     /// True when the observer keeps the target from `config`: V > τ.
     pub fn keeps(&self, config: RodConfig) -> bool {
         self.value(config) > self.threshold()

@@ -1,5 +1,5 @@
-//! The start a user would deploy: a kept state deep in the kernel, near the middle of the
-//! kept set, with the rod in the middle of its kept arc.
+//! The start a user would deploy: a kept state deep in the kernel, with the rod in the
+//! middle of its kept arc.
 //!
 //! # The rule
 //!
@@ -10,13 +10,18 @@
 //!    unevenly (module docs, *Horizon*), so the single largest margin sits wherever the
 //!    drift is least — a room's corner, with an odd rod angle — while a cell's worth of
 //!    margin is within the lattice's resolution.
-//! 2. **Interior.** Of those, the nodes whose six lattice neighbours (±x, ±y in the same φ
-//!    node, ±φ in the same column) are all kept; when none is, every candidate.
-//! 3. **Central.** Of those, the column nearest the centroid of the kept set (the mean
-//!    target position over all kept nodes); ties to the first in lattice order.
-//! 4. **Rod in the middle.** In that column, the candidate node nearest (in φ nodes) the
-//!    middle of the contiguous run of kept φ nodes it lies in (a whole kept circle: the
-//!    candidate with the largest V); ties to the longer run, then the smaller φ.
+//! 2. **Deepest.** Of those, the column of the node deepest in the kernel: the depth of a
+//!    node is its distance in lattice steps (±x, ±y in the same φ node, ±φ in the same
+//!    column; φ cyclic) to the nearest node that is not kept — a column that is no target
+//!    position and the lattice's edge count as not kept. Ties to the larger V, then the
+//!    first in lattice order.
+//! 3. **Rod in the middle.** In that column, of its candidates at least as deep as half
+//!    the column's best (at least 1: never on the kernel's boundary), the node nearest (in
+//!    φ nodes) the middle of the contiguous run of kept φ nodes it lies in (a whole kept
+//!    circle: the candidate with the largest V); ties to the longer run, then the smaller φ.
+//!
+//! The depth is a breadth-first search from every node that is not kept (one pass over the
+//! lattice).
 
 use super::{KernelStart, Surveillance};
 use crate::geometry::RodConfig;
@@ -26,35 +31,30 @@ use crate::geometry::RodConfig;
 pub const START_TOLERANCE_CELLS: f64 = 1.0;
 
 impl Surveillance {
-    /// The start a user would deploy (module `start`: a near-best, interior kept node
-    /// nearest the kept set's centroid, the rod in the middle of its kept arc); `None` when
-    /// nothing is kept.
+    /// The start a user would deploy (module `start`: of the kept nodes within one cell of
+    /// the best margin the deepest in the kernel, the rod in the middle of its kept arc);
+    /// `None` when nothing is kept.
     pub fn start(&self) -> Option<KernelStart> {
         let n = self.lattice.nphi;
         let tau = self.threshold() as f32;
         let best = self.kept_nodes().map(|i| self.values[i]).reduce(f32::max)?;
         let floor = best - (START_TOLERANCE_CELLS * self.lattice.h) as f32;
+        let depth = self.depths(tau);
         let near: Vec<usize> = self
             .kept_nodes()
             .filter(|&i| self.values[i] >= floor)
             .collect();
-        let interior: Vec<usize> = near
+        let deepest = near.iter().copied().max_by(|&a, &b| {
+            (depth[a], self.values[a])
+                .partial_cmp(&(depth[b], self.values[b]))
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then(b.cmp(&a))
+        })?;
+        let column = deepest / n;
+        let least = (depth[deepest] / 2).max(1).min(depth[deepest]);
+        let in_column: Vec<usize> = near
             .iter()
-            .copied()
-            .filter(|&i| self.interior(i, tau))
-            .collect();
-        let pool = if interior.is_empty() { near } else { interior };
-        let centre = self.kept_centroid();
-        let column = pool
-            .iter()
-            .map(|&i| i / n)
-            .min_by(|&a, &b| {
-                let d = |c: usize| (self.lattice.point(c) - centre).norm();
-                d(a).total_cmp(&d(b)).then(a.cmp(&b))
-            })?;
-        let in_column: Vec<usize> = pool
-            .iter()
-            .filter(|&&i| i / n == column)
+            .filter(|&&i| i / n == column && depth[i] >= least)
             .map(|&i| i % n)
             .collect();
         let j = self.middle_of_arc(column, &in_column, tau);
@@ -64,6 +64,42 @@ impl Surveillance {
             margin: self.values[idx] as f64,
             time_to_loss: self.loss[idx] as f64,
         })
+    }
+
+    /// Per node, its distance in lattice steps to the nearest node that is not kept
+    /// (V ≤ `tau`, a column that is no target position, or beyond the lattice's edge): 0
+    /// there (module docs, step 2).
+    pub(super) fn depths(&self, tau: f32) -> Vec<u32> {
+        let l = &self.lattice;
+        let n = l.nphi;
+        let mut depth = vec![u32::MAX; l.nodes()];
+        let mut queue = std::collections::VecDeque::new();
+        for (i, d) in depth.iter_mut().enumerate() {
+            let (ix, iy) = ((i / n) % l.nx, (i / n) / l.nx);
+            let edge = ix == 0 || iy == 0 || ix + 1 == l.nx || iy + 1 == l.ny;
+            if edge || !self.allowed[i / n] || self.values[i] <= tau {
+                *d = 0;
+                queue.push_back(i);
+            }
+        }
+        while let Some(i) = queue.pop_front() {
+            let (c, j) = (i / n, i % n);
+            let next = [
+                i.wrapping_sub(n),
+                i + n,
+                i.wrapping_sub(l.nx * n),
+                i + l.nx * n,
+                c * n + (j + 1) % n,
+                c * n + (j + n - 1) % n,
+            ];
+            for k in next {
+                if k < depth.len() && depth[k] == u32::MAX {
+                    depth[k] = depth[i] + 1;
+                    queue.push_back(k);
+                }
+            }
+        }
+        depth
     }
 
     /// The kept nodes (V > τ at a target position), in lattice order.
@@ -76,36 +112,8 @@ impl Surveillance {
             .filter(move |&i| self.values[i] > tau)
     }
 
-    /// True when the six lattice neighbours of node `i` are kept (V > `tau`).
-    fn interior(&self, i: usize, tau: f32) -> bool {
-        let l = &self.lattice;
-        let n = l.nphi;
-        let (c, j) = (i / n, i % n);
-        let (ix, iy) = (c % l.nx, c / l.nx);
-        if ix == 0 || iy == 0 || ix + 1 == l.nx || iy + 1 == l.ny {
-            return false;
-        }
-        let kept = |c: usize, j: usize| self.allowed[c] && self.values[c * n + j] > tau;
-        [c - 1, c + 1, c - l.nx, c + l.nx]
-            .into_iter()
-            .all(|c2| kept(c2, j))
-            && kept(c, (j + 1) % n)
-            && kept(c, (j + n - 1) % n)
-    }
-
-    /// The mean target position over all kept nodes.
-    fn kept_centroid(&self) -> crate::plane::Vec2 {
-        let n = self.lattice.nphi;
-        let (mut sum, mut count) = (crate::plane::Vec2::zeros(), 0usize);
-        for i in self.kept_nodes() {
-            sum += self.lattice.point(i / n);
-            count += 1;
-        }
-        sum / count.max(1) as f64
-    }
-
     /// Of the φ nodes `candidates` (kept) of `column`, the one nearest the middle of its run
-    /// of kept φ nodes (module docs, step 4).
+    /// of kept φ nodes (module docs, step 3).
     fn middle_of_arc(&self, column: usize, candidates: &[usize], tau: f32) -> usize {
         let n = self.lattice.nphi;
         let vs = &self.values[column * n..(column + 1) * n];
@@ -123,6 +131,10 @@ impl Surveillance {
             let off = (above as i64 - below as i64).unsigned_abs();
             (off, std::cmp::Reverse(run), j)
         };
-        candidates.iter().copied().min_by_key(|&j| key(j)).unwrap_or(0)
+        candidates
+            .iter()
+            .copied()
+            .min_by_key(|&j| key(j))
+            .unwrap_or(0)
     }
 }

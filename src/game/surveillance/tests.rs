@@ -191,3 +191,58 @@ fn lost_starts_are_free_unkept_nodes_spread_over_all_of_them() {
     assert_eq!(k.lost_starts(lost + 5).len(), lost);
     assert!(k.lost_starts(0).is_empty());
 }
+
+/// Brute force: the L1 distance in lattice steps (φ cyclic) from node `i` to the nearest
+/// node that is not kept, the lattice's edge columns counting as not kept.
+fn brute_depth(k: &Surveillance, i: usize) -> u32 {
+    let (l, n) = (&k.lattice, k.lattice.nphi);
+    let tau = k.threshold() as f32;
+    let (c, j) = (i / n, i % n);
+    let (ix, iy) = (c % l.nx, c / l.nx);
+    let mut best = ix.min(iy).min(l.nx - 1 - ix).min(l.ny - 1 - iy);
+    for c2 in 0..l.columns() {
+        let (x2, y2) = (c2 % l.nx, c2 / l.nx);
+        for j2 in 0..n {
+            if k.allowed[c2] && k.values[c2 * n + j2] > tau {
+                continue;
+            }
+            let dj = j.abs_diff(j2).min(n - j.abs_diff(j2));
+            best = best.min(ix.abs_diff(x2) + iy.abs_diff(y2) + dj);
+        }
+    }
+    best as u32
+}
+
+/// The start rule (module `start`): the start is a kept node, its margin within one cell
+/// of the best kept margin (brute force over the nodes), not on the kernel's boundary (its
+/// depth, re-derived by brute force, at least 2) and at least as deep as the node of the
+/// largest margin, the old rule's start.
+#[test]
+fn the_start_is_kept_near_best_and_deep() {
+    for name in ["nonconvex-corner", "pillar"] {
+        let (_, k) = kernel_of(name, &coarse());
+        let s = k.start().unwrap();
+        let n = k.lattice.nphi;
+        let (best_v, best_i) = nodes(&k)
+            .zip(
+                (0..k.lattice.columns())
+                    .filter(|&c| k.allowed[c])
+                    .flat_map(|c| c * n..(c + 1) * n),
+            )
+            .map(|((_, v), i)| (v, i))
+            .fold((f32::MIN, 0), |a, b| if b.0 > a.0 { b } else { a });
+        assert!(k.keeps(s.config), "{name}: {s:?}");
+        let h = k.lattice.h;
+        assert!(
+            s.margin >= best_v as f64 - START_TOLERANCE_CELLS * h - 1e-6,
+            "{name}: {s:?}"
+        );
+        let c = k.lattice.cell(s.config.target).unwrap().columns[0];
+        let j = k.lattice.coord(s.config.phi).round() as usize % n;
+        assert_eq!(k.lattice.point(c), s.config.target);
+        let depth = brute_depth(&k, c * n + j);
+        assert_eq!(depth, k.depths(k.threshold() as f32)[c * n + j], "{name}");
+        assert!(depth >= 2, "{name}: start at depth {depth}");
+        assert!(depth >= brute_depth(&k, best_i), "{name}");
+    }
+}
