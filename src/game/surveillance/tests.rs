@@ -237,9 +237,15 @@ fn the_start_is_kept_near_best_and_deep() {
             s.margin >= best_v as f64 - START_TOLERANCE_CELLS * h - 1e-6,
             "{name}: {s:?}"
         );
-        let c = k.lattice.cell(s.config.target).unwrap().columns[0];
-        let j = k.lattice.coord(s.config.phi).round() as usize % n;
-        assert_eq!(k.lattice.point(c), s.config.target);
+        let l = &k.lattice;
+        let index = |x: f64, o: f64| ((x - o) / l.h).round() as usize;
+        let (ix, iy) = (
+            index(s.config.target.x, l.origin.x),
+            index(s.config.target.y, l.origin.y),
+        );
+        let c = iy * l.nx + ix;
+        let j = l.coord(s.config.phi).round() as usize % n;
+        assert_eq!(l.point(c), s.config.target);
         let depth = brute_depth(&k, c * n + j);
         assert_eq!(depth, k.depths(k.threshold() as f32)[c * n + j], "{name}");
         assert!(depth >= 2, "{name}: start at depth {depth}");
