@@ -591,14 +591,16 @@ fn target_models_run_against_the_observers_they_watch() {
 
 /// The time to loss gives the kernel adversary a gradient outside the kernel, where V is 0:
 /// in the rectangle (no strategy; a coarse kernel, every state lost), from 8 lost starts
-/// spread over the lattice, the kernel adversary escapes within 10 s against the kernel
+/// spread over the lattice, the kernel adversary escapes within 5 s against the kernel
 /// policy from at least 6, and from at least 3 of those from which it does not escape with
 /// the time to loss dropped (the adversary before it: all candidates tie at V = 0 and it
-/// falls back to the straight run). Measured when written: 7 of 8 against 2 of 8.
+/// falls back to the straight run). Measured when written: 7 of 8 against 2 of 8 (the last
+/// escape at t = 4.2 s).
 #[test]
 fn the_kernel_adversary_descends_the_time_to_loss() {
     use crate::game::{surveillance, SurveillanceSettings};
     use crate::strategy::{KernelPolicy, KernelPolicySettings};
+    use rayon::prelude::*;
     let p = load("rectangle");
     let policy = p.policy().unwrap();
     let coarse = SurveillanceSettings {
@@ -614,7 +616,7 @@ fn the_kernel_adversary_descends_the_time_to_loss() {
     let wins = |k| -> Vec<bool> {
         let kp = KernelPolicy::new(&p.environment, k, KernelPolicySettings::default()).unwrap();
         starts
-            .iter()
+            .par_iter()
             .map(|s| {
                 let run = simulate_with(
                     &policy,
@@ -622,7 +624,7 @@ fn the_kernel_adversary_descends_the_time_to_loss() {
                     Driver::Kernel,
                     &TargetModel::Kernel,
                     s.config,
-                    &settings(1e-3, 10.0),
+                    &settings(1e-3, 5.0),
                 )
                 .unwrap();
                 assert_invariants(&p, &run, "kernel adversary");
