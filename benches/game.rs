@@ -1,12 +1,12 @@
 //! Benchmark of the discriminating-kernel solver at equal accuracy (`cargo bench --bench
 //! game`): the free-space game of `vigil game --vt 0.5 --vo 1 --lss 1 --theta0-deg 0
-//! --theta1-deg 90`, whose L* is bracketed to 7e-4 by the antagonistic lower bound and the
+//! --theta1-deg 90`, whose L* is bracketed to 1.2e-4 by the antagonistic lower bound and the
 //! exact fixed-sense value. vigil's kernel runs on several grids (N×N×128, N in
-//! `VIGIL_GRIDS`, default 41,61,81,101) and each L* is compared with that bracket; with
+//! `VIGIL_GRIDS`, default 21,31,41,51,101, the last the fine-grid reference) and each L* is compared with that bracket; with
 //! `VIGIL_PEER_PYTHON` pointing at a Python that has hj_reachability installed, the peer
 //! (`benches/peer/hj_game.py`: the same game and Hamiltonian, the goal arc frozen, run to
 //! convergence, L* read the same way) runs on the grids of `VIGIL_PEER_GRIDS` (default
-//! 41,61,81). Prints one line per run and, per solver, the least time that reached each
+//! 21,31,41,51). Prints one line per run and, per solver, the least time that reached each
 //! error. Set `VIGIL_BENCH_QUICK=1` for a 25- and 41-node smoke run of both.
 
 use std::process::Command;
@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use vigil::bounds::Kinematics;
 use vigil::game::{
-    self, AntagonisticSettings, EscapeRequirement, FreeSpace, GridWindow, KernelProblem,
+    self, BracketSettings, BracketTable, EscapeRequirement, FreeSpace, GridWindow, KernelProblem,
     KernelSettings,
 };
 use vigil::plane::Vec2;
@@ -142,14 +142,11 @@ fn main() {
     let k = Kinematics::new(0.5, 1.0, 1.0).expect("valid kinematics");
     let (theta0, delta) = (0.0, 90f64.to_radians());
     let fs = game::fixed_sense(&k, theta0, delta).expect("fixed sense");
-    let anta = game::antagonistic(
-        &k,
-        theta0,
-        delta,
-        &fs.path,
-        &AntagonisticSettings::default(),
-    )
-    .expect("antagonistic");
+    // The antagonistic lower bound as `vigil game` computes it (the bracket table's search,
+    // 1.32590; the plain polyline search of `game::antagonistic` stops at 1.32512).
+    let anta = BracketTable::new(&k, &BracketSettings::default())
+        .and_then(|t| t.antagonistic(theta0, delta))
+        .expect("antagonistic");
     let bracket = (anta.lower, fs.distance);
     println!(
         "L* in [{:.5}, {:.5}] (antagonistic lower bound, exact fixed sense)",
@@ -177,7 +174,7 @@ fn main() {
     let mine = if quick {
         quick_grids.to_vec()
     } else {
-        grids("VIGIL_GRIDS", &[41, 61, 81, 101])
+        grids("VIGIL_GRIDS", &[21, 31, 41, 51, 101])
     };
     for n in mine {
         runs.push(vigil_run(&case, n));
@@ -187,7 +184,7 @@ fn main() {
         let theirs = if quick {
             quick_grids.to_vec()
         } else {
-            grids("VIGIL_PEER_GRIDS", &[41, 61, 81])
+            grids("VIGIL_PEER_GRIDS", &[21, 31, 41, 51])
         };
         for n in theirs {
             if let Some(r) = peer_run(&python, &case, n) {
@@ -198,7 +195,7 @@ fn main() {
     } else {
         println!("peer: set VIGIL_PEER_PYTHON to a Python with hj_reachability to compare");
     }
-    for target in [5e-2, 2e-2, 1e-2, 5e-3] {
+    for target in [1e-1, 5e-2, 2e-2, 1e-2, 5e-3, 2e-3] {
         let best = |solver: &str| {
             runs.iter()
                 .filter(|r| r.solver == solver && error(r.distance, bracket) <= target)
