@@ -231,3 +231,57 @@ impl Tables {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::game::GridWindow;
+
+    /// The kernel's observer rates are the maximal ones, checked from their definition
+    /// rather than their formula: with the target's velocity v and the rod's rate ω (the
+    /// rate `Rate::new` builds from the kinematics, in φ cells, times the φ cell), the
+    /// observer T + Lss·u(φ) moves at v + Lss·ω·u⊥(φ), whose speed must be exactly Vo (the
+    /// largest allowed, 1e-12 relative) in each sense, with ω of that sense's sign (so ω₊
+    /// and ω₋ are the two ends of the admissible interval), over target speeds 0 to 0.9 Vo,
+    /// 12 headings and 64 rod angles, Vo = 2, Lss = 1.5; half the rule halves the rate.
+    #[test]
+    fn rates_move_the_observer_at_exactly_vo() {
+        let k = Kinematics::new(0.9 * 2.0, 2.0, 1.5).unwrap();
+        let settings = KernelSettings {
+            nodes: 5,
+            ..KernelSettings::default()
+        };
+        let window = GridWindow {
+            center: [0.0, 0.0],
+            half_width: 1.0,
+        };
+        let grid = Grid::new(&window, &settings, &k, &[]);
+        for speed in [0.0, 0.3, 1.5, 1.8] {
+            for ih in 0..12 {
+                let heading = ih as f64 * std::f64::consts::TAU / 12.0 + 0.1;
+                let v = Vec2::new(speed * heading.cos(), speed * heading.sin());
+                for sign in [1.0, -1.0] {
+                    let (full, half) = (
+                        Rate::new(&grid, &k, v, sign),
+                        Rate::new(&grid, &k, v, 0.5 * sign),
+                    );
+                    for iu in 0..64 {
+                        let u = iu as f64 * 2.0 + 0.37;
+                        let phi = grid.phi0 + u * grid.hphi;
+                        let omega = full.at(u) * grid.hphi;
+                        let perp = Vec2::new(-phi.sin(), phi.cos());
+                        let observer = v + perp * (k.lss() * omega);
+                        assert!(
+                            (observer.norm() - k.vo()).abs() <= 1e-12 * k.vo(),
+                            "|v| {speed}, heading {heading}, φ {phi}, sense {sign}: speed {}",
+                            observer.norm()
+                        );
+                        assert_eq!(omega > 0.0, sign > 0.0, "{omega}");
+                        let halved = half.at(u) - 0.5 * full.at(u);
+                        assert!(halved.abs() <= 1e-12 * full.at(u).abs(), "{halved}");
+                    }
+                }
+            }
+        }
+    }
+}
