@@ -139,6 +139,31 @@ fn units() -> impl Strategy<Value = (f64, Vec2)> {
         .prop_map(|(e, x, y)| (10f64.powf(e), Vec2::new(x, y) * 10f64.powf(e)))
 }
 
+/// A change of units that `f64` performs exactly: a scale s = 2^k (k in [−20, 20], about
+/// 10^±6) and a translation t of up to 10⁶ (in the room's units, before scaling).
+fn exact_units() -> impl Strategy<Value = (i32, Vec2)> {
+    (-20i32..=20, -1e6f64..1e6, -1e6f64..1e6).prop_map(|(k, x, y)| (k, Vec2::new(x, y)))
+}
+
+/// The power of two g such that every point of `room` and `t`, rounded to a multiple of
+/// g, and their sum are exact in `f64`: 2^(e − 52) for 2^e above |t| + 2 (the rooms lie
+/// within radius 1.5), so that the sums are multiples of g below 2^52·g.
+fn exact_grid(t: Vec2) -> f64 {
+    let m = t.abs().max() + 2.0;
+    2f64.powi(m.log2().ceil() as i32 - 52)
+}
+
+impl Room {
+    /// The room with every coordinate rounded to a multiple of `g` (a power of two).
+    fn rounded(&self, g: f64) -> Room {
+        let f = |v: &Vec<Vec2>| v.iter().map(|p| (p / g).map(f64::round) * g).collect();
+        Room {
+            boundary: f(&self.boundary),
+            holes: self.holes.iter().map(f).collect(),
+        }
+    }
+}
+
 fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
@@ -258,18 +283,32 @@ proptest! {
 proptest! {
     #![proptest_config(config(12, 8))]
 
-    /// Decomposition: region and cell counts and the decision do not change with the units
-    /// or under translation.
+    /// Decomposition: region and cell counts, the diagnostics and the decision do not
+    /// change with the units or under translation, and areas scale exactly as s².
+    ///
+    /// The change of units is one `f64` performs exactly (s a power of two, t a multiple
+    /// of the rounded room's grid, `exact_grid`), so the two rooms are the same room to the
+    /// last bit and only a units bug (a tolerance or a sample placed in file units) can
+    /// make them differ. With an inexact change (s = 10^e, any t) the moved room is another
+    /// room, perturbed by the rounding of its coordinates (ε·|t|, relative), and a sampled
+    /// decomposition can legitimately differ by a region where a check point lies that
+    /// close to a critical curve (docs/robustness.md).
     #[test]
     fn decompositions_do_not_depend_on_units(
-        room in room(), lss in 0.3f64..1.0, (s, t) in units(),
+        room in room(), lss in 0.3f64..1.0, (k, t) in exact_units(),
     ) {
+        let (g, s) = (exact_grid(t), 2f64.powi(k));
+        let (room, t) = (room.rounded(g), (t / g).map(f64::round) * g);
         let settings = DecompositionSettings { samples_per_lss: 12.0, ..Default::default() };
         let d = decompose_with(&room.environment(lss), &settings).unwrap();
-        let d2 = decompose_with(&room.map(s, t).environment(lss * s), &settings)
+        let d2 = decompose_with(&room.map(s, t * s).environment(lss * s), &settings)
             .unwrap_or_else(|e| panic!("s = {s}, t = {t:?}: {e}"));
         prop_assert_eq!(d.regions.len(), d2.regions.len());
         prop_assert_eq!(d.cells.len(), d2.cells.len());
+        prop_assert_eq!(&d.diagnostics, &d2.diagnostics);
+        for (a, b) in d.regions.iter().zip(&d2.regions) {
+            prop_assert_eq!(a.area * (s * s), b.area, "region {}", a.id);
+        }
         let decided = |d: &Decision| matches!(d, Decision::StrategyMayExist);
         prop_assert_eq!(decided(&d.decision), decided(&d2.decision));
     }
