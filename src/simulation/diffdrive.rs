@@ -230,8 +230,9 @@ pub type DriveRun = Run<DriveSample, DriveSummary>;
 /// ```
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for bad settings, an environment whose rod length is not the
-/// model's (`lss`), an initial relative angle at the perpendicular (`relative-deg`), a
+/// [`Error::InvalidParameter`] for bad settings (also `dt` above Lss/u1*, the observer's own
+/// time scale, as Lss/Vo for the holonomic observer), an environment whose rod length is
+/// not the model's (`lss`), an initial relative angle at the perpendicular (`relative-deg`), a
 /// non-finite initial state, a path faster than Vt or leaving the free space
 /// (`target-path`), a random `hold` ≤ 0, a bias that is not finite, or a target model that
 /// watches the holonomic observer (`target`).
@@ -244,7 +245,7 @@ pub fn simulate(
     policy: WheelPolicy,
     settings: &SimSettings,
 ) -> Result<DriveRun> {
-    validate(drive, env, initial, motion, policy, settings)?;
+    validate(drive, limits, env, initial, motion, policy, settings)?;
     let summary = DriveSummary::zero(proposition_i(drive, limits, initial.relative)?);
     let target = match motion {
         TargetModel::Path(p) => p.position(0.0),
@@ -284,6 +285,7 @@ pub fn simulate(
 /// The checks of [`simulate`]'s input, in the order their errors are reported.
 fn validate(
     drive: &DiffDrive,
+    limits: &Limits,
     env: &Environment,
     initial: &InitialState,
     motion: &TargetModel,
@@ -291,6 +293,12 @@ fn validate(
     settings: &SimSettings,
 ) -> Result<()> {
     settings.validate()?;
+    super::holonomic::require_step_within(
+        settings.dt,
+        drive.lss() / limits.u1_max,
+        "Lss/u1*",
+        "the observer",
+    )?;
     require_finite(Parameter::Target, initial.target.x)?;
     require_finite(Parameter::Target, initial.target.y)?;
     require_finite(Parameter::RodAngleDeg, initial.rod)?;

@@ -105,16 +105,26 @@ impl SimulationSettings {
     /// exceeds Lss/Vo (the message gives that bound).
     pub fn validate_for(&self, k: &crate::bounds::Kinematics) -> Result<()> {
         self.validate()?;
-        let most = k.lss() / k.vo();
-        if self.dt > most {
-            return Err(Error::invalid(
-                Parameter::Dt,
-                format!("must be at most Lss/Vo = {most} (a step moves the observer at most one rod length)"),
-                self.dt,
-            ));
-        }
-        Ok(())
+        require_step_within(self.dt, k.lss() / k.vo(), "Lss/Vo", "the observer")
     }
+}
+
+/// The time-step rule of every simulator: `dt` at most the problem's own time scale
+/// `most` (`name`, e.g. Lss/Vo), so that the rule does not depend on the units — a step
+/// moves `mover` at most one rod length.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `dt` when it exceeds `most` (the message gives the
+/// bound).
+pub(crate) fn require_step_within(dt: f64, most: f64, name: &str, mover: &str) -> Result<()> {
+    if dt > most {
+        return Err(Error::invalid(
+            Parameter::Dt,
+            format!("must be at most {name} = {most} (a step moves {mover} at most one rod length)"),
+            dt,
+        ));
+    }
+    Ok(())
 }
 
 /// The most steps a run may take (10⁸).

@@ -206,6 +206,38 @@ fn rejects_bad_input() {
         .starts_with("target-path must stay in the free space"));
 }
 
+/// The time step is judged against Lss/u1*, the observer's own time scale (as Lss/Vo for
+/// the holonomic observer), so the rule is the same in every unit: with Lss = 1, u1* = 2
+/// and in millimetres (Lss = 1000, u1* = 2000) a step of 0.5 runs and 0.6 is refused.
+#[test]
+fn the_time_step_is_at_most_lss_over_u1max_in_any_units() {
+    for mm in [1.0, 1e3] {
+        let drive = DiffDrive::new(1.0 * mm, 1.0 * mm).unwrap();
+        let limits = Limits::new(2.0 * mm, 2.0).unwrap();
+        let plane = Environment::new(mm, None, vec![]).unwrap();
+        let start = InitialState {
+            target: Vec2::zeros(),
+            rod: 0.0,
+            relative: 0.0,
+        };
+        let run = |dt: f64| {
+            let settings = SimSettings {
+                dt,
+                duration: 5.0,
+                ..SimSettings::default()
+            };
+            let m = TargetModel::Antagonistic;
+            simulate(&drive, &limits, &plane, &start, &m, WheelPolicy::FollowRod, &settings)
+        };
+        assert!(run(0.5).is_ok(), "{mm}");
+        let e = run(0.6).unwrap_err().to_string();
+        assert!(
+            e.starts_with("dt must be at most Lss/u1* = 0.5 (") && e.ends_with("(got 0.6)"),
+            "{e}"
+        );
+    }
+}
+
 /// Distance from the point `p` to the segment [a, b].
 fn point_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     let ab = b - a;
