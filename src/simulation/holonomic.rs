@@ -120,7 +120,9 @@ pub(crate) fn require_step_within(dt: f64, most: f64, name: &str, mover: &str) -
     if dt > most {
         return Err(Error::invalid(
             Parameter::Dt,
-            format!("must be at most {name} = {most} (a step moves {mover} at most one rod length)"),
+            format!(
+                "must be at most {name} = {most} (a step moves {mover} at most one rod length)"
+            ),
             dt,
         ));
     }

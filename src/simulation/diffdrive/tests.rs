@@ -227,7 +227,15 @@ fn the_time_step_is_at_most_lss_over_u1max_in_any_units() {
                 ..SimSettings::default()
             };
             let m = TargetModel::Antagonistic;
-            simulate(&drive, &limits, &plane, &start, &m, WheelPolicy::FollowRod, &settings)
+            simulate(
+                &drive,
+                &limits,
+                &plane,
+                &start,
+                &m,
+                WheelPolicy::FollowRod,
+                &settings,
+            )
         };
         assert!(run(0.5).is_ok(), "{mm}");
         let e = run(0.6).unwrap_err().to_string();
