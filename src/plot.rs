@@ -198,7 +198,7 @@ pub fn table_chart(rows: &[Row], title: &str) -> Result<String> {
         .iter()
         .map(|r| {
             let lstar = r.lstar.map_or(0.0, |l| l.lstar_upper_distance);
-            r.paper_distance.max(r.socp_upper_distance).max(lstar)
+            r.paper_distance.max(socp_top(r)).max(lstar)
         })
         .fold(0.0, f64::max);
     let ymax = if ymax > 0.0 { ymax * 1.08 } else { 1.0 };
@@ -214,6 +214,12 @@ pub fn table_chart(rows: &[Row], title: &str) -> Result<String> {
 }
 
 #[allow(clippy::too_many_arguments)]
+/// The top of a row's SOCP band: the upper end, or the exact straight-line distance (which
+/// the true minimum equals, and every upper end lies above) when no schedule was found.
+fn socp_top(r: &Row) -> f64 {
+    r.socp_upper_distance.unwrap_or(r.exact_distance)
+}
+
 fn draw_table_chart(
     root: &DrawingArea<SVGBackend, Shift>,
     series: &[([u64; 4], Vec<&Row>)],
@@ -252,7 +258,7 @@ fn draw_table_chart(
     // The band: the L* bracket when every row has it, else the SOCP bracket.
     let band_of = |r: &Row| match r.lstar {
         Some(l) if lstar => (l.lstar_lower_distance, l.lstar_upper_distance),
-        _ => (r.socp_lower_distance, r.socp_upper_distance),
+        _ => (r.socp_lower_distance, socp_top(r)),
     };
     for (i, (_, pts)) in series.iter().enumerate() {
         let c = colour(i);

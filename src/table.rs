@@ -15,7 +15,8 @@
 //! // 300° the paper's way, or 60° the other way: the exact distance is much shorter.
 //! assert_eq!(row.exact_sense, vigil::plane::Sense::Negative);
 //! assert!(row.tightening < 0.5);
-//! assert!(row.socp_lower_distance <= row.exact_distance && row.exact_distance <= row.socp_upper_distance);
+//! let upper = row.socp_upper_distance.expect("a schedule at 64 headings");
+//! assert!(row.socp_lower_distance <= row.exact_distance && row.exact_distance <= upper);
 //! # Ok::<(), vigil::Error>(())
 //! ```
 
@@ -27,7 +28,7 @@ use crate::error::{Error, Parameter, Result};
 use crate::game::{BracketSettings, BracketTable};
 use crate::plane::{radians, Sense};
 use crate::progress::{Progress, Steps};
-use crate::socp::{self, Bracket, SocpOutcome, SocpSettings};
+use crate::socp::{self, LowerBound, Schedule, SocpOutcome, SocpSettings};
 
 /// The largest sweep accepted, in rows.
 pub const MAX_ROWS: usize = 1_000_000;
@@ -142,7 +143,34 @@ pub struct Evaluation {
     /// The exact straight-line minimum over both senses.
     pub exact: Rotation,
     /// The SOCP bracket, solved in the exact minimum's sense.
-    pub socp: Bracket,
+    pub socp: FreeSpaceBracket,
+}
+
+/// Why a row has no SOCP upper end (JSON `socp_upper_reason`, text "none").
+pub const UPPER_UNDETERMINED: &str =
+    "undetermined: no schedule met the SOCP's sufficient conditions at this number of headings";
+
+/// The free-space SOCP's answer for one requirement: the certified lower end always; the
+/// verified upper schedule when one meets the sufficient conditions at N headings.
+///
+/// The relaxation of an unconstrained rotation is always feasible, so the lower end
+/// always exists. The upper programme can fail to find a schedule when Vt/Vo is within
+/// about 2e-6 of 1 (measured at a 90° rotation: 1 − 3e-6 gives a bracket and 1 − 1e-6
+/// none, at every N from 256 to 4096; the time grows as Lss/(Vo − Vt)): the outcome is then
+/// a result — the exact straight-line distance, which is exact, and the certified lower
+/// bound — with `upper` `None` ([`UPPER_UNDETERMINED`]), not an error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeSpaceBracket {
+    /// Sense of the upper schedule, or of the lower bound when there is none.
+    pub sense: Sense,
+    /// Number of heading steps N.
+    pub headings: usize,
+    /// Certified lower bound.
+    pub lower: LowerBound,
+    /// Verified upper schedule, when one was found.
+    pub upper: Option<Schedule>,
+    /// Wall-clock time of all solves, in seconds.
+    pub solve_seconds: f64,
 }
 
 /// One line of an escape-distance table (the CSV columns, in order).
@@ -166,8 +194,12 @@ pub struct Row {
     pub exact_sense: Sense,
     /// Certified SOCP lower bound on the escape distance.
     pub socp_lower_distance: f64,
-    /// SOCP upper bound (a verified strategy).
-    pub socp_upper_distance: f64,
+    /// SOCP upper bound (a verified strategy); `None` (JSON `null`, an empty CSV cell) when
+    /// no schedule met the sufficient conditions, with the reason in `socp_upper_reason`.
+    pub socp_upper_distance: Option<f64>,
+    /// Why `socp_upper_distance` is `None` (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub socp_upper_reason: Option<&'static str>,
     /// exact / paper (1 when both are 0: no rotation is needed).
     pub tightening: f64,
     /// The bracket on L*, the distance that holds against every target path (absent
@@ -206,7 +238,8 @@ impl Evaluation {
             exact_distance: self.exact.distance,
             exact_sense: self.exact.sense,
             socp_lower_distance: self.socp.lower.distance,
-            socp_upper_distance: self.socp.upper.distance,
+            socp_upper_distance: self.socp.upper.as_ref().map(|u| u.distance),
+            socp_upper_reason: self.socp.upper.is_none().then_some(UPPER_UNDETERMINED),
             tightening: tightening(self.exact.distance, self.paper.distance),
             lstar: None,
         }
@@ -223,11 +256,13 @@ pub fn tightening(exact: f64, paper: f64) -> f64 {
 }
 
 /// Evaluates one requirement: closed forms and the SOCP bracket in the exact minimum's
-/// sense, with the target running straight in free space.
+/// sense, with the target running straight in free space. An undetermined SOCP (no
+/// upper schedule, [`FreeSpaceBracket`]) is a result, not an error.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] for bad speeds, rod length, angles or settings;
-/// [`Error::Solver`] or [`Error::Verification`] from the SOCP layer.
+/// [`Error::Solver`] from the SOCP layer; [`Error::Verification`] if the relaxation of the
+/// unconstrained rotation were infeasible (not expected).
 pub fn evaluate(input: &RowInput, settings: &SocpSettings) -> Result<Evaluation> {
     let k = Kinematics::new(input.vt, input.vo, input.lss)?;
     let t0 = crate::error::require_finite(Parameter::Theta0Deg, input.theta0_deg).map(radians)?;
@@ -235,7 +270,23 @@ pub fn evaluate(input: &RowInput, settings: &SocpSettings) -> Result<Evaluation>
     let paper = k.paper(t0, t1);
     let exact = k.exact(t0, Goal::Angle(t1));
     let socp = match socp::free_space(&k, t0, Goal::Angle(t1), exact.sense.into(), settings)? {
-        SocpOutcome::Bracket(b) => b,
+        SocpOutcome::Bracket(b) => FreeSpaceBracket {
+            sense: b.sense,
+            headings: b.headings,
+            lower: b.lower,
+            upper: Some(b.upper),
+            solve_seconds: b.solve_seconds,
+        },
+        SocpOutcome::Undetermined {
+            lower,
+            solve_seconds,
+        } => FreeSpaceBracket {
+            sense: lower.sense,
+            headings: settings.headings,
+            lower,
+            upper: None,
+            solve_seconds,
+        },
         other => {
             return Err(Error::Verification(format!(
                 "free-space SOCP gave no bracket ({other}): the relaxation of an unconstrained rotation cannot be infeasible"
@@ -381,8 +432,9 @@ pub fn fit_order(ns: &[usize], errs: &[f64]) -> f64 {
 /// orders of convergence of both bounds.
 ///
 /// # Errors
-/// As [`evaluate`]; [`Error::InvalidParameter`] naming `headings` for an empty list, or
-/// `theta1-deg` when no rotation is needed (nothing converges).
+/// As [`evaluate`]; [`Error::InvalidParameter`] naming `headings` for an empty list,
+/// `theta1-deg` when no rotation is needed (nothing converges), or `vt` when some N has
+/// no upper schedule (Vt/Vo too close to 1, [`FreeSpaceBracket`]).
 pub fn convergence(
     input: &RowInput,
     headings: &[usize],
@@ -416,12 +468,21 @@ pub fn convergence(
     let points: Vec<ConvergencePoint> = evals
         .iter()
         .zip(headings)
-        .map(|(e, &n)| ConvergencePoint {
-            headings: n,
-            lower_gap: (exact.time - e.socp.lower.time) / exact.time,
-            upper_gap: (e.socp.upper.time - exact.time) / exact.time,
+        .map(|(e, &n)| {
+            let upper = e.socp.upper.as_ref().ok_or_else(|| {
+                Error::invalid(
+                    Parameter::Vt,
+                    format!("gives no SOCP upper schedule at N = {n} ({UPPER_UNDETERMINED}): a convergence study needs Vt/Vo farther from 1"),
+                    input.vt,
+                )
+            })?;
+            Ok(ConvergencePoint {
+                headings: n,
+                lower_gap: (exact.time - e.socp.lower.time) / exact.time,
+                upper_gap: (upper.time - exact.time) / exact.time,
+            })
         })
-        .collect();
+        .collect::<Result<_>>()?;
     let lower: Vec<f64> = points.iter().map(|p| p.lower_gap).collect();
     let upper: Vec<f64> = points.iter().map(|p| p.upper_gap).collect();
     Ok(Convergence {

@@ -9,7 +9,7 @@ use super::{human, optional, shown, write_csv, write_json, write_text, Column, R
 use crate::bounds::Rotation;
 use crate::plane::Sense;
 use crate::socp::ScheduleNode;
-use crate::table::{tightening, Evaluation, Row, RowInput};
+use crate::table::{tightening, Evaluation, Row, RowInput, UPPER_UNDETERMINED};
 
 /// The CSV columns of an escape-distance table: the fields of [`Row`], in order, which are
 /// also the keys of its JSON rows.
@@ -23,7 +23,7 @@ pub const TABLE_CSV: &[Column<Row>] = &[
     Column::new("exact_distance", |r| r.exact_distance.to_string()),
     Column::new("exact_sense", |r| r.exact_sense.to_string()),
     Column::new("socp_lower_distance", |r| r.socp_lower_distance.to_string()),
-    Column::new("socp_upper_distance", |r| r.socp_upper_distance.to_string()),
+    Column::new("socp_upper_distance", |r| optional(r.socp_upper_distance)),
     Column::new("tightening", |r| r.tightening.to_string()),
 ];
 
@@ -39,7 +39,9 @@ pub const TABLE_TEXT: &[Column<Row>] = &[
     Column::new("L exact", |r| human(r.exact_distance)),
     Column::new("sense", |r| r.exact_sense.to_string()),
     Column::new("L socp low", |r| human(r.socp_lower_distance)),
-    Column::new("L socp up", |r| human(r.socp_upper_distance)),
+    Column::new("L socp up", |r| {
+        r.socp_upper_distance.map_or(NONE.into(), human)
+    }),
     Column::new("exact/paper", |r| format!("{:.4}", r.tightening)),
 ];
 
@@ -134,28 +136,36 @@ pub const BOUND_CSV: &[Column<Evaluation>] = &[
     Column::new("socp_headings", |e| e.socp.headings.to_string()),
     Column::new("socp_lower_time", |e| e.socp.lower.time.to_string()),
     Column::new("socp_lower_distance", |e| e.socp.lower.distance.to_string()),
-    Column::new("socp_upper_time", |e| e.socp.upper.time.to_string()),
-    Column::new("socp_upper_distance", |e| e.socp.upper.distance.to_string()),
+    Column::new("socp_upper_time", |e| {
+        optional(e.socp.upper.as_ref().map(|u| u.time))
+    }),
+    Column::new("socp_upper_distance", |e| {
+        optional(e.socp.upper.as_ref().map(|u| u.distance))
+    }),
     Column::new("tightening", |e| {
         tightening(e.exact.distance, e.paper.distance).to_string()
     }),
 ];
 
-/// One line of `vigil bound`'s text table: a method, its sense, rotation, time and distance.
+/// What the text shows for an SOCP upper end that does not exist.
+const NONE: &str = "none";
+
+/// One line of `vigil bound`'s text table: a method, its sense, rotation, time and distance
+/// (`None` for an SOCP upper end that was not found).
 struct Method {
     name: &'static str,
     sense: Sense,
     rotation: f64,
-    time: f64,
-    distance: f64,
+    time: Option<f64>,
+    distance: Option<f64>,
 }
 
 const METHOD_TEXT: &[Column<Method>] = &[
     Column::new("", |m| m.name.to_string()),
     Column::new("sense", |m| m.sense.to_string()),
     Column::degrees("rotation", |m| format!("{:.3}", m.rotation.to_degrees())),
-    Column::new("time", |m| human(m.time)),
-    Column::new("distance L", |m| human(m.distance)),
+    Column::new("time", |m| m.time.map_or(NONE.into(), human)),
+    Column::new("distance L", |m| m.distance.map_or(NONE.into(), human)),
 ];
 
 /// The output of `vigil bound`: one evaluation. With `schedule`, the JSON carries the upper
@@ -201,11 +211,14 @@ struct End {
     distance: f64,
 }
 
-/// The upper end of the bracket, with the schedule's nodes when asked for.
+/// The upper end of the bracket, with the schedule's nodes when asked for; `null` times
+/// and distances with `reason` when no schedule was found.
 #[derive(Serialize)]
 struct UpperEnd<'a> {
-    time: f64,
-    distance: f64,
+    time: Option<f64>,
+    distance: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<&'static str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     nodes: Option<&'a [ScheduleNode]>,
 }
@@ -227,8 +240,8 @@ impl Report for Bound<'_> {
             name,
             sense: r.sense,
             rotation: r.delta,
-            time: r.time,
-            distance: r.distance,
+            time: Some(r.time),
+            distance: Some(r.distance),
         };
         // The bracket is solved in the exact minimum's sense, over its rotation.
         let socp = |name, time, distance| Method {
@@ -238,18 +251,22 @@ impl Report for Bound<'_> {
             time,
             distance,
         };
-        let (lower, upper) = (&e.socp.lower, &e.socp.upper);
+        let (lower, upper) = (&e.socp.lower, e.socp.upper.as_ref());
         let methods = [
             method("paper", &e.paper),
             method("exact", &e.exact),
-            socp("socp lower", lower.time, lower.distance),
-            socp("socp upper", upper.time, upper.distance),
+            socp("socp lower", Some(lower.time), Some(lower.distance)),
+            socp(
+                "socp upper",
+                upper.map(|u| u.time),
+                upper.map(|u| u.distance),
+            ),
         ];
         write_text(out, METHOD_TEXT, &methods)?;
-        let gap = if e.exact.time > 0.0 {
-            human((upper.time - lower.time) / e.exact.time)
-        } else {
-            "0".to_string()
+        let gap = match upper {
+            None => format!("none ({UPPER_UNDETERMINED})"),
+            Some(u) if e.exact.time > 0.0 => human((u.time - lower.time) / e.exact.time),
+            Some(_) => "0".to_string(),
         };
         writeln!(
             out,
@@ -270,7 +287,7 @@ impl Report for Bound<'_> {
 
     fn json(&self, out: &mut dyn Write) -> io::Result<()> {
         let e = self.evaluation;
-        let (lower, upper) = (&e.socp.lower, &e.socp.upper);
+        let (lower, upper) = (&e.socp.lower, e.socp.upper.as_ref());
         let doc = BoundJson {
             input: &e.input,
             paper: &e.paper,
@@ -283,9 +300,10 @@ impl Report for Bound<'_> {
                     distance: lower.distance,
                 },
                 upper: UpperEnd {
-                    time: upper.time,
-                    distance: upper.distance,
-                    nodes: self.schedule.then_some(upper.nodes.as_slice()),
+                    time: upper.map(|u| u.time),
+                    distance: upper.map(|u| u.distance),
+                    reason: upper.is_none().then_some(UPPER_UNDETERMINED),
+                    nodes: upper.filter(|_| self.schedule).map(|u| u.nodes.as_slice()),
                 },
                 solve_seconds: e.socp.solve_seconds,
             },

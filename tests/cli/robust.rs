@@ -181,12 +181,109 @@ fn a_kernel_too_large_for_memory_is_refused_before_allocating() {
     refused(&args, &["--grid", "--angles", "bytes", "memory"]);
 }
 
+/// The straight-line distance of a rotation 0° → 90° in free space (Vo = Lss = 1) by
+/// quadrature of the rate of docs/design.md §2.2 multiplied by its conjugate,
+/// Vt·∫ (√(1 − Vt² sin²θ) + Vt cos θ) dθ / ((1 − Vt)(1 + Vt)): a computation independent of
+/// the elliptic integrals vigil uses, and without the cancellation of the plain rate when
+/// Vt is next to 1 (1 − Vt is exact in f64). Near 90° the root bends on the scale
+/// √(1 − Vt²), so Simpson's rule runs on intervals halving towards 90°.
+fn straight_distance_0_to_90(vt: f64) -> f64 {
+    // In x = 90° − θ: √(1 − Vt² cos²x) + Vt sin x.
+    let f = |x: f64| (1.0 - vt * vt * x.cos().powi(2)).sqrt() + vt * x.sin();
+    let simpson = |a: f64, b: f64| {
+        let n = 64;
+        let h = (b - a) / n as f64;
+        let w = |i: usize| match i {
+            0 => 1.0,
+            i if i == n => 1.0,
+            i if i % 2 == 1 => 4.0,
+            _ => 2.0,
+        };
+        (0..=n).map(|i| w(i) * f(a + i as f64 * h)).sum::<f64>() * h / 3.0
+    };
+    let edges: Vec<f64> = (0..=80)
+        .map(|k| std::f64::consts::FRAC_PI_2 * 0.5f64.powi(k))
+        .chain([0.0])
+        .collect();
+    let integral: f64 = edges.windows(2).map(|w| simpson(w[1], w[0])).sum();
+    vt * integral / ((1.0 - vt) * (1.0 + vt))
+}
+
 #[test]
-fn an_undetermined_socp_is_one_short_line_not_a_debug_dump() {
+fn a_speed_ratio_next_to_one_is_a_result() {
+    // Vt/Vo = 1 − 1e-6, 1 − 1e-9, 1 − 1e-12: the SOCP finds no upper schedule (it exited 1
+    // with "gave no bracket"); the answer is the exact distance with the certified lower
+    // end, and the upper end null with its reason, in every unit.
+    for (gap, lss) in [(1e-6, "1"), (1e-9, "1"), (1e-9, "1000"), (1e-12, "1")] {
+        let vt = format!("{}", 1.0 - gap);
+        let scale: f64 = lss.parse().unwrap();
+        let args = [
+            "bound",
+            "--vt",
+            &vt,
+            "--vo",
+            "1",
+            "--lss",
+            lss,
+            "--theta0-deg",
+            "0",
+            "--theta1-deg",
+            "90",
+            "--format",
+            "json",
+        ];
+        let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+        let exact = doc["exact"]["distance"].as_f64().unwrap();
+        let want = straight_distance_0_to_90(vt.parse().unwrap()) * scale;
+        assert!(
+            (exact - want).abs() <= 1e-9 * want,
+            "{vt}: {exact} vs {want}"
+        );
+        let lower = doc["socp"]["lower"]["distance"].as_f64().unwrap();
+        assert!(
+            lower > 0.0 && lower <= exact * (1.0 + 1e-9),
+            "{vt}: {lower}"
+        );
+        let upper = &doc["socp"]["upper"];
+        assert!(upper["distance"].is_null(), "{vt}: {upper}");
+        assert!(upper["reason"]
+            .as_str()
+            .unwrap()
+            .starts_with("undetermined"));
+        // table: one CSV row with an empty upper cell; text says none.
+        let csv = finite(&[
+            "table",
+            "--vt",
+            &vt,
+            "--vo",
+            "1",
+            "--lss",
+            lss,
+            "--theta1-deg",
+            "90",
+            "--no-game",
+            "--format",
+            "csv",
+        ]);
+        let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+        assert_eq!(row[9], "", "{csv}");
+        let text = finite(&[
+            "table",
+            "--vt",
+            &vt,
+            "--vo",
+            "1",
+            "--theta1-deg",
+            "90",
+            "--no-game",
+        ]);
+        assert!(text.contains("none"), "{text}");
+    }
+    // Far enough from 1 the bracket is there and holds the exact value.
     let args = [
         "bound",
         "--vt",
-        "0.9999999999999999",
+        "0.999",
         "--vo",
         "1",
         "--lss",
@@ -195,13 +292,22 @@ fn an_undetermined_socp_is_one_short_line_not_a_debug_dump() {
         "0",
         "--theta1-deg",
         "90",
+        "--format",
+        "json",
     ];
-    let r = run(&args);
-    assert_ne!(r.code, Some(0));
-    assert!(matches!(r.code, Some(1 | 2)), "{:?}", r.code);
-    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
-    assert!(r.stderr.len() < 400, "{}", r.stderr);
-    assert!(!r.stderr.contains("ScheduleNode"), "{}", r.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+    let (exact, upper) = (&doc["exact"]["distance"], &doc["socp"]["upper"]["distance"]);
+    assert!(upper.as_f64().unwrap() >= exact.as_f64().unwrap(), "{doc}");
+    // Vt/Vo = 1: refused with the rule.
+    let mut at_one = FREE;
+    at_one[1] = "1";
+    let args = [&["bound"], &at_one[..], &["--theta1-deg", "90"]].concat();
+    refused(&args, &["--vo must be greater than vt"]);
+    // plot bounds draws the band from the lower end to the exact distance.
+    let svg = std::env::temp_dir().join(format!("vigil-robust-bounds-{}.svg", std::process::id()));
+    let svg = svg.to_str().unwrap();
+    finite(&["plot", "bounds", "--ratio", "0.999999999", "--out", svg]);
+    fs::remove_file(svg).ok();
 }
 
 #[test]
