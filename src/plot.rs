@@ -213,13 +213,13 @@ pub fn table_chart(rows: &[Row], title: &str) -> Result<String> {
     Ok(svg)
 }
 
-#[allow(clippy::too_many_arguments)]
 /// The top of a row's SOCP band: the upper end, or the exact straight-line distance (which
 /// the true minimum equals, and every upper end lies above) when no schedule was found.
 fn socp_top(r: &Row) -> f64 {
     r.socp_upper_distance.unwrap_or(r.exact_distance)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn draw_table_chart(
     root: &DrawingArea<SVGBackend, Shift>,
     series: &[([u64; 4], Vec<&Row>)],
