@@ -184,10 +184,13 @@ impl Scene {
     /// The bracket on L_obs for a target running straight at `point` with `heading`, the
     /// rod at absolute angle `phi`, goal any of the absolute `safe` arcs (module docs).
     ///
+    /// An upper schedule that fails the dense re-check is no upper bound: the outcome is
+    /// then [`ObstacleOutcome::Undetermined`] with the certified lower bound, as when no
+    /// schedule was found (seen with Vt/Vo within 1e-12 of 1, where the schedule's speed
+    /// margin, Vo − Vt, is below the rounding of its nodes' times).
+    ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a non-finite input or bad settings;
-    /// [`Error::Verification`] when the dense re-check of the upper schedule fails (not
-    /// expected; reported rather than turned into a number).
+    /// [`Error::InvalidParameter`] for a non-finite input or bad settings.
     pub fn bracket(
         &self,
         point: Vec2,
@@ -238,7 +241,9 @@ impl Scene {
         let Some(c) = upper else {
             return Ok(ObstacleOutcome::Undetermined { lower: certified });
         };
-        check::verify(&run, &c, settings.check_samples)?;
+        if check::verify(&run, &c, settings.check_samples).is_err() {
+            return Ok(ObstacleOutcome::Undetermined { lower: certified });
+        }
         Ok(ObstacleOutcome::Bracket(ObstacleBracket {
             lower: certified,
             windows_lower,

@@ -311,6 +311,48 @@ fn a_speed_ratio_next_to_one_is_a_result() {
 }
 
 #[test]
+fn obstacle_rows_next_to_a_speed_ratio_of_one_are_results() {
+    // The pillar room with Vt/Vo = 1 − 1e-12: the upper schedules failed their dense
+    // re-check (observer speed 1.0000134 > Vo) and `table FILE` exited 1. A schedule
+    // that fails the re-check is no upper bound: the row is undetermined, with the
+    // certified lower bound, which is at least the free-space exact distance.
+    let text = fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/problems/pillar.toml"))
+        .unwrap()
+        .replace("vt = 1.0", "vt = 1.999999999998");
+    let file = problem_file("pillar-near-one.toml", &text);
+    let args = [
+        "table",
+        file.to_str().unwrap(),
+        "--point",
+        "1",
+        "--heading-deg",
+        "0,90",
+        "--format",
+        "json",
+    ];
+    let rows: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+    let mut undetermined = 0;
+    for r in rows.as_array().unwrap() {
+        let (lower, upper) = (&r["obstacle_lower_distance"], &r["obstacle_upper_distance"]);
+        match r["outcome"].as_str().unwrap() {
+            "undetermined" => {
+                undetermined += 1;
+                let (l, free) = (
+                    lower.as_f64().unwrap(),
+                    r["free_distance"].as_f64().unwrap(),
+                );
+                assert!(l.is_finite() && l >= free * (1.0 - 1e-12), "{r}");
+                assert!(upper.is_null(), "{r}");
+            }
+            "bracket" => assert!(lower.as_f64().unwrap() <= upper.as_f64().unwrap(), "{r}"),
+            "escapes" | "blocked" => assert!(lower.is_null() && upper.is_null(), "{r}"),
+            other => panic!("{other}: {r}"),
+        }
+    }
+    assert!(undetermined > 0, "{rows}");
+}
+
+#[test]
 fn no_obstacle_in_reach_is_said_in_words() {
     let args = [
         "simulate",
