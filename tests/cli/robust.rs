@@ -353,6 +353,37 @@ fn obstacle_rows_next_to_a_speed_ratio_of_one_are_results() {
 }
 
 #[test]
+fn a_kernel_cell_too_small_to_count_is_refused() {
+    // --cell 1e-300: the lattice's count overflowed usize and wrapped to 0 nodes, which
+    // passed the node limit and panicked in rayon ("chunk_size must not be zero").
+    let k = ["--cell", "1e-300", "--angles", "32"];
+    let svg = std::env::temp_dir().join(format!("vigil-robust-kernel-{}.svg", std::process::id()));
+    for cmd in [
+        &["synthesize", "problems/pillar.toml"][..],
+        &[
+            "plot",
+            "kernel",
+            "problems/pillar.toml",
+            "--out",
+            svg.to_str().unwrap(),
+        ],
+        &[
+            "simulate",
+            "problems/pillar.toml",
+            "--policy",
+            "kernel",
+            "--duration",
+            "1",
+        ],
+    ] {
+        refused(
+            &[cmd, &k[..]].concat(),
+            &["--cell", "lattice nodes", "(got 1e-300)"],
+        );
+    }
+}
+
+#[test]
 fn no_obstacle_in_reach_is_said_in_words() {
     let args = [
         "simulate",

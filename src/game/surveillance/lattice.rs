@@ -72,7 +72,9 @@ impl Lattice {
         let open = env.boundary().is_none();
         let grow = k.lss() + cap + k.vt() * dt + h;
         let (lo, hi) = env.bounding_box(grow);
-        let count = |span: f64| ((span / h - 1e-9).ceil().max(1.0) as usize) + 1;
+        // Saturating: a cell of 1e-300 gives a count beyond usize, which must stay huge
+        // (and be refused by the caller's node limit), not wrap to 0.
+        let count = |span: f64| ((span / h - 1e-9).ceil().max(1.0) as usize).saturating_add(1);
         Lattice {
             nx: count(hi.x - lo.x),
             ny: count(hi.y - lo.y),
@@ -92,14 +94,15 @@ impl Lattice {
         (cfl * h / k.vt()).min(max_angle_cells * hphi * k.lss() / (k.vo() + k.vt()))
     }
 
-    /// Columns, nx·ny.
+    /// Columns, nx·ny (saturating).
     pub fn columns(&self) -> usize {
-        self.nx * self.ny
+        self.nx.saturating_mul(self.ny)
     }
 
-    /// Nodes, nx·ny·nphi.
+    /// Nodes, nx·ny·nphi (saturating, so that a lattice too large to count is still
+    /// refused by the node limit).
     pub fn nodes(&self) -> usize {
-        self.columns() * self.nphi
+        self.columns().saturating_mul(self.nphi)
     }
 
     /// The target position of column `c`.
