@@ -13,7 +13,7 @@
 //! Each property runs a small default number of cases (CI), from a fixed seed so that CI
 //! is deterministic; `PROPTEST_RNG_SEED` sets another. `PROPTEST_CASES=N` (random seed) sets the
 //! cases of the cheap properties to N and of the costly ones to N divided by their cost
-//! (shown beside each), at least 1: `PROPTEST_CASES=20000 cargo test --release --test
+//! (shown beside each), at least 1: `PROPTEST_CASES=30000 cargo test --release --test
 //! properties` runs about 100,000 cases in total.
 
 use std::f64::consts::TAU;
