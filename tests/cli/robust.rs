@@ -383,6 +383,77 @@ fn a_kernel_cell_too_small_to_count_is_refused() {
     }
 }
 
+/// The pillar room in millimetres (every length and speed × 1000, times unchanged).
+fn pillar_in_millimetres() -> PathBuf {
+    problem_file(
+        "pillar-mm.toml",
+        "name = \"pillar\"\nvt = 1000.0\nvo = 2000.0\nlss = 1000.0\n[boundary]\n\
+         vertices = [[0.0, 0.0], [8000.0, 0.0], [8000.0, 6000.0], [0.0, 6000.0]]\n\
+         [[obstacles]]\n\
+         vertices = [[3000.0, 2000.0], [5000.0, 2000.0], [5000.0, 4000.0], [3000.0, 4000.0]]\n",
+    )
+}
+
+#[test]
+fn table_file_and_synthesize_do_not_depend_on_the_units() {
+    // table FILE: every distance × 1000 (to 1e-12), angles, senses and outcomes equal.
+    let mm = pillar_in_millimetres();
+    let mm = mm.to_str().unwrap();
+    let rows = |file: &str| -> serde_json::Value {
+        let args = [
+            "table",
+            file,
+            "--point",
+            "1,2",
+            "--heading-deg",
+            "0:90:45",
+            "--format",
+            "json",
+        ];
+        serde_json::from_str(&finite(&args)).unwrap()
+    };
+    let (m, k) = (rows("problems/pillar.toml"), rows(mm));
+    let (m, k) = (m.as_array().unwrap(), k.as_array().unwrap());
+    assert_eq!(m.len(), k.len());
+    for (a, b) in m.iter().zip(k) {
+        for (key, v) in a.as_object().unwrap() {
+            let w = &b[key];
+            match (v.as_f64(), key.ends_with("_deg") || key == "point") {
+                (Some(x), false) => {
+                    let y = w.as_f64().unwrap();
+                    assert!(
+                        (y - 1e3 * x).abs() <= 1e-12 * (1e3 * x).abs(),
+                        "{key}: {x} {y}"
+                    );
+                }
+                _ => assert_eq!(v, w, "{key}"),
+            }
+        }
+    }
+    // synthesize: the kept and keepable fractions are equal, the threshold × 1000.
+    let synth = |file: &str, cell: &str| -> serde_json::Value {
+        let args = [
+            "synthesize",
+            file,
+            "--cell",
+            cell,
+            "--angles",
+            "32",
+            "--format",
+            "json",
+        ];
+        serde_json::from_str(&finite(&args)).unwrap()
+    };
+    let (a, b) = (synth("problems/pillar.toml", "0.5"), synth(mm, "500"));
+    assert_eq!(a["kept_fraction"], b["kept_fraction"]);
+    assert_eq!(a["keepable_fraction"], b["keepable_fraction"]);
+    let (t, u) = (&a["resolution"]["threshold"], &b["resolution"]["threshold"]);
+    assert!(
+        (u.as_f64().unwrap() - 1e3 * t.as_f64().unwrap()).abs() < 1e-9,
+        "{t} {u}"
+    );
+}
+
 #[test]
 fn no_obstacle_in_reach_is_said_in_words() {
     let args = [
