@@ -294,8 +294,14 @@ fn straight(kin: &Kinematics, e: &EscapePoint, start: Vec2, phi: f64) -> Result<
         .map(|x| x.exact))
 }
 
+/// Two straight-line distances within this relative difference are a tie: the first
+/// sampled approach keeps it, so that rounding (which differs between units) does not
+/// choose among symmetric approaches.
+const TIE: f64 = 1e-9;
+
 /// The worst straight approach (largest straight-line L over the sampled headings and rod
-/// angles whose starts are free from L to L + `margin` along the ray, runs included).
+/// angles whose starts are free from L to L + `margin` along the ray, runs included; a
+/// tie within [`TIE`] keeps the first in sampling order).
 fn worst_approach(
     env: &Environment,
     kin: &Kinematics,
@@ -315,7 +321,7 @@ fn worst_approach(
                 continue;
             };
             let l = r.distance;
-            if best.is_some_and(|b| l <= b.2) {
+            if best.is_some_and(|b| l <= b.2 * (1.0 + TIE)) {
                 continue;
             }
             let room = (0..=MARGIN_SAMPLES).all(|k| {
@@ -700,6 +706,50 @@ mod tests {
                 ..AntagonisticSettings::default()
             },
             ..CompareSettings::default()
+        }
+    }
+
+    /// The worst approach is the same in every unit. At the pillar room's obstacle corners
+    /// symmetric approaches have the same straight-line distance to the last bits, and
+    /// rounding chose among them differently in metres and millimetres (corners 1 and 3
+    /// took other headings, so `vigil game FILE --compare` differed); a tie within
+    /// [`TIE`] keeps the first in sampling order.
+    #[test]
+    fn worst_approaches_do_not_depend_on_the_units() {
+        let mm = crate::problem::Problem::from_toml(
+            "name = \"pillar\"\nvt = 1000.0\nvo = 2000.0\nlss = 1000.0\n[boundary]\n\
+             vertices = [[0.0, 0.0], [8000.0, 0.0], [8000.0, 6000.0], [0.0, 6000.0]]\n\
+             [[obstacles]]\n\
+             vertices = [[3000.0, 2000.0], [5000.0, 2000.0], [5000.0, 4000.0], [3000.0, 4000.0]]\n",
+            "pillar-mm",
+        )
+        .unwrap();
+        let m = crate::problem::fixture("pillar");
+        let s = CompareSettings::default();
+        // The escape points as `vigil game FILE` finds them (the obstacle's corners first).
+        let corners = |p: &crate::problem::Problem| {
+            let env = &p.environment;
+            let d = crate::decomposition::decompose(env).unwrap();
+            crate::decomposition::escape_points(env, &d, &p.escape_points)
+        };
+        let worst = |p: &crate::problem::Problem, e: &EscapePoint| {
+            let (env, kin) = (&p.environment, &p.kinematics);
+            worst_approach(
+                env,
+                kin,
+                e,
+                s.approach_samples,
+                s.approach_margin * kin.lss(),
+            )
+            .unwrap()
+            .expect("an approach")
+        };
+        let (pm, pmm) = (corners(&m), corners(&mm));
+        assert_eq!(pm.len(), pmm.len());
+        for (a, b) in pm.iter().zip(&pmm).take(4) {
+            let ((h, phi, l), (h2, phi2, l2)) = (worst(&m, a), worst(&mm, b));
+            assert_eq!((h, phi), (h2, phi2), "corner {:?}", a.position);
+            assert!((l2 - 1e3 * l).abs() <= 1e-9 * l2, "{l} {l2}");
         }
     }
 
