@@ -230,9 +230,9 @@ pub type DriveRun = Run<DriveSample, DriveSummary>;
 /// ```
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for bad settings (also `dt` above Lss/u1*, the observer's own
-/// time scale, as Lss/Vo for the holonomic observer), an environment whose rod length is
-/// not the model's (`lss`), an initial relative angle at the perpendicular (`relative-deg`), a
+/// [`Error::InvalidParameter`] for bad settings (also `dt` above Lss/Vt, the problem's own
+/// time scale, as Lss/Vo for the holonomic observer: the limit u1* is not the speed the
+/// observer runs at), an environment whose rod length is not the model's (`lss`), an initial relative angle at the perpendicular (`relative-deg`), a
 /// non-finite initial state, a path faster than Vt or leaving the free space
 /// (`target-path`), a random `hold` ≤ 0, a bias that is not finite, or a target model that
 /// watches the holonomic observer (`target`).
@@ -245,7 +245,7 @@ pub fn simulate(
     policy: WheelPolicy,
     settings: &SimSettings,
 ) -> Result<DriveRun> {
-    validate(drive, limits, env, initial, motion, policy, settings)?;
+    validate(drive, env, initial, motion, policy, settings)?;
     let summary = DriveSummary::zero(proposition_i(drive, limits, initial.relative)?);
     let target = match motion {
         TargetModel::Path(p) => p.position(0.0),
@@ -285,7 +285,6 @@ pub fn simulate(
 /// The checks of [`simulate`]'s input, in the order their errors are reported.
 fn validate(
     drive: &DiffDrive,
-    limits: &Limits,
     env: &Environment,
     initial: &InitialState,
     motion: &TargetModel,
@@ -295,9 +294,9 @@ fn validate(
     settings.validate()?;
     super::holonomic::require_step_within(
         settings.dt,
-        drive.lss() / limits.u1_max,
-        "Lss/u1*",
-        "the observer",
+        drive.lss() / drive.vt(),
+        "Lss/Vt",
+        "the target",
     )?;
     require_finite(Parameter::Target, initial.target.x)?;
     require_finite(Parameter::Target, initial.target.y)?;

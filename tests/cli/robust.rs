@@ -642,23 +642,23 @@ fn the_time_step_is_judged_against_lss_over_vo_in_any_units() {
 }
 
 #[test]
-fn the_diffdrive_time_step_is_judged_against_lss_over_u1max() {
-    // problems/diffdrive-open.toml: Lss = 1, vo = u1* = 1.2, so Lss/u1* = 1/1.2; --u1max 2
-    // makes it 0.5. A step of 0.8 runs, 0.9 is refused with the bound.
-    let sim = |extra: &[&'static str]| {
-        let mut a = vec!["diffdrive", "simulate", "problems/diffdrive-open.toml"];
-        a.extend_from_slice(&["--adversary", "antagonistic", "--u2max", "1.2"]);
-        a.extend_from_slice(&["--duration", "5"]);
-        a.extend_from_slice(extra);
-        a
-    };
-    finite(&sim(&["--dt", "0.8"]));
-    let most = format!("Lss/u1* = {}", 1.0 / 1.2);
-    refused(&sim(&["--dt", "0.9"]), &["--dt", &most, "(got 0.9)"]);
-    refused(
-        &sim(&["--dt", "0.6", "--u1max", "2"]),
-        &["--dt", "Lss/u1* = 0.5", "(got 0.6)"],
+fn the_diffdrive_time_step_is_judged_against_lss_over_vt() {
+    // problems/diffdrive-open.toml: Lss = 1, Vt = 1, so Lss/Vt = 1; in the same file in
+    // millimetres it is 1 too. A step of 1 runs, 1.1 is refused with the bound.
+    let mm = problem_file(
+        "diffdrive-open-mm.toml",
+        "name = \"mm\"\nvt = 1000.0\nvo = 1200.0\nlss = 1000.0\n[initial]\n\
+         target = [0.0, 0.0]\nrod_angle_deg = 0.0\n",
     );
+    for file in ["problems/diffdrive-open.toml", mm.to_str().unwrap()] {
+        let sim = |dt: &'static str| {
+            let mut a = vec!["diffdrive", "simulate", file, "--adversary", "antagonistic"];
+            a.extend_from_slice(&["--u2max", "1.2", "--duration", "5", "--dt", dt]);
+            a
+        };
+        finite(&sim("1"));
+        refused(&sim("1.1"), &["--dt", "Lss/Vt = 1 (", "(got 1.1)"]);
+    }
 }
 
 #[test]

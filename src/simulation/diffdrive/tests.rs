@@ -206,14 +206,14 @@ fn rejects_bad_input() {
         .starts_with("target-path must stay in the free space"));
 }
 
-/// The time step is judged against Lss/u1*, the observer's own time scale (as Lss/Vo for
-/// the holonomic observer), so the rule is the same in every unit: with Lss = 1, u1* = 2
-/// and in millimetres (Lss = 1000, u1* = 2000) a step of 0.5 runs and 0.6 is refused.
+/// The time step is judged against Lss/Vt, the problem's own time scale (as Lss/Vo for
+/// the holonomic observer), so the rule is the same in every unit: with Lss = 1, Vt = 2
+/// and in millimetres (Lss = 1000, Vt = 2000) a step of 0.5 runs and 0.6 is refused.
 #[test]
-fn the_time_step_is_at_most_lss_over_u1max_in_any_units() {
+fn the_time_step_is_at_most_lss_over_vt_in_any_units() {
     for mm in [1.0, 1e3] {
-        let drive = DiffDrive::new(1.0 * mm, 1.0 * mm).unwrap();
-        let limits = Limits::new(2.0 * mm, 2.0).unwrap();
+        let drive = DiffDrive::new(2.0 * mm, 1.0 * mm).unwrap();
+        let limits = Limits::new(3.0 * mm, 3.0).unwrap();
         let plane = Environment::new(mm, None, vec![]).unwrap();
         let start = InitialState {
             target: Vec2::zeros(),
@@ -240,7 +240,7 @@ fn the_time_step_is_at_most_lss_over_u1max_in_any_units() {
         assert!(run(0.5).is_ok(), "{mm}");
         let e = run(0.6).unwrap_err().to_string();
         assert!(
-            e.starts_with("dt must be at most Lss/u1* = 0.5 (") && e.ends_with("(got 0.6)"),
+            e.starts_with("dt must be at most Lss/Vt = 0.5 (") && e.ends_with("(got 0.6)"),
             "{e}"
         );
     }
