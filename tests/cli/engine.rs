@@ -297,12 +297,14 @@ fn table_rows_follow_the_documented_order() {
     }
 }
 
-/// A machinery failure is exit status 1, nothing on stdout and one line on stderr: Vt/Vo =
-/// 1 − 1e-16 is valid input (Vt < Vo), but the rotation then takes ~1e16 time units and the
-/// SOCP's schedule cannot be verified against the sufficient conditions. (Lss = 1e300, which
-/// made Clarabel stop with a numerical error, is now refused up front as bad input, exit 2.)
+/// Vt/Vo = 1 − 1e-16 is valid input (Vt < Vo); the rotation then takes ~1e16 time units and
+/// the SOCP finds no schedule meeting the sufficient conditions. That used to be exit 1 (a
+/// machinery failure); it is now a result (issue 12): exit 0, the exact distance and the
+/// certified lower end, the upper end "none". (The exit-1 path of a solver failure is
+/// tested in `socp::tests::solver_failure_is_an_error_not_a_number`; Lss = 1e300, which made
+/// Clarabel stop with a numerical error, is refused up front as bad input, exit 2.)
 #[test]
-fn solver_failure_exits_1() {
+fn a_ratio_next_to_one_is_a_result_not_a_solver_failure() {
     for cmd in ["bound", "table"] {
         let o = vigil(&[
             cmd,
@@ -316,15 +318,18 @@ fn solver_failure_exits_1() {
             "0",
             "--theta1-deg",
             "90",
+            "--format",
+            "json",
         ]);
         let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(1), "{cmd}: {err}");
-        assert!(o.stdout.is_empty(), "{cmd}");
-        assert_eq!(err.lines().count(), 1, "{cmd}: {err}");
-        assert!(
-            err.starts_with("vigil: verification failed: free-space SOCP gave no bracket"),
-            "{cmd}: {err}"
-        );
+        assert_eq!(o.status.code(), Some(0), "{cmd}: {err}");
+        let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let upper = if cmd == "bound" {
+            doc["socp"]["upper"]["distance"].clone()
+        } else {
+            doc[0]["socp_upper_distance"].clone()
+        };
+        assert!(upper.is_null(), "{cmd}: {doc}");
     }
 }
 
