@@ -186,11 +186,18 @@ impl Scene {
     /// The bracket on L_obs for a target running straight at `point` with `heading`, the
     /// rod at absolute angle `phi`, goal any of the absolute `safe` arcs (module docs).
     ///
+    /// An upper schedule that fails the dense re-check is no upper bound: the outcome is
+    /// then [`ObstacleOutcome::Undetermined`] with the certified lower bound, as when no
+    /// schedule was found (seen with Vt/Vo within 1e-12 of 1, where the schedule's speed
+    /// margin, Vo − Vt, is below the rounding of its nodes' times).
+    ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a non-finite input or bad settings;
-    /// [`Error::Verification`] when the dense re-check of the upper schedule fails, or when
-    /// the certified lower bound contradicts the verified schedule (above it, or no motion
-    /// where the schedule is one); not expected, reported rather than turned into a number.
+    /// [`Error::Verification`] when the certified lower bound contradicts the verified
+    /// schedule (above it, or no motion where the schedule is one); not expected, reported
+    /// rather than turned into a number. An upper schedule that fails the dense re-check is
+    /// no upper bound: the outcome is then [`ObstacleOutcome::Undetermined`] with the
+    /// certified lower bound.
     pub fn bracket(
         &self,
         point: Vec2,
@@ -253,7 +260,9 @@ impl Scene {
         let Some(c) = upper else {
             return Ok(ObstacleOutcome::Undetermined { lower: certified });
         };
-        check::verify(&run, &c, settings.check_samples)?;
+        if check::verify(&run, &c, settings.check_samples).is_err() {
+            return Ok(ObstacleOutcome::Undetermined { lower: certified });
+        }
         let verified = c.start * self.unit.vt() * length;
         if certified > verified * (1.0 + 1e-9) {
             return Err(Error::Verification(format!(

@@ -230,8 +230,9 @@ pub type DriveRun = Run<DriveSample, DriveSummary>;
 /// ```
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for bad settings, an environment whose rod length is not the
-/// model's (`lss`), an initial relative angle at the perpendicular (`relative-deg`), a
+/// [`Error::InvalidParameter`] for bad settings (also `dt` above Lss/Vt, the problem's own
+/// time scale, as Lss/Vo for the holonomic observer: the limit u1* is not the speed the
+/// observer runs at), an environment whose rod length is not the model's (`lss`), an initial relative angle at the perpendicular (`relative-deg`), a
 /// non-finite initial state, a path faster than Vt or leaving the free space
 /// (`target-path`), a random `hold` ≤ 0, a bias that is not finite, or a target model that
 /// watches the holonomic observer (`target`).
@@ -291,6 +292,12 @@ fn validate(
     settings: &SimSettings,
 ) -> Result<()> {
     settings.validate()?;
+    super::holonomic::require_step_within(
+        settings.dt,
+        drive.lss() / drive.vt(),
+        "Lss/Vt",
+        "the target",
+    )?;
     require_finite(Parameter::Target, initial.target.x)?;
     require_finite(Parameter::Target, initial.target.y)?;
     require_finite(Parameter::RodAngleDeg, initial.rod)?;

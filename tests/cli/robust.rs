@@ -181,12 +181,109 @@ fn a_kernel_too_large_for_memory_is_refused_before_allocating() {
     refused(&args, &["--grid", "--angles", "bytes", "memory"]);
 }
 
+/// The straight-line distance of a rotation 0° → 90° in free space (Vo = Lss = 1) by
+/// quadrature of the rate of docs/design.md §2.2 multiplied by its conjugate,
+/// Vt·∫ (√(1 − Vt² sin²θ) + Vt cos θ) dθ / ((1 − Vt)(1 + Vt)): a computation independent of
+/// the elliptic integrals vigil uses, and without the cancellation of the plain rate when
+/// Vt is next to 1 (1 − Vt is exact in f64). Near 90° the root bends on the scale
+/// √(1 − Vt²), so Simpson's rule runs on intervals halving towards 90°.
+fn straight_distance_0_to_90(vt: f64) -> f64 {
+    // In x = 90° − θ: √(1 − Vt² cos²x) + Vt sin x.
+    let f = |x: f64| (1.0 - vt * vt * x.cos().powi(2)).sqrt() + vt * x.sin();
+    let simpson = |a: f64, b: f64| {
+        let n = 64;
+        let h = (b - a) / n as f64;
+        let w = |i: usize| match i {
+            0 => 1.0,
+            i if i == n => 1.0,
+            i if i % 2 == 1 => 4.0,
+            _ => 2.0,
+        };
+        (0..=n).map(|i| w(i) * f(a + i as f64 * h)).sum::<f64>() * h / 3.0
+    };
+    let edges: Vec<f64> = (0..=80)
+        .map(|k| std::f64::consts::FRAC_PI_2 * 0.5f64.powi(k))
+        .chain([0.0])
+        .collect();
+    let integral: f64 = edges.windows(2).map(|w| simpson(w[1], w[0])).sum();
+    vt * integral / ((1.0 - vt) * (1.0 + vt))
+}
+
 #[test]
-fn an_undetermined_socp_is_one_short_line_not_a_debug_dump() {
+fn a_speed_ratio_next_to_one_is_a_result() {
+    // Vt/Vo = 1 − 1e-6, 1 − 1e-9, 1 − 1e-12: the SOCP finds no upper schedule (it exited 1
+    // with "gave no bracket"); the answer is the exact distance with the certified lower
+    // end, and the upper end null with its reason, in every unit.
+    for (gap, lss) in [(1e-6, "1"), (1e-9, "1"), (1e-9, "1000"), (1e-12, "1")] {
+        let vt = format!("{}", 1.0 - gap);
+        let scale: f64 = lss.parse().unwrap();
+        let args = [
+            "bound",
+            "--vt",
+            &vt,
+            "--vo",
+            "1",
+            "--lss",
+            lss,
+            "--theta0-deg",
+            "0",
+            "--theta1-deg",
+            "90",
+            "--format",
+            "json",
+        ];
+        let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+        let exact = doc["exact"]["distance"].as_f64().unwrap();
+        let want = straight_distance_0_to_90(vt.parse().unwrap()) * scale;
+        assert!(
+            (exact - want).abs() <= 1e-9 * want,
+            "{vt}: {exact} vs {want}"
+        );
+        let lower = doc["socp"]["lower"]["distance"].as_f64().unwrap();
+        assert!(
+            lower > 0.0 && lower <= exact * (1.0 + 1e-9),
+            "{vt}: {lower}"
+        );
+        let upper = &doc["socp"]["upper"];
+        assert!(upper["distance"].is_null(), "{vt}: {upper}");
+        assert!(upper["reason"]
+            .as_str()
+            .unwrap()
+            .starts_with("undetermined"));
+        // table: one CSV row with an empty upper cell; text says none.
+        let csv = finite(&[
+            "table",
+            "--vt",
+            &vt,
+            "--vo",
+            "1",
+            "--lss",
+            lss,
+            "--theta1-deg",
+            "90",
+            "--no-game",
+            "--format",
+            "csv",
+        ]);
+        let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+        assert_eq!(row[9], "", "{csv}");
+        let text = finite(&[
+            "table",
+            "--vt",
+            &vt,
+            "--vo",
+            "1",
+            "--theta1-deg",
+            "90",
+            "--no-game",
+        ]);
+        assert!(text.contains("none"), "{text}");
+    }
+    // Far enough from 1 the bracket is there and holds the exact value.
     let args = [
         "bound",
         "--vt",
-        "0.9999999999999999",
+        "0.999",
         "--vo",
         "1",
         "--lss",
@@ -195,13 +292,166 @@ fn an_undetermined_socp_is_one_short_line_not_a_debug_dump() {
         "0",
         "--theta1-deg",
         "90",
+        "--format",
+        "json",
     ];
-    let r = run(&args);
-    assert_ne!(r.code, Some(0));
-    assert!(matches!(r.code, Some(1 | 2)), "{:?}", r.code);
-    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
-    assert!(r.stderr.len() < 400, "{}", r.stderr);
-    assert!(!r.stderr.contains("ScheduleNode"), "{}", r.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+    let (exact, upper) = (&doc["exact"]["distance"], &doc["socp"]["upper"]["distance"]);
+    assert!(upper.as_f64().unwrap() >= exact.as_f64().unwrap(), "{doc}");
+    // Vt/Vo = 1: refused with the rule.
+    let mut at_one = FREE;
+    at_one[1] = "1";
+    let args = [&["bound"], &at_one[..], &["--theta1-deg", "90"]].concat();
+    refused(&args, &["--vo must be greater than vt"]);
+    // plot bounds draws the band from the lower end to the exact distance.
+    let svg = std::env::temp_dir().join(format!("vigil-robust-bounds-{}.svg", std::process::id()));
+    let svg = svg.to_str().unwrap();
+    finite(&["plot", "bounds", "--ratio", "0.999999999", "--out", svg]);
+    fs::remove_file(svg).ok();
+}
+
+#[test]
+fn obstacle_rows_next_to_a_speed_ratio_of_one_are_results() {
+    // The pillar room with Vt/Vo = 1 − 1e-12: the upper schedules failed their dense
+    // re-check (observer speed 1.0000134 > Vo) and `table FILE` exited 1. A schedule
+    // that fails the re-check is no upper bound: the row is undetermined, with the
+    // certified lower bound, which is at least the free-space exact distance.
+    let text = fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/problems/pillar.toml"))
+        .unwrap()
+        .replace("vt = 1.0", "vt = 1.999999999998");
+    let file = problem_file("pillar-near-one.toml", &text);
+    let args = [
+        "table",
+        file.to_str().unwrap(),
+        "--point",
+        "1",
+        "--heading-deg",
+        "0,90",
+        "--format",
+        "json",
+    ];
+    let rows: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+    let mut undetermined = 0;
+    for r in rows.as_array().unwrap() {
+        let (lower, upper) = (&r["obstacle_lower_distance"], &r["obstacle_upper_distance"]);
+        match r["outcome"].as_str().unwrap() {
+            "undetermined" => {
+                undetermined += 1;
+                let (l, free) = (
+                    lower.as_f64().unwrap(),
+                    r["free_distance"].as_f64().unwrap(),
+                );
+                assert!(l.is_finite() && l >= free * (1.0 - 1e-12), "{r}");
+                assert!(upper.is_null(), "{r}");
+            }
+            "bracket" => assert!(lower.as_f64().unwrap() <= upper.as_f64().unwrap(), "{r}"),
+            "escapes" | "blocked" => assert!(lower.is_null() && upper.is_null(), "{r}"),
+            other => panic!("{other}: {r}"),
+        }
+    }
+    assert!(undetermined > 0, "{rows}");
+}
+
+#[test]
+fn a_kernel_cell_too_small_to_count_is_refused() {
+    // --cell 1e-300: the lattice's count overflowed usize and wrapped to 0 nodes, which
+    // passed the node limit and panicked in rayon ("chunk_size must not be zero").
+    let k = ["--cell", "1e-300", "--angles", "32"];
+    let svg = std::env::temp_dir().join(format!("vigil-robust-kernel-{}.svg", std::process::id()));
+    for cmd in [
+        &["synthesize", "problems/pillar.toml"][..],
+        &[
+            "plot",
+            "kernel",
+            "problems/pillar.toml",
+            "--out",
+            svg.to_str().unwrap(),
+        ],
+        &[
+            "simulate",
+            "problems/pillar.toml",
+            "--policy",
+            "kernel",
+            "--duration",
+            "1",
+        ],
+    ] {
+        refused(
+            &[cmd, &k[..]].concat(),
+            &["--cell", "lattice nodes", "(got 1e-300)"],
+        );
+    }
+}
+
+/// The pillar room in millimetres (every length and speed × 1000, times unchanged).
+fn pillar_in_millimetres() -> PathBuf {
+    problem_file(
+        "pillar-mm.toml",
+        "name = \"pillar\"\nvt = 1000.0\nvo = 2000.0\nlss = 1000.0\n[boundary]\n\
+         vertices = [[0.0, 0.0], [8000.0, 0.0], [8000.0, 6000.0], [0.0, 6000.0]]\n\
+         [[obstacles]]\n\
+         vertices = [[3000.0, 2000.0], [5000.0, 2000.0], [5000.0, 4000.0], [3000.0, 4000.0]]\n",
+    )
+}
+
+#[test]
+fn table_file_and_synthesize_do_not_depend_on_the_units() {
+    // table FILE: every distance × 1000 (to 1e-12), angles, senses and outcomes equal.
+    let mm = pillar_in_millimetres();
+    let mm = mm.to_str().unwrap();
+    let rows = |file: &str| -> serde_json::Value {
+        let args = [
+            "table",
+            file,
+            "--point",
+            "1,2",
+            "--heading-deg",
+            "0:90:45",
+            "--format",
+            "json",
+        ];
+        serde_json::from_str(&finite(&args)).unwrap()
+    };
+    let (m, k) = (rows("problems/pillar.toml"), rows(mm));
+    let (m, k) = (m.as_array().unwrap(), k.as_array().unwrap());
+    assert_eq!(m.len(), k.len());
+    for (a, b) in m.iter().zip(k) {
+        for (key, v) in a.as_object().unwrap() {
+            let w = &b[key];
+            match (v.as_f64(), key.ends_with("_deg") || key == "point") {
+                (Some(x), false) => {
+                    let y = w.as_f64().unwrap();
+                    assert!(
+                        (y - 1e3 * x).abs() <= 1e-12 * (1e3 * x).abs(),
+                        "{key}: {x} {y}"
+                    );
+                }
+                _ => assert_eq!(v, w, "{key}"),
+            }
+        }
+    }
+    // synthesize: the kept and keepable fractions are equal, the threshold × 1000.
+    let synth = |file: &str, cell: &str| -> serde_json::Value {
+        let args = [
+            "synthesize",
+            file,
+            "--cell",
+            cell,
+            "--angles",
+            "32",
+            "--format",
+            "json",
+        ];
+        serde_json::from_str(&finite(&args)).unwrap()
+    };
+    let (a, b) = (synth("problems/pillar.toml", "0.5"), synth(mm, "500"));
+    assert_eq!(a["kept_fraction"], b["kept_fraction"]);
+    assert_eq!(a["keepable_fraction"], b["keepable_fraction"]);
+    let (t, u) = (&a["resolution"]["threshold"], &b["resolution"]["threshold"]);
+    assert!(
+        (u.as_f64().unwrap() - 1e3 * t.as_f64().unwrap()).abs() < 1e-9,
+        "{t} {u}"
+    );
 }
 
 #[test]
@@ -389,6 +639,26 @@ fn the_time_step_is_judged_against_lss_over_vo_in_any_units() {
         &["simulate", "problems/pillar.toml", "--dt", "1e-300"],
         &["--dt", "6.000e301 steps", "limit of 1e8", "at least 6e-7"],
     );
+}
+
+#[test]
+fn the_diffdrive_time_step_is_judged_against_lss_over_vt() {
+    // problems/diffdrive-open.toml: Lss = 1, Vt = 1, so Lss/Vt = 1; in the same file in
+    // millimetres it is 1 too. A step of 1 runs, 1.1 is refused with the bound.
+    let mm = problem_file(
+        "diffdrive-open-mm.toml",
+        "name = \"mm\"\nvt = 1000.0\nvo = 1200.0\nlss = 1000.0\n[initial]\n\
+         target = [0.0, 0.0]\nrod_angle_deg = 0.0\n",
+    );
+    for file in ["problems/diffdrive-open.toml", mm.to_str().unwrap()] {
+        let sim = |dt: &'static str| {
+            let mut a = vec!["diffdrive", "simulate", file, "--adversary", "antagonistic"];
+            a.extend_from_slice(&["--u2max", "1.2", "--duration", "5", "--dt", dt]);
+            a
+        };
+        finite(&sim("1"));
+        refused(&sim("1.1"), &["--dt", "Lss/Vt = 1 (", "(got 1.1)"]);
+    }
 }
 
 #[test]
