@@ -256,6 +256,36 @@ mod tests {
         assert_eq!(describe(&e), "rows must not exceed 3 (got 4)");
     }
 
+    /// The exit codes the README promises, one per kind of failure: a solver that stops
+    /// short (`Error::Solver`, as `socp` returns it on a status other than solved) and a
+    /// failed verification are machinery, 1; bad input (a parameter, a problem file, an
+    /// unsupported feature) and usage errors are 2; a closed pipe is 0; another write
+    /// failure 1.
+    #[test]
+    fn exit_codes_separate_machinery_from_bad_input() {
+        use vigil::error::SolverStatus;
+        let solver = Error::Solver {
+            status: SolverStatus::MaxIterations,
+            context: "lower bound".into(),
+        };
+        let machinery = [solver, Error::Verification("schedule".into())];
+        for e in machinery {
+            assert_eq!(Failure::Vigil(e).report(), ExitCode::from(1));
+        }
+        let input = [
+            Error::invalid(Parameter::Vo, "must be greater than vt", 0.5),
+            Error::Unsupported("faer".into()),
+        ];
+        for e in input {
+            assert_eq!(Failure::Vigil(e).report(), ExitCode::from(2));
+        }
+        assert_eq!(Failure::Usage("--x".into()).report(), ExitCode::from(2));
+        let pipe = io::Error::from(io::ErrorKind::BrokenPipe);
+        assert_eq!(Failure::Output(pipe).report(), ExitCode::SUCCESS);
+        let full = io::Error::other("no space left on device");
+        assert_eq!(Failure::Output(full).report(), ExitCode::from(1));
+    }
+
     #[test]
     fn control_characters_are_escaped_into_one_line() {
         assert_eq!(escape_controls("a\nb\tc\u{1b}d é"), "a\\nb\\tc\\u{1b}d é");

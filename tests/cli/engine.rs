@@ -365,6 +365,49 @@ fn closed_stdout_exits_0() {
     assert!(o.stderr.is_empty(), "{}", stderr(&o));
 }
 
+/// A write that fails for another reason than a closed pipe is a failure of the machinery:
+/// with stdout on `/dev/full` (every write fails with "no space left") `bound` and `table`
+/// exit 1 with one line on stderr, the README's "machinery failure exit 1" through the real
+/// binary (the solver's own exit-1 path is mapped by the same `Failure::report`, tested in
+/// `cli::failure::tests`). Skipped where there is no `/dev/full`.
+#[test]
+fn failed_write_exits_1() {
+    use std::fs::OpenOptions;
+    use std::process::{Command, Stdio};
+    let Ok(full) = OpenOptions::new().write(true).open("/dev/full") else {
+        eprintln!("no /dev/full: skipped");
+        return;
+    };
+    let common = [
+        "--vt",
+        "0.5",
+        "--vo",
+        "1",
+        "--lss",
+        "1",
+        "--theta0-deg",
+        "0",
+        "--theta1-deg",
+        "90",
+    ];
+    for cmd in [
+        &["bound"][..],
+        &["table", "--no-game", "--format", "csv"][..],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_vigil"))
+            .args(cmd)
+            .args(common)
+            .stdout(Stdio::from(full.try_clone().unwrap()))
+            .stderr(Stdio::piped())
+            .output()
+            .expect("the vigil binary runs");
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{cmd:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{cmd:?}: {err}");
+        assert!(err.contains("writing output failed"), "{cmd:?}: {err}");
+    }
+}
+
 const HEADER: &str = "vt,vo,lss,theta0_deg,theta1_deg,paper_distance,exact_distance,exact_sense,socp_lower_distance,socp_upper_distance,tightening";
 
 #[test]
