@@ -365,6 +365,42 @@ fn closed_stdout_exits_0() {
     assert!(o.stderr.is_empty(), "{}", stderr(&o));
 }
 
+/// The README's figure for `plots/unsafe.svg` (Vt/Vo = 0.75, the 30° grid): lstar_lower /
+/// paper "up to 1.36, at θ₀ = 120°, θ₁ = −90°", asserted at the value it quotes (to its two
+/// decimals) and as the largest of θ₀ ∈ {90°, 120°}, θ₁ ∈ {−120°, −90°} (measured 1.3635;
+/// the runner-up of the whole grid, 1.3603 at θ₀ = 90°, θ₁ = −120°, is among them; 3.9 s of
+/// CPU), with `paper_unsafe` set exactly where the ratio exceeds 1. (The maximum over the
+/// grid and the count, 84 of 169 cells, need the whole grid, 40 s of CPU: they are left to
+/// `plot all`'s byte-for-byte comparison, which fixes the figure but not these numbers.)
+#[test]
+fn unsafe_figure_peaks_where_the_readme_says() {
+    let o = vigil(&[
+        "table",
+        "--ratio",
+        "0.75",
+        "--theta0-deg",
+        "90,120",
+        "--theta1-deg=-120,-90",
+        "--format",
+        "csv",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = csv_rows(&stdout(&o));
+    assert_eq!(rows.len(), 4);
+    let f = |r: &std::collections::HashMap<String, String>, k: &str| r[k].parse::<f64>().unwrap();
+    let ratio = |r| f(r, "lstar_lower_distance") / f(r, "paper_distance");
+    let peak = rows
+        .iter()
+        .find(|r| f(r, "theta0_deg") == 120.0 && f(r, "theta1_deg") == -90.0)
+        .unwrap();
+    let top = ratio(peak);
+    assert!((1.355..1.365).contains(&top), "{top}");
+    for r in &rows {
+        assert!(ratio(r) <= top, "{r:?} above the peak {top}");
+        assert_eq!(r["paper_unsafe"] == "true", ratio(r) > 1.0, "{r:?}");
+    }
+}
+
 /// A write that fails for another reason than a closed pipe is a failure of the machinery:
 /// with stdout on `/dev/full` (every write fails with "no space left") `bound` and `table`
 /// exit 1 with one line on stderr, the README's "machinery failure exit 1" through the real
