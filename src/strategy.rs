@@ -73,7 +73,7 @@ use crate::plane::{unit, unit_perp, Vec2};
 
 mod kernel;
 
-pub use kernel::{KernelPolicy, KernelPolicySettings};
+pub use kernel::{KernelPolicy, KernelPolicySettings, TIE as KERNEL_TIE};
 
 /// Settings of the policy, with documented defaults.
 #[derive(Debug, Clone, PartialEq)]

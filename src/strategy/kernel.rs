@@ -20,6 +20,21 @@
 //! (30 s). The default is Δt/4. It applies the best candidate for dt whose sweep keeps the rod free
 //! ([`crate::geometry::Environment::sweep`]); when none does, the step fails
 //! ([`EscapeReason::Collision`]).
+//!
+//! # Plateaus
+//!
+//! V is often flat in φ: where the clearance c is the distance to a blocked column nearby
+//! (a wall's face the target can walk to), it is the same for every rod angle that is
+//! blocked there, and V = min(c, …) inherits the plateau. Every candidate's look-ahead then
+//! reads the same value, and the tie went to holding: next to the open room's wall ends the
+//! policy held the rod on such a plateau while the target walked to the face, until the
+//! end vertex met the rod (three escapes from kept starts in 300 random runs,
+//! docs/synthesis.md, *Plateaus*), although turning early holds those states. Candidates
+//! whose look-ahead value is within [`TIE`] cells of the best are therefore ranked by their
+//! [`KernelPolicy::depth`], the mean of V over the rod angles one kernel step's rotation
+//! either side of the landing: it rises towards the middle of the kept run of angles, away
+//! from the plateau's edge. The safety of a step is unchanged (the sweep check below); only
+//! the choice among equally valued rates changes.
 
 use super::{max_speed_over_step, step_rate, Decision, EscapeReason, MotionKind};
 use crate::bounds::Kinematics;
@@ -27,6 +42,10 @@ use crate::error::{require_finite, Error, Parameter, Result};
 use crate::game::Surveillance;
 use crate::geometry::{Environment, RodConfig, SweepOutcome};
 use crate::plane::{unit_perp, Sense, Vec2};
+
+/// Look-ahead values closer than this many kernel cells to the best count as tied
+/// (module docs, *Plateaus*).
+pub const TIE: f64 = 1e-6;
 
 /// Settings of the kernel policy, with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,6 +57,9 @@ pub struct KernelPolicySettings {
     /// How far ahead the candidates are scored, in kernel steps Δt (default 0.25; see the
     /// module docs).
     pub look_ahead: f64,
+    /// Break ties of the look-ahead value by the candidates' depth (default true; module
+    /// docs, *Plateaus*). False only to compare with the policy before the tie-break.
+    pub plateau: bool,
 }
 
 impl Default for KernelPolicySettings {
@@ -46,6 +68,7 @@ impl Default for KernelPolicySettings {
             fractions: 8,
             speed_margin: 1e-12,
             look_ahead: 0.25,
+            plateau: true,
         }
     }
 }
@@ -184,6 +207,53 @@ impl<'a> KernelPolicy<'a> {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// The candidates at `config` against `v` for a step `dt` with their look-ahead values,
+    /// best first: by the look-ahead value V, and the candidates tied with the best (within
+    /// [`TIE`] cells) by their [`KernelPolicy::depth`] (module docs, *Plateaus*); remaining
+    /// ties keep the candidates' order (holding, then growing |ω|).
+    fn ranked(&self, config: RodConfig, v: Vec2, dt: f64) -> Vec<(f64, f64)> {
+        let mut scored: Vec<(f64, f64)> = self
+            .candidates(config, v, dt)
+            .into_iter()
+            .map(|w| (self.look_ahead(config, v, w), w))
+            .collect();
+        scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let tol = TIE * self.kernel.resolution().cell;
+        let best = scored[0].0;
+        let tied = scored.iter().take_while(|s| best - s.0 <= tol).count();
+        if self.settings.plateau && tied > 1 {
+            let mut group: Vec<(f64, (f64, f64))> = scored[..tied]
+                .iter()
+                .map(|&s| (self.depth(config, v, s.1), s))
+                .collect();
+            group.sort_by(|a, b| b.0.total_cmp(&a.0));
+            for (slot, (_, s)) in scored.iter_mut().zip(group) {
+                *slot = s;
+            }
+        }
+        scored
+    }
+
+    /// The depth of candidate rate `omega`: the mean of V over the rod angles within one
+    /// kernel step's rotation of its look-ahead landing, φ′ + k·hφ for |k| ≤ m,
+    /// m = ⌈(Vo + Vt)/Lss · Δt / hφ⌉, at the landing's target position (module docs,
+    /// *Plateaus*).
+    pub fn depth(&self, config: RodConfig, v: Vec2, omega: f64) -> f64 {
+        let k = self.kinematics();
+        let r = self.kernel.resolution();
+        let hphi = r.angle_cell_deg.to_radians();
+        let m = ((k.vo() + k.vt()) / k.lss() * r.time_step / hphi).ceil() as i32;
+        let tau = self.settings.look_ahead * r.time_step;
+        let (target, phi) = (config.target + v * tau, config.phi + omega * tau);
+        let sum: f64 = (-m..=m)
+            .map(|i| {
+                self.kernel
+                    .value(RodConfig::new(target, phi + f64::from(i) * hphi))
+            })
+            .sum();
+        sum / f64::from(2 * m + 1)
+    }
+
     /// True when the rod at `config` moved for `dt` at the target's `v` and rate `omega` stays
     /// free along the whole step.
     fn free_step(&self, config: RodConfig, v: Vec2, omega: f64, dt: f64) -> bool {
@@ -207,13 +277,7 @@ impl<'a> KernelPolicy<'a> {
         }
         require_finite(Parameter::TargetVelocity, v.x)?;
         require_finite(Parameter::TargetVelocity, v.y)?;
-        let mut scored: Vec<(f64, f64)> = self
-            .candidates(config, v, dt)
-            .into_iter()
-            .map(|w| (self.look_ahead(config, v, w), w))
-            .collect();
-        // Stable: ties keep the candidates' order (holding, then growing |ω|).
-        scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let scored = self.ranked(config, v, dt);
         let chosen = scored
             .iter()
             .find(|&&(_, w)| self.free_step(config, v, w, dt));
@@ -292,6 +356,104 @@ mod tests {
             assert!(d.next.is_ok());
             assert_eq!(policy.look_ahead(config, v, d.omega), best);
         }
+    }
+
+    /// A wall's convex end in the open plane: the wall [0, 0.5] × [1.5, 4.5] (the open
+    /// room's left wall, shortened; at 1.5 long the kernel keeps nothing, docs/synthesis.md),
+    /// Vt = 1, Vo = 2, Lss = 1, and its kernel at the default grid over a horizon of 3 (the
+    /// losses below come within 0.5; at a horizon of 2 V has no plateau where the test
+    /// needs one; computed once for the tests that share it).
+    fn wall_end() -> &'static (Environment, Surveillance) {
+        static WALL: std::sync::OnceLock<(Environment, Surveillance)> = std::sync::OnceLock::new();
+        WALL.get_or_init(|| {
+            let wall =
+                [(0.0, 1.5), (0.5, 1.5), (0.5, 4.5), (0.0, 4.5)].map(|(x, y)| Vec2::new(x, y));
+            let env = Environment::new(1.0, None, vec![wall.to_vec()]).unwrap();
+            let k = Kinematics::new(1.0, 2.0, 1.0).unwrap();
+            let settings = SurveillanceSettings {
+                horizon: 3.0,
+                ..SurveillanceSettings::default()
+            };
+            let kernel = surveillance(&env, k, &settings, None).unwrap();
+            (env, kernel)
+        })
+    }
+
+    /// The direction from target position `t` to the wall's end (0, 4.5).
+    fn to_the_end(t: Vec2) -> f64 {
+        (4.5 - t.y).atan2(-t.x)
+    }
+
+    /// The target a distance d left of the wall's face, 0.2 below its end, the rod just
+    /// counter-clockwise of the end (α + 0.5°, α the direction to the end): walking east
+    /// at Vt the target reaches the face at time d, where the free arc starts at 90°; the
+    /// rod cannot cross the wall, so it must stay at or above α(t) and turn from α + 0.5°
+    /// to 90° in time d, but no rate exceeds (Vo + Vt)/Lss = 3. Every d here gives
+    /// α + 0.5° + 3d < 90° (checked): the state is lost, whatever the lattice, and the
+    /// kernel must not keep it.
+    #[test]
+    fn the_kernel_does_not_keep_a_rod_pinned_at_a_wall_end() {
+        let (env, kernel) = wall_end();
+        for d in [0.01, 0.03, 0.05, 0.08, 0.12, 0.2] {
+            let t = Vec2::new(-d, 4.3);
+            let phi = to_the_end(t) + 0.5f64.to_radians();
+            assert!(phi + 3.0 * d < std::f64::consts::FRAC_PI_2, "d = {d}");
+            assert!(env.is_free(t, phi), "d = {d}");
+            let config = RodConfig::new(t, phi);
+            assert!(
+                !kernel.keeps(config),
+                "d = {d}: V = {}",
+                kernel.value(config)
+            );
+        }
+    }
+
+    /// The open room's three kernel-policy escapes (docs/simulate.md, *At 100 seeds*) in
+    /// one deterministic run: the target 0.45 left of the wall's face, 0.2 below its end,
+    /// walks east into the face at Vt with the rod at 82.5°. The observer can hold it:
+    /// turning at its largest rate (integrated independently here) the rod stays above the
+    /// direction α(t) to the end, where its free arc starts, all the way to the face. But V
+    /// is flat in φ about 82.5° (a plateau: the clearance there is the distance to the
+    /// blocked column at the face, the same for all those angles), every look-ahead ties,
+    /// and the policy without the plateau tie-break holds the rod until the end meets it
+    /// (the comparison, asserted too); with it the rod stays free over every step.
+    #[test]
+    fn the_policy_turns_off_a_plateau_before_a_wall_end() {
+        let (env, kernel) = wall_end();
+        let k = *kernel.kinematics();
+        let (v, dt, steps) = (Vec2::new(1.0, 0.0), 1e-3, 449);
+        let start = RodConfig::new(Vec2::new(-0.45, 4.3), 82.5f64.to_radians());
+        assert!(kernel.keeps(start));
+        // Holdable: the largest rate, Euler steps at the smaller of its two ends.
+        let (mut phi, h) = (start.phi, 1e-4);
+        for i in 0..4500 {
+            let t = start.target + v * (i as f64 * h);
+            assert!(phi > to_the_end(t), "not holdable at x = {}", t.x);
+            let rate = k.max_rate_for(v, phi, Sense::Positive);
+            phi += h * rate.min(k.max_rate_for(v, phi + h * rate, Sense::Positive));
+        }
+        let run = |plateau: bool| {
+            let settings = KernelPolicySettings {
+                plateau,
+                ..KernelPolicySettings::default()
+            };
+            let policy = KernelPolicy::new(env, kernel, settings).unwrap();
+            let mut config = start;
+            for step in 0..steps {
+                match policy.decide(config, v, dt).unwrap().next {
+                    Ok(next) => config = next,
+                    Err(e) => return Err((step, e)),
+                }
+            }
+            Ok(config)
+        };
+        let end = run(true).unwrap_or_else(|e| panic!("{e:?}"));
+        assert!(env.is_free(end.target, end.phi));
+        assert!(end.phi > to_the_end(end.target), "{end:?}");
+        assert!(
+            run(false).is_err(),
+            "the comparison no longer meets the plateau"
+        );
     }
 
     /// Refused for a kernel of another rod length.
