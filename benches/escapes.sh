@@ -4,7 +4,8 @@
 # kernel's `start` and from the file's `[initial]`, DURATION simulated seconds each.
 # Run by hand from the crate's root after `cargo build --release`:
 #   SEEDS=20 DURATION=30 bash benches/escapes.sh
-# V=path runs another build of vigil; each row's CPU seconds go to stderr.
+# V=path runs another build of vigil; FILES="a b" other problem files (names in problems/);
+# each row's wall seconds go to stderr.
 set -eu
 SEEDS=${SEEDS:-100}
 DURATION=${DURATION:-60}
@@ -13,7 +14,7 @@ DIR=$(mktemp -d)
 outcome() { python3 -c "import sys,json; d=json.load(sys.stdin); print(d['outcome'])"; }
 echo "| problem | start | policy | random escapes | greedy | kernel |"
 echo "|---|---|---|---|---|---|"
-for f in convex-corner open-room pillar nonconvex-corner corridor; do
+for f in ${FILES:-convex-corner open-room pillar nonconvex-corner corridor}; do
   p=problems/$f.toml
   k=$DIR/$f.kernel
   start=$($V synthesize "$p" --out "$k" --format json | python3 -c "
