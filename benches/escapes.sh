@@ -5,7 +5,8 @@
 # Run by hand from the crate's root after `cargo build --release`:
 #   SEEDS=20 DURATION=30 bash benches/escapes.sh
 # V=path runs another build of vigil; FILES="a b" other problem files (names in problems/);
-# each row's wall seconds go to stderr.
+# POLICIES="kernel" only some of the policies (default "seed kernel"); each row's wall
+# seconds go to stderr.
 set -eu
 SEEDS=${SEEDS:-100}
 DURATION=${DURATION:-60}
@@ -27,7 +28,7 @@ print('' if s is None else f\"--start {s['x']},{s['y']} --rod-angle-deg {s['rod_
     else
       s=""
     fi
-    for pol in seed kernel; do
+    for pol in ${POLICIES:-seed kernel}; do
       t0=$(date +%s)
       esc=0
       for seed in $(seq 0 $((SEEDS - 1))); do

@@ -38,8 +38,8 @@ pub use decomposition::{
 pub use engine::{convergence_chart, heat_map_chart, viridis, COLOUR_BAR_STEPS, COLOUR_BAR_WIDTH};
 pub use game::game_compare_chart;
 pub use kernel::{
-    eliminated_regions, kernel_chart, KernelTitles, ELIMINATED_OUTLINE, FRACTION_KEYS,
-    KERNEL_FIGURE_SIZE, SLICE_BLOCKED, SLICE_KEPT, SLICE_LOST,
+    eliminated_regions, kernel_chart, KernelSlice, KernelTitles, ELIMINATED_OUTLINE, FRACTION_KEYS,
+    KERNEL_FIGURE_SIZE, SLICE_BLOCKED, SLICE_KEPT, SLICE_LOST, TIME_KEYS,
 };
 pub use map::{
     diffdrive_run_chart, motion_colour, trajectory_chart, MAX_NUMBERED_ESCAPE_POINTS,

@@ -3,7 +3,8 @@
 //! by the fraction of its rod angles that are kept (viridis, 0 to 1) and outlines the
 //! decomposition's regions that have eliminated (escapable) cells; the lower panel is one
 //! φ-slice: the target positions kept at one rod angle, those where the rod is free but the
-//! observer loses, and those where the rod is not free. Both panels have the same frame and
+//! observer loses, and those where the rod is not free ([`KernelSlice::Kept`]), or the
+//! time to loss T at that rod angle ([`KernelSlice::TimeToLoss`]). Both panels have the same frame and
 //! layout, so a target position sits at the same place in both. Same canvas, fonts, palette
 //! and map layout as the other maps.
 
@@ -35,6 +36,20 @@ pub const SLICE_LOST: RGBColor = LOST;
 /// Fill of the slice's target positions where the rod is not free.
 pub const SLICE_BLOCKED: RGBColor = RGBColor(0xEE, 0xEE, 0xEE);
 
+/// The times to loss keyed in the lower panel's legend, as fractions of T_max.
+pub const TIME_KEYS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
+
+/// What the kernel figure's lower panel shows at its rod angle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum KernelSlice {
+    /// Kept (V > τ), lost (rod free, V ≤ τ) and blocked target positions.
+    #[default]
+    Kept,
+    /// The time to loss T ([`Surveillance::time_to_loss`]) in viridis from 0 to T_max
+    /// ([`Surveillance::never_lost`]: not lost within the horizon); blocked positions grey.
+    TimeToLoss,
+}
+
 /// The titles of the kernel figure's two panels (upper, lower).
 #[derive(Debug, Clone, Copy)]
 pub struct KernelTitles<'a> {
@@ -48,7 +63,9 @@ pub struct KernelTitles<'a> {
 /// centred on it) the fraction of its φ nodes with V > τ in viridis, the regions of `d`
 /// with an eliminated cell outlined along their samples' edges and labelled `Rk (n✕)`;
 /// below, the slice at the φ node nearest `phi`: kept (V > τ), lost (c > 0, V ≤ τ) and
-/// blocked (c = 0) columns. Columns that are not target positions are left blank.
+/// blocked (c = 0) columns, or with [`KernelSlice::TimeToLoss`] each free column's time to
+/// loss T in viridis over [0, T_max] and the blocked ones grey. Columns that are not target
+/// positions are left blank.
 ///
 /// # Errors
 /// [`crate::Error::Render`] if plotters fails.
@@ -57,18 +74,27 @@ pub fn kernel_chart(
     kernel: &Surveillance,
     d: &Decomposition,
     phi: f64,
+    shows: KernelSlice,
     titles: KernelTitles,
 ) -> Result<String> {
     let frame = kernel_frame(env, kernel);
     let fractions = kernel.kept_angles();
-    let values = kernel.slice(phi);
     let clearance = kernel.slice_clearance(phi);
-    let tau = kernel.threshold();
-    let slice: Vec<f64> = values
-        .iter()
-        .zip(&clearance)
-        .map(|(&v, &c)| slice_state(v, c, tau))
-        .collect();
+    let (tau, t_max) = (kernel.threshold(), kernel.never_lost());
+    let slice: Vec<f64> = match shows {
+        KernelSlice::Kept => kernel
+            .slice(phi)
+            .iter()
+            .zip(&clearance)
+            .map(|(&v, &c)| slice_state(v, c, tau))
+            .collect(),
+        KernelSlice::TimeToLoss => kernel
+            .slice_time_to_loss(phi)
+            .iter()
+            .zip(&clearance)
+            .map(|(&t, &c)| time_state(t, c))
+            .collect(),
+    };
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, KERNEL_FIGURE_SIZE).into_drawing_area();
@@ -84,10 +110,22 @@ pub fn kernel_chart(
             series_labels(&mut chart, legend)?;
         }
         {
-            let (mut chart, legend, _) = map_chart(&bottom, frame, 3, titles.slice)?;
-            draw_columns(&mut chart, kernel, &slice, slice_colour)?;
+            let keys = match shows {
+                KernelSlice::Kept => 3,
+                KernelSlice::TimeToLoss => TIME_KEYS.len() + 1,
+            };
+            let (mut chart, legend, _) = map_chart(&bottom, frame, keys, titles.slice)?;
+            match shows {
+                KernelSlice::Kept => draw_columns(&mut chart, kernel, &slice, slice_colour)?,
+                KernelSlice::TimeToLoss => {
+                    draw_columns(&mut chart, kernel, &slice, |t| time_colour(t, t_max))?
+                }
+            }
             draw_workspace(&mut chart, env)?;
-            draw_slice_keys(&mut chart)?;
+            match shows {
+                KernelSlice::Kept => draw_slice_keys(&mut chart)?,
+                KernelSlice::TimeToLoss => draw_time_keys(&mut chart, t_max)?,
+            }
             series_labels(&mut chart, legend)?;
         }
         root.present().map_err(draw_err)?;
@@ -127,6 +165,28 @@ fn slice_colour(s: f64) -> RGBColor {
         SLICE_LOST
     } else {
         SLICE_BLOCKED
+    }
+}
+
+/// A time-slice column's state: its time to loss T where the rod is free (c > 0), −1 where
+/// it is not, NaN not a target position.
+fn time_state(t: f64, c: f64) -> f64 {
+    if t.is_nan() || c.is_nan() {
+        f64::NAN
+    } else if c > 0.0 {
+        t.max(0.0)
+    } else {
+        -1.0
+    }
+}
+
+/// The fill of a time state of [`time_state`]: viridis of T over [0, `t_max`], grey where
+/// the rod is not free.
+fn time_colour(t: f64, t_max: f64) -> RGBColor {
+    if t < 0.0 {
+        SLICE_BLOCKED
+    } else {
+        viridis(t, 0.0, t_max)
     }
 }
 
@@ -307,6 +367,30 @@ fn draw_slice_keys(chart: &mut MapChart) -> Result<()> {
     Ok(())
 }
 
+/// The lower panel's legend for the time to loss: a viridis swatch per key time, and grey
+/// for the rod not free.
+fn draw_time_keys(chart: &mut MapChart, t_max: f64) -> Result<()> {
+    for f in TIME_KEYS {
+        let c = viridis(f * t_max, 0.0, t_max);
+        let label = if f >= 1.0 {
+            format!("T = {t_max:.3}: not lost within the horizon")
+        } else {
+            format!("time to loss T = {:.3}", f * t_max)
+        };
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(draw_err)?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 24, y + 5)], c.filled()));
+    }
+    chart
+        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+        .map_err(draw_err)?
+        .label("rod not free at this angle")
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 24, y + 5)], SLICE_BLOCKED.filled()));
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -339,6 +423,17 @@ mod tests {
         // Region 0 touches the grid's edge too: its outline adds the 4 outer sides.
         assert_eq!(outline(&g, &BTreeSet::from([0])).len(), 8);
         assert!(outline(&g, &BTreeSet::new()).is_empty());
+    }
+
+    #[test]
+    fn time_states_colour_free_columns_by_their_time_and_blocked_ones_grey() {
+        assert_eq!(time_state(2.5, 0.3), 2.5);
+        assert_eq!(time_state(0.0, 0.0), -1.0);
+        assert!(time_state(f64::NAN, f64::NAN).is_nan());
+        assert_eq!(time_colour(-1.0, 10.0), SLICE_BLOCKED);
+        assert_eq!(time_colour(0.0, 10.0), viridis(0.0, 0.0, 1.0));
+        assert_eq!(time_colour(10.0, 10.0), viridis(1.0, 0.0, 1.0));
+        assert_ne!(time_colour(5.0, 10.0), time_colour(10.0, 10.0));
     }
 
     #[test]

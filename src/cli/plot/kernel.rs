@@ -1,5 +1,6 @@
 //! `vigil plot kernel`: a room's surveillance kernel — the fraction of rod angles kept per
-//! target position, the decomposition's eliminated regions, and a φ-slice.
+//! target position, the decomposition's eliminated regions, and a φ-slice (kept or lost, or
+//! the time to loss with `--slice time`).
 
 use std::path::PathBuf;
 
@@ -30,12 +31,25 @@ pub struct Args {
     /// rod_angle_deg`, else the angle of the kernel's `start`, else 0).
     #[arg(long = "phi-deg", value_parser = parse_finite, allow_hyphen_values = true)]
     pub phi_deg: Option<f64>,
+    /// What the lower panel shows at its rod angle: `kept` (kept, lost, blocked) or `time`
+    /// (the time to loss T, 0 to T_max).
+    #[arg(long, value_enum, default_value_t = SliceShows::Kept)]
+    pub slice: SliceShows,
     /// Sampling of the decomposition.
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
     /// Output SVG file (default plots/kernel-STEM.svg).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+/// What the lower panel of `vigil plot kernel` shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SliceShows {
+    /// Kept (V > τ), lost (rod free, V ≤ τ) and blocked target positions.
+    Kept,
+    /// The time to loss T in viridis from 0 to T_max (not lost within the horizon).
+    Time,
 }
 
 impl Args {
@@ -46,6 +60,7 @@ impl Args {
             kernel: None,
             grid: KernelArgs::default(),
             phi_deg: None,
+            slice: SliceShows::Kept,
             decomposition: DecompositionArgs::default(),
             out: None,
         }
@@ -86,8 +101,15 @@ pub fn draw(a: &Args, problem: &Problem, d: &Decomposition) -> Result<(), Failur
         plot::fmt_short(k.lss()),
         100.0 * kernel.kept_fraction(),
     );
+    let (shows, what) = match a.slice {
+        SliceShows::Kept => (plot::KernelSlice::Kept, "φ-slice"),
+        SliceShows::Time => (
+            plot::KernelSlice::TimeToLoss,
+            "time to loss T at the φ-slice",
+        ),
+    };
     let slice = format!(
-        "φ-slice at {}° (node nearest {}°; cell {}, {} angles) — {}",
+        "{what} at {}° (node nearest {}°; cell {}, {} angles) — {}",
         plot::fmt_short(kernel.slice_angle(phi).to_degrees()),
         plot::fmt_short(phi.to_degrees()),
         plot::fmt_short(r.cell),
@@ -98,7 +120,7 @@ pub fn draw(a: &Args, problem: &Problem, d: &Decomposition) -> Result<(), Failur
         fraction: &fraction,
         slice: &slice,
     };
-    let svg = plot::kernel_chart(&problem.environment, &kernel, d, phi, titles)?;
+    let svg = plot::kernel_chart(&problem.environment, &kernel, d, phi, shows, titles)?;
     write_figure(&default_out(&a.out, "kernel", &a.file), &svg)?;
     Ok(())
 }

@@ -665,6 +665,22 @@ impl Surveillance {
             .collect()
     }
 
+    /// Node times to loss T at the φ node nearest `phi`, laid out as [`Surveillance::slice`]
+    /// (0 where the rod is not free; NaN where the column is not a target position).
+    pub fn slice_time_to_loss(&self, phi: f64) -> Vec<f64> {
+        let n = self.lattice.nphi;
+        let j = (self.lattice.coord(phi).round() as usize) % n;
+        (0..self.lattice.columns())
+            .map(|c| {
+                if self.allowed[c] {
+                    self.loss[c * n + j] as f64
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect()
+    }
+
     /// The rod angle of the φ node nearest `phi` (what [`Surveillance::slice`] shows).
     pub fn slice_angle(&self, phi: f64) -> f64 {
         let n = self.lattice.nphi;
