@@ -856,3 +856,54 @@ fn kernel_figure_shows_the_kernels_fractions_slice_and_eliminated_regions() {
         assert_eq!(labels, want, "{name}: outlined regions");
     }
 }
+
+/// `--slice time` draws the time to loss at the slice's angle: its blocked (grey) target
+/// positions are exactly those of the kept/lost slice (both from the clearance, drawn by
+/// two different paths), the free ones are shaded (more than two colours: T is graded),
+/// and the legend's top key is T_max = (⌈H/Δt⌉ + 1)·Δt, computed here from `synthesize`'s
+/// time step and the default horizon H = 10.
+#[test]
+fn kernel_figure_draws_the_time_to_loss_on_request() {
+    let dir = tmp("plot-kernel-time");
+    let file = problem("nonconvex-corner.toml");
+    let k = dir.join("k.kernel");
+    let k = k.to_str().unwrap();
+    let grid = ["--cell", "0.25", "--angles", "48"];
+    let mut args = vec!["synthesize", &file, "--format", "json", "--out", k];
+    args.extend(grid);
+    let s = json(&args);
+    let nx = s["resolution"]["nx"].as_u64().unwrap() as usize;
+    let dt = s["resolution"]["time_step"].as_f64().unwrap();
+    let mut panels = Vec::new();
+    for shows in ["kept", "time"] {
+        let svg = dir.join(format!("{shows}.svg"));
+        let mut a = vec!["plot", "kernel", &file, "--kernel", k, "--phi-deg", "90"];
+        a.extend(["--slice", shows, "--out", svg.to_str().unwrap()]);
+        let o = vigil(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = read(&svg);
+        let bottom: Vec<SvgRect> = data_rects(&text)
+            .into_iter()
+            .filter(|r| r.1 >= 600.0)
+            .collect();
+        panels.push((kernel_columns(&bottom, nx), texts(&text)));
+    }
+    let (kept, time) = (&panels[0].0, &panels[1].0);
+    let grey = "#EEEEEE";
+    assert_eq!(kept.len(), time.len());
+    let mut shades = std::collections::BTreeSet::new();
+    for (rk, rt) in kept.iter().zip(time) {
+        assert_eq!(rk.len(), rt.len());
+        for (ck, ct) in rk.iter().zip(rt) {
+            assert_eq!(ck == grey, ct == grey, "blocked in one slice only");
+            if ct != grey {
+                shades.insert(ct.clone());
+            }
+        }
+    }
+    assert!(shades.len() > 2, "{shades:?}");
+    let t_max = ((10.0 / dt).ceil() + 1.0) * dt;
+    let key = format!("T = {t_max:.3}: not lost within the horizon");
+    assert!(panels[1].1.contains(&key), "{key} not in {:?}", panels[1].1);
+    assert!(!panels[0].1.contains(&key));
+}
