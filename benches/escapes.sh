@@ -4,7 +4,9 @@
 # kernel's `start` and from the file's `[initial]`, DURATION simulated seconds each.
 # Run by hand from the crate's root after `cargo build --release`:
 #   SEEDS=20 DURATION=30 bash benches/escapes.sh
-# V=path runs another build of vigil; each row's CPU seconds go to stderr.
+# V=path runs another build of vigil; FILES="a b" other problem files (names in problems/);
+# POLICIES="kernel" only some of the policies (default "seed kernel"); each row's wall
+# seconds go to stderr.
 set -eu
 SEEDS=${SEEDS:-100}
 DURATION=${DURATION:-60}
@@ -13,7 +15,7 @@ DIR=$(mktemp -d)
 outcome() { python3 -c "import sys,json; d=json.load(sys.stdin); print(d['outcome'])"; }
 echo "| problem | start | policy | random escapes | greedy | kernel |"
 echo "|---|---|---|---|---|---|"
-for f in convex-corner open-room pillar nonconvex-corner corridor; do
+for f in ${FILES:-convex-corner open-room pillar nonconvex-corner corridor}; do
   p=problems/$f.toml
   k=$DIR/$f.kernel
   start=$($V synthesize "$p" --out "$k" --format json | python3 -c "
@@ -26,7 +28,7 @@ print('' if s is None else f\"--start {s['x']},{s['y']} --rod-angle-deg {s['rod_
     else
       s=""
     fi
-    for pol in seed kernel; do
+    for pol in ${POLICIES:-seed kernel}; do
       t0=$(date +%s)
       esc=0
       for seed in $(seq 0 $((SEEDS - 1))); do
