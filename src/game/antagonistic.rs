@@ -452,7 +452,7 @@ impl Search<'_> {
 }
 
 /// Equal-duration stages with these headings.
-fn equal_stages(headings: &[f64]) -> Vec<Stage> {
+pub(super) fn equal_stages(headings: &[f64]) -> Vec<Stage> {
     headings
         .iter()
         .map(|&heading| Stage {
@@ -464,7 +464,7 @@ fn equal_stages(headings: &[f64]) -> Vec<Stage> {
 
 /// The headings of `m` equal-duration stages that follow `shape`: the direction of the
 /// displacement over each m-th of its duration.
-fn resample(shape: &[Stage], m: usize) -> Vec<f64> {
+pub(super) fn resample(shape: &[Stage], m: usize) -> Vec<f64> {
     let total: f64 = shape.iter().map(|s| s.duration).sum();
     let at = |t: f64| -> Vec2 {
         let (mut p, mut clock) = (Vec2::zeros(), 0.0);
@@ -486,7 +486,7 @@ fn resample(shape: &[Stage], m: usize) -> Vec<f64> {
 /// A path as full-speed stages: consecutive steps are joined while their headings stay
 /// within `tolerance` of the stage's first, and each stage runs along the chord of its
 /// steps for as long as full speed takes (the shape is rescaled anyway).
-fn stages_of(path: &[PathPoint], tolerance: f64) -> Option<Vec<Stage>> {
+pub(super) fn stages_of(path: &[PathPoint], tolerance: f64) -> Option<Vec<Stage>> {
     let step = |w: &[PathPoint]| {
         Vec2::new(
             w[1].position[0] - w[0].position[0],

@@ -43,9 +43,9 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 use serde::Serialize;
 
 use super::{
-    angles_for, antagonistic_to_arc, fixed_sense_with, kernel, reach, AntagonisticSettings,
-    EscapeRequirement, FixedSense, FixedSenseSettings, GridWindow, Kernel, KernelDistance,
-    KernelProblem, KernelSettings,
+    angles_for, antagonistic_among_walls, fixed_sense_with, kernel, reach, EscapeRequirement,
+    FixedSense, FixedSenseSettings, GridWindow, Kernel, KernelDistance, KernelProblem,
+    KernelSettings, Seed, WallAntagonistic, WallApproach, WallSettings,
 };
 
 use crate::bounds::{Kinematics, Rotation};
@@ -92,8 +92,8 @@ pub struct CompareSettings {
     pub approach_margin: f64,
     /// The exact fixed-sense computation.
     pub fixed_sense: FixedSenseSettings,
-    /// The antagonistic search.
-    pub antagonistic: AntagonisticSettings,
+    /// The antagonistic search among the walls.
+    pub antagonistic: WallSettings,
 }
 
 impl Default for CompareSettings {
@@ -111,7 +111,7 @@ impl Default for CompareSettings {
             approach_samples: 72,
             approach_margin: 0.5,
             fixed_sense: FixedSenseSettings::default(),
-            antagonistic: AntagonisticSettings::default(),
+            antagonistic: WallSettings::default(),
         }
     }
 }
@@ -167,8 +167,10 @@ pub struct PointComparison {
     pub straight: Option<Rotation>,
     /// The seed's bound, positive sense.
     pub paper: Option<Rotation>,
-    /// Free space, same rotation: lower bound on L* from polylines (single safe arc only).
-    pub antagonistic: Option<f64>,
+    /// Among the walls, same approach: lower bound on L* from legal polylines against the
+    /// path-knowing observer ([`antagonistic_among_walls`]), never below the obstacle
+    /// bracket's lower end.
+    pub antagonistic: Option<WallAntagonistic>,
     /// Free space, same rotation: the seed's observer against any target path.
     pub fixed_sense: Option<f64>,
     /// Free space, same rotation: Vt·Lss·Δ₊/(Vo − Vt).
@@ -386,50 +388,34 @@ fn free_ray(
     Some(max)
 }
 
-/// The free-space references of the rows computed so far, by (θ₀, Δ₊, arc width) to
+/// The free-space fixed-sense references of the rows computed so far, by (θ₀, Δ₊) to
 /// 1e-9 rad: points that need the same rotation (the symmetric corners of a square, say)
 /// share them.
 #[derive(Default)]
 struct References {
-    done: Vec<(RotationKey, (FixedSense, Option<f64>))>,
+    done: Vec<(RotationKey, FixedSense)>,
 }
 
-/// θ₀, Δ₊ and the arc width in units of 1e-9 rad.
-type RotationKey = (i64, i64, Option<i64>);
+/// θ₀ and Δ₊ in units of 1e-9 rad.
+type RotationKey = (i64, i64);
 
 impl References {
-    /// The fixed-sense result and the antagonistic lower bound (for a single safe arc of
-    /// width `width`) for start θ₀ and positive-sense rotation Δ₊.
+    /// The fixed-sense result for start θ₀ and positive-sense rotation Δ₊.
     fn get(
         &mut self,
         kin: &Kinematics,
         theta0: f64,
         delta: f64,
-        width: Option<f64>,
         settings: &CompareSettings,
-    ) -> Result<&(FixedSense, Option<f64>)> {
+    ) -> Result<&FixedSense> {
         // Rotations equal to 1e-9 rad (the same corner seen mirrored, say) are the same.
         let q = |x: f64| (x * 1e9).round() as i64;
-        let key = (q(theta0), q(delta), width.map(q));
+        let key = (q(theta0), q(delta));
         let i = match self.done.iter().position(|d| d.0 == key) {
             Some(i) => i,
             None => {
                 let fixed = fixed_sense_with(kin, theta0, delta, &settings.fixed_sense)?;
-                let anta = match width {
-                    Some(w) => Some(
-                        antagonistic_to_arc(
-                            kin,
-                            theta0,
-                            delta,
-                            w,
-                            &fixed.path,
-                            &settings.antagonistic,
-                        )?
-                        .lower,
-                    ),
-                    None => None,
-                };
-                self.done.push((key, (fixed, anta)));
+                self.done.push((key, fixed));
                 self.done.len() - 1
             }
         };
@@ -474,15 +460,14 @@ fn compare_point(
         lower: o.lower(),
         upper: o.upper(),
     });
-    // The positive-sense rotation into the nearest arc, and that arc's width.
-    let (delta, width) = e
+    // The positive-sense rotation into the nearest arc.
+    let delta = e
         .safe_arcs
         .iter()
-        .map(|a| (a.as_safe_arc().delta_from(phi, Sense::Positive), a.len()))
-        .fold((f64::INFINITY, 0.0), |b, x| if x.0 < b.0 { x } else { b });
+        .map(|a| a.as_safe_arc().delta_from(phi, Sense::Positive))
+        .fold(f64::INFINITY, f64::min);
     let paper = kin.rotation(theta0, delta, Sense::Positive);
-    let single = e.safe_arcs.len() == 1;
-    let (fixed, anta) = references.get(kin, theta0, delta, single.then_some(width), settings)?;
+    let fixed = references.get(kin, theta0, delta, settings)?;
     let guaranteed = kin.vt() * kin.lss() * delta / (kin.vo() - kin.vt());
 
     let straight_l = straight.map_or(0.0, |s| s.distance);
@@ -510,7 +495,22 @@ fn compare_point(
     row.rotation = Some(delta);
     row.straight = straight;
     row.paper = Some(paper);
-    row.antagonistic = *anta;
+    row.antagonistic = Some(antagonistic_among_walls(
+        &scene,
+        &WallApproach {
+            point: q,
+            heading: h,
+            phi,
+            safe: &e.safe_arcs,
+            straight: straight_bound(&o, straight, state.ray),
+            reach: state.ray,
+        },
+        &[Seed {
+            path: &fixed.path,
+            distance: None,
+        }],
+        &settings.antagonistic,
+    )?);
     row.fixed_sense = Some(fixed.distance);
     row.guaranteed = Some(guaranteed);
     row.kernel = Some(KernelDistance {
@@ -518,6 +518,23 @@ fn compare_point(
         resolution: Some(kern.resolution().clone()),
     });
     Ok((row, Some(kern)))
+}
+
+/// The straight run's certified bound for the search among walls: the obstacle bracket's
+/// lower end (every straight start below it loses); `reach` when no rotation reaches a safe
+/// arc from any start (the target wins from every start on the ray); the free-space
+/// straight-line distance where the start is blocked.
+fn straight_bound(
+    o: &crate::obstacle::ObstacleOutcome,
+    straight: Option<Rotation>,
+    reach: f64,
+) -> f64 {
+    use crate::obstacle::ObstacleOutcome;
+    match o {
+        ObstacleOutcome::Escapes => reach,
+        ObstacleOutcome::Blocked => straight.map_or(0.0, |s| s.distance),
+        _ => o.lower().unwrap_or(0.0),
+    }
 }
 
 /// The row of escape point `e` before anything is computed for it.
@@ -713,10 +730,13 @@ mod tests {
                 ..KernelSettings::default()
             },
             approach_samples: 24,
-            antagonistic: AntagonisticSettings {
-                rounds: 2,
-                bisection: 12,
-                ..AntagonisticSettings::default()
+            antagonistic: WallSettings {
+                search: crate::game::AntagonisticSettings {
+                    rounds: 2,
+                    bisection: 12,
+                    ..Default::default()
+                },
+                ..WallSettings::default()
             },
             ..CompareSettings::default()
         }
@@ -796,8 +816,13 @@ mod tests {
             assert!(env.is_free(start, a.rod_angle));
             assert!((a.distance - s).abs() < 1e-9);
             let fs = row.fixed_sense.unwrap();
-            assert!(row.antagonistic.unwrap() <= fs * (1.0 + 1e-3));
             assert!(fs <= row.guaranteed.unwrap() * (1.0 + 1e-9));
+            // Among walls: never below the straight run's obstacle lower end, and a lower
+            // bound on the kernel's L* (which has the walls) to a cell.
+            let anta = row.antagonistic.as_ref().unwrap().lower;
+            let obstacle = row.obstacle.unwrap().lower.unwrap();
+            assert!(anta >= obstacle, "{anta} < {obstacle}");
+            assert!(anta <= l + cell, "{anta} > L* {l} + {cell}");
         }
         // The square is symmetric: the four corners give the same numbers.
         let ls: Vec<f64> = c

@@ -41,6 +41,7 @@
 //! ```
 
 mod antagonistic;
+mod antagonistic_obs;
 mod arena;
 mod bracket;
 pub mod clairvoyant;
@@ -53,6 +54,9 @@ mod surveillance;
 pub use antagonistic::{
     antagonistic, antagonistic_seeded, antagonistic_to_arc, Antagonistic, AntagonisticSettings,
     Seed,
+};
+pub use antagonistic_obs::{
+    antagonistic_among_walls, WallAntagonistic, WallApproach, WallSettings,
 };
 pub use arena::{Arena, FreeSpace};
 pub use bracket::{BracketSettings, BracketTable, LStarBracket, Upper};

@@ -183,6 +183,11 @@ impl Scene {
         &self.kin
     }
 
+    /// The environment in unit scale: coordinates divided by Lss, rod length 1.
+    pub fn unit_environment(&self) -> &Environment {
+        &self.unit_env
+    }
+
     /// The bracket on L_obs for a target running straight at `point` with `heading`, the
     /// rod at absolute angle `phi`, goal any of the absolute `safe` arcs (module docs).
     ///

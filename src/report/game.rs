@@ -10,7 +10,7 @@ use crate::bounds::Rotation;
 use crate::decomposition::{EscapeKind, ObstacleSummary};
 use crate::game::{
     Antagonistic, Approach, ApproachState, FixedSense, GameReport, KernelDistance, PointComparison,
-    Resolution,
+    Resolution, WallAntagonistic,
 };
 use crate::plane::wrap_2pi;
 use crate::problem::Problem;
@@ -280,7 +280,9 @@ pub const COMPARE_CSV: &[Column<PointComparison>] = &[
         optional(r.obstacle.map(|o| o.outcome))
     }),
     Column::new("paper_distance", |r| optional(r.paper.map(|s| s.distance))),
-    Column::new("antagonistic_lower", |r| optional(r.antagonistic)),
+    Column::new("antagonistic_walls_lower", |r| {
+        optional(r.antagonistic.as_ref().map(|a| a.lower))
+    }),
     Column::new("kernel_distance", |r| {
         optional(r.kernel.as_ref().and_then(|k| k.distance))
     }),
@@ -344,7 +346,9 @@ pub const COMPARE_TEXT: &[Column<PointComparison>] = &[
         human_or_dash(r.obstacle.and_then(|o| o.upper))
     }),
     Column::new("paper", |r| human_or_dash(r.paper.map(|s| s.distance))),
-    Column::new("antagonistic", |r| human_or_dash(r.antagonistic)),
+    Column::new("antag. walls", |r| {
+        human_or_dash(r.antagonistic.as_ref().map(|a| a.lower))
+    }),
     Column::new("kernel L*", kernel_text),
     Column::new("fixed sense", |r| human_or_dash(r.fixed_sense)),
     Column::new("guaranteed", |r| human_or_dash(r.guaranteed)),
@@ -403,8 +407,9 @@ struct CompareJson<'a> {
     points: Vec<PointJson<'a>>,
 }
 
-/// One row of the comparison in JSON. It differs from [`PointComparison`] in grouping the
-/// free-space references as objects — `antagonistic.lower`, `fixed_sense.distance`,
+/// One row of the comparison in JSON. It differs from [`PointComparison`] in naming the
+/// bound among walls `antagonistic_walls` ({lower, path, candidates}), in grouping the
+/// free-space references as objects — `fixed_sense.distance`,
 /// `guaranteed.upper`, the keys of `vigil game`'s document — and in giving Δ₊ in degrees.
 #[derive(Serialize)]
 struct PointJson<'a> {
@@ -417,18 +422,12 @@ struct PointJson<'a> {
     straight: Option<&'a Rotation>,
     obstacle: Option<&'a ObstacleSummary>,
     paper: Option<&'a Rotation>,
-    antagonistic: Lower,
+    antagonistic_walls: Option<&'a WallAntagonistic>,
     kernel: Option<&'a KernelDistance>,
     fixed_sense: Distance,
     guaranteed: Upper,
     straight_below_kernel: bool,
     paper_below_kernel: bool,
-}
-
-/// `{"lower": …}`.
-#[derive(Serialize)]
-struct Lower {
-    lower: Option<f64>,
 }
 
 /// `{"distance": …}`.
@@ -455,9 +454,7 @@ impl<'a> From<&'a PointComparison> for PointJson<'a> {
             straight: r.straight.as_ref(),
             obstacle: r.obstacle.as_ref(),
             paper: r.paper.as_ref(),
-            antagonistic: Lower {
-                lower: r.antagonistic,
-            },
+            antagonistic_walls: r.antagonistic.as_ref(),
             kernel: r.kernel.as_ref(),
             fixed_sense: Distance {
                 distance: r.fixed_sense,
@@ -496,7 +493,11 @@ impl Report for Comparison<'_> {
         )?;
         writeln!(
             out,
-            "antagonistic, fixed sense, guaranteed: free space, same rotation. Flagged: more than one cell below L*;\n\
+            "antag. walls: lower bound on L* among the walls (legal polylines vs a path-knowing observer, never below L obs low);"
+        )?;
+        writeln!(
+            out,
+            "fixed sense, guaranteed: free space, same rotation. Flagged: more than one cell below L*;\n\
              kernel L* > r: the target wins from every free start on the approach ray, which ends at r."
         )
     }
