@@ -57,6 +57,11 @@ pub struct ObstacleSettings {
     pub headings: usize,
     /// Samples per step of the dense re-check of the upper schedule (default 4).
     pub check_samples: usize,
+    /// A bracket whose relative gap (upper − lower)/upper exceeds this is recomputed at
+    /// 4N, up to [`ObstacleSettings::refine_to`] (default 1e-2; `f64::INFINITY`: never).
+    pub refine_gap: f64,
+    /// The largest N of that refinement (default 1024).
+    pub refine_to: usize,
 }
 
 impl Default for ObstacleSettings {
@@ -64,6 +69,8 @@ impl Default for ObstacleSettings {
         ObstacleSettings {
             headings: 256,
             check_samples: 4,
+            refine_gap: 1e-2,
+            refine_to: 1024,
         }
     }
 }
@@ -72,9 +79,19 @@ impl ObstacleSettings {
     /// Checks the settings.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming `headings` when N is 0 or above [`MAX_HEADINGS`].
+    /// [`Error::InvalidParameter`] naming `headings` when N or the refinement's largest N is
+    /// 0 or above [`MAX_HEADINGS`], or the refinement's gap is not positive.
     pub fn validate(&self) -> Result<()> {
-        check_headings(self.headings)
+        check_headings(self.headings)?;
+        check_headings(self.refine_to)?;
+        if self.refine_gap.is_nan() || self.refine_gap <= 0.0 {
+            return Err(Error::invalid(
+                Parameter::Headings,
+                "refinement gap must be positive",
+                self.refine_gap,
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -191,6 +208,10 @@ impl Scene {
     /// The bracket on L_obs for a target running straight at `point` with `heading`, the
     /// rod at absolute angle `phi`, goal any of the absolute `safe` arcs (module docs).
     ///
+    /// A bracket wider than `settings.refine_gap` (relative) is recomputed at 4N while N ≤
+    /// `settings.refine_to`; both are certified, so the larger lower bound and the schedule
+    /// with the smaller start are kept.
+    ///
     /// An upper schedule that fails the dense re-check is no upper bound: the outcome is
     /// then [`ObstacleOutcome::Undetermined`] with the certified lower bound, as when no
     /// schedule was found (seen with Vt/Vo within 1e-12 of 1, where the schedule's speed
@@ -212,6 +233,35 @@ impl Scene {
         settings: &ObstacleSettings,
     ) -> Result<ObstacleOutcome> {
         settings.validate()?;
+        let mut out = self.bracket_at(point, heading, phi, safe, settings)?;
+        let mut n = settings.headings;
+        while n * 4 <= settings.refine_to {
+            let ObstacleOutcome::Bracket(b) = &out else {
+                break;
+            };
+            if b.upper - b.lower <= settings.refine_gap * b.upper {
+                break;
+            }
+            n *= 4;
+            let finer = ObstacleSettings {
+                headings: n,
+                ..*settings
+            };
+            let f = self.bracket_at(point, heading, phi, safe, &finer)?;
+            out = tighter(b, f)?;
+        }
+        Ok(out)
+    }
+
+    /// [`Scene::bracket`] at `settings.headings` alone.
+    fn bracket_at(
+        &self,
+        point: Vec2,
+        heading: f64,
+        phi: f64,
+        safe: &[FreeArc],
+        settings: &ObstacleSettings,
+    ) -> Result<ObstacleOutcome> {
         require_finite(Parameter::TargetX, point.x)?;
         require_finite(Parameter::TargetY, point.y)?;
         require_finite(Parameter::ApproachHeading, heading)?;
@@ -283,6 +333,30 @@ impl Scene {
             schedule: check::rescaled(c.schedule, time, length),
         }))
     }
+}
+
+/// The tighter of a bracket and a finer computation of the same L_obs: the larger lower
+/// bound, the schedule with the smaller start (the finer result's outcome when it is not a
+/// bracket; its lower bound still counts).
+///
+/// # Errors
+/// [`Error::Verification`] when the finer lower bound exceeds the coarser verified schedule.
+fn tighter(coarse: &ObstacleBracket, finer: ObstacleOutcome) -> Result<ObstacleOutcome> {
+    let lower = coarse.lower.max(finer.lower().unwrap_or(coarse.lower));
+    if lower > coarse.upper * (1.0 + 1e-9) {
+        return Err(Error::Verification(format!(
+            "obstacle bracket: refined lower bound {lower} above the verified schedule's {}",
+            coarse.upper
+        )));
+    }
+    let mut best = match finer {
+        ObstacleOutcome::Bracket(f) if f.upper < coarse.upper => f,
+        _ => coarse.clone(),
+    };
+    best.lower = lower;
+    best.windows_lower = best.windows_lower.max(coarse.windows_lower);
+    best.upper = best.upper.max(lower);
+    Ok(ObstacleOutcome::Bracket(best))
 }
 
 /// One sense's discretisation: node headings φ₀…φ_N and the step Δφ.
@@ -565,6 +639,7 @@ impl Trigger {
                 None => {
                     let settings = ObstacleSettings {
                         headings: Self::HEADINGS,
+                        refine_gap: f64::INFINITY,
                         ..ObstacleSettings::default()
                     };
                     let v = self

@@ -11,8 +11,9 @@
 //! 0 ≤ ρ ≤ ℓⱼ. The rod at heading φ is free there exactly on
 //! `Environment::rod_free_along_run(Pⱼ, hⱼ, φ)` (a superset up to boundary points), so the
 //! free set H(φ) of the rod at φ along the whole path is the union of those sets clipped to
-//! [0, ℓⱼ] and shifted by σⱼ, plus (−∞, 0] when the rod at φ is free at E. Pieces that meet
-//! to 10⁻¹² are joined (the superset side: a necessary window may only be too large).
+//! [0, ℓⱼ] and shifted by σⱼ, plus (−∞, 0] when the rod at φ is free at E. The chain asks
+//! only for the latest point of H(φ) at or before a time, widened by 10⁻¹² relative (the
+//! superset side: a necessary window may only be too large).
 //!
 //! # The chain
 //! Take the nodes φ₀ = φ, …, φ_N = the goal's near end in one sense. A motion that first
@@ -33,13 +34,10 @@
 //! chain is a relaxation of the walled observer (it may wait between nodes at headings that
 //! are blocked), never tighter than the truth.
 
-use crate::geometry::{Environment, RunInterval};
+use crate::geometry::Environment;
 use crate::plane::{unit, Sense, Vec2};
 
 use super::super::clairvoyant::Stage;
-
-/// Sorted, disjoint closed intervals of time left.
-type Set = Vec<RunInterval>;
 
 /// Pieces of a window closer than this (relative) are joined.
 const JOIN: f64 = 1e-12;
@@ -113,31 +111,26 @@ impl<'a> Path<'a> {
         self.arrival
     }
 
-    /// H(φ): the times left at which the rod at `phi` is free (module docs).
-    fn window(&self, phi: f64) -> Set {
-        let mut all: Set = Vec::new();
-        for l in self.legs.iter().filter(|l| l.length > 0.0) {
-            for (lo, hi) in self.env.rod_free_along_run(l.end, l.heading, phi) {
-                if lo <= l.length {
-                    let hi = hi.min(l.length);
-                    all.push((l.sigma_end + lo / self.k, l.sigma_end + hi / self.k));
-                }
+    /// The latest time left ≤ `g` in H(`phi`) (module docs), or `None`. Only the stages
+    /// that run at or before time left `g` are consulted, latest first; `g` is widened by
+    /// the join tolerance (the observer's side).
+    fn latest_free(&self, phi: f64, g: f64) -> Option<f64> {
+        let g = g + JOIN * (1.0 + g.abs());
+        for l in self.legs.iter().filter(|l| l.sigma_end <= g && l.length > 0.0) {
+            let best = self
+                .env
+                .rod_free_along_run(l.end, l.heading, phi)
+                .into_iter()
+                .filter(|&(lo, _)| lo <= l.length)
+                .map(|(lo, hi)| (l.sigma_end + lo / self.k, l.sigma_end + hi.min(l.length) / self.k))
+                .filter(|iv| iv.0 <= g)
+                .map(|iv| iv.1.min(g))
+                .fold(f64::NEG_INFINITY, f64::max);
+            if best > f64::NEG_INFINITY {
+                return Some(best);
             }
         }
-        if self.env.is_free(self.end, phi) {
-            all.push((f64::NEG_INFINITY, 0.0));
-        }
-        all.sort_by(|p, q| p.0.total_cmp(&q.0));
-        let mut out: Set = Vec::with_capacity(all.len());
-        for iv in all {
-            match out.last_mut() {
-                Some(last) if last.1 + JOIN * (1.0 + last.1.abs()) >= iv.0 => {
-                    last.1 = last.1.max(iv.1)
-                }
-                _ => out.push(iv),
-            }
-        }
-        out
+        (self.env.is_free(self.end, phi)).then_some(g.min(0.0))
     }
 
     /// The velocities of the stages active at time left ≤ `f` (the one running at `f` and
@@ -183,30 +176,16 @@ impl<'a> Path<'a> {
         let n = if delta == 0.0 { 0 } else { steps };
         let node = |i: usize| phi + sense.sign() * delta * i as f64 / n.max(1) as f64;
         let mut f = self.arrival;
-        if !contains(&self.window(phi), f) {
-            // Not expected (the start is checked free); the observer's side.
-            return true;
-        }
         for i in 0..n {
             let c = unit(node(i + 1)) - unit(node(i));
             let g = self.next_bound(f, c);
-            match latest_at_or_before(&self.window(node(i + 1)), g) {
+            match self.latest_free(node(i + 1), g) {
                 Some(t) if t >= deadline => f = t,
                 _ => return false,
             }
         }
         true
     }
-}
-
-/// Whether `t` lies in `set`.
-fn contains(set: &Set, t: f64) -> bool {
-    set.iter().any(|iv| iv.0 <= t && t <= iv.1)
-}
-
-/// The latest point of `set` at or before `t`.
-fn latest_at_or_before(set: &Set, t: f64) -> Option<f64> {
-    set.iter().rev().find(|iv| iv.0 <= t).map(|iv| iv.1.min(t))
 }
 
 /// The least duration x of a step of chord `c` for an observer of speed ≤ 1 while the target
