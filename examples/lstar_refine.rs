@@ -2,7 +2,10 @@
 //! (issue 16, item 1; docs/game.md "An extrapolated limit: not found"), at Vt/Vo = 0.5,
 //! θ₀ = 0°, Δ = 90° (exact bracket [1.32590, 1.32606]):
 //!
-//! `cargo run --release --example lstar_refine -- NODES A B WINDOW [CFL]`
+//! `cargo run --release --example lstar_refine -- NODES A B WINDOW [CFL [VT T0 T1]]`
+//!
+//! VT the speed ratio Vt/Vo (Vo = Lss = 1; default 0.5), T0 and T1 θ₀ and θ₁ in degrees
+//! (default 0 and 90).
 //!
 //! NODES a comma-separated list of grid sizes; φ nodes A·(N − 1) (rounded up to a multiple
 //! of 8, at least the game's 96 for Δ = 90°; A = 0: the game's 128) and headings B·(N − 1) (B = 0: 32), so that both refine with
@@ -105,8 +108,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect::<Result<Vec<usize>, _>>()?;
     let (a, b): (f64, f64) = (arg(1, "4").parse()?, arg(2, "1").parse()?);
     let (window, cfl): (f64, f64) = (arg(3, "2").parse()?, arg(4, "4").parse()?);
-    let k = Kinematics::new(0.5, 1.0, 1.0)?;
-    let (t0, delta) = (0.0, 0.5 * PI);
+    let vt: f64 = arg(5, "0.5").parse()?;
+    let (t0, t1): (f64, f64) = (arg(6, "0").parse()?, arg(7, "90").parse()?);
+    let k = Kinematics::new(vt, 1.0, 1.0)?;
+    let (t0, delta) = (
+        t0.to_radians(),
+        vigil::plane::ccw_delta(t0.to_radians(), t1.to_radians()),
+    );
+    // As `vigil game`: at least 24 φ cells across the rotation.
+    let min_angles = ((24.0 * 2.0 * PI / delta / 8.0).ceil() as usize * 8).max(96);
     let fixed = fixed_sense_with(&k, t0, delta, &FixedSenseSettings::default())?;
     let e = Vec2::new(0.0, fixed.distance);
     let reach = fixed
@@ -126,7 +136,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 base
             }
         };
-        let angles = scaled(a, 128).max(96);
+        let angles = scaled(a, 128).max(min_angles);
         let headings = if b > 0.0 {
             ((b * (n - 1) as f64).round() as usize).max(4)
         } else {
