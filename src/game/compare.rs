@@ -904,6 +904,12 @@ mod tests {
             // Flagged, and by the numbers: the straight line is more than a cell below L*.
             assert!(row.straight_below_kernel, "corner {}: {row:?}", row.index);
             assert!(s < l - cell, "corner {}: straight {s}, L* {l}", row.index);
+            let anta = row.antagonistic.as_ref().unwrap().lower;
+            let obstacle = row.obstacle.unwrap().lower.unwrap();
+            assert!(
+                anta >= obstacle && anta <= l + cell,
+                "{anta}: {obstacle}, L* {l}"
+            );
             eprintln!("corner {}: straight {s}, L* {l}, cell {cell}", row.index);
         }
     }

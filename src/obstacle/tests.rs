@@ -374,3 +374,36 @@ fn line_bound_closes_the_waiting_gap() {
         b.upper
     );
 }
+
+/// The one wide bracket over `problems/` (diffdrive-corner, point 0 at the sharp vertex,
+/// h = 225°, φ = 210°): at N = 256 alone its gap exceeds 10⁻² because the lower bound is
+/// loose (the rod slides along the 35° corner's edge); the refinement to 4N closes it to
+/// ≤ 10⁻², inside the N = 256 bracket, and consistent with an independent bracket at
+/// N = 4096.
+#[test]
+fn wide_bracket_is_refined() {
+    let p = crate::problem::fixture("diffdrive-corner");
+    let scene = Scene::new(&p.environment, &p.kinematics).unwrap();
+    let safe = [arc(0.0, 35.000_390_884_273_71)];
+    let (h, phi) = (225f64.to_radians(), 210f64.to_radians());
+    let at = |st: ObstacleSettings| {
+        bracket(&scene.bracket(Vec2::zeros(), h, phi, &safe, &st).unwrap()).clone()
+    };
+    let gap = |b: &ObstacleBracket| (b.upper - b.lower) / b.upper;
+    let plain = at(ObstacleSettings {
+        refine_gap: f64::INFINITY,
+        ..ObstacleSettings::default()
+    });
+    let refined = at(ObstacleSettings::default());
+    let fine = at(ObstacleSettings {
+        headings: 4096,
+        refine_gap: f64::INFINITY,
+        ..ObstacleSettings::default()
+    });
+    assert!(gap(&plain) > 1e-2, "{plain:?}");
+    assert!(gap(&refined) <= 1e-2, "{refined:?}");
+    assert!(refined.lower >= plain.lower && refined.upper <= plain.upper);
+    assert!(refined.lower <= fine.upper && fine.lower <= refined.upper);
+    // The loose side was the lower one: it moves most towards the N = 4096 bracket.
+    assert!(refined.lower - plain.lower > 2.0 * (plain.upper - refined.upper));
+}

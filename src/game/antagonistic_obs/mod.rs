@@ -138,7 +138,12 @@ pub fn antagonistic_among_walls(
     let goals: Vec<(f64, f64)> = approach
         .safe
         .iter()
-        .map(|a| (a.as_safe_arc().delta_from(approach.phi, Sense::Positive), a.len()))
+        .map(|a| {
+            (
+                a.as_safe_arc().delta_from(approach.phi, Sense::Positive),
+                a.len(),
+            )
+        })
         .collect();
     let delta = goals.iter().map(|g| g.0).fold(f64::INFINITY, f64::min);
     let straight_path = vec![[0.0, 0.0]];

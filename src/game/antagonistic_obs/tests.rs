@@ -1,7 +1,9 @@
 use std::f64::consts::FRAC_PI_2;
 
 use super::*;
-use crate::game::{antagonistic_to_arc, fixed_sense_with, AntagonisticSettings, FixedSenseSettings};
+use crate::game::{
+    antagonistic_to_arc, fixed_sense_with, AntagonisticSettings, FixedSenseSettings,
+};
 use crate::geometry::intersect_arcs;
 use crate::obstacle::ObstacleSettings;
 

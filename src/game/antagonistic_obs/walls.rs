@@ -116,13 +116,22 @@ impl<'a> Path<'a> {
     /// the join tolerance (the observer's side).
     fn latest_free(&self, phi: f64, g: f64) -> Option<f64> {
         let g = g + JOIN * (1.0 + g.abs());
-        for l in self.legs.iter().filter(|l| l.sigma_end <= g && l.length > 0.0) {
+        for l in self
+            .legs
+            .iter()
+            .filter(|l| l.sigma_end <= g && l.length > 0.0)
+        {
             let best = self
                 .env
                 .rod_free_along_run(l.end, l.heading, phi)
                 .into_iter()
                 .filter(|&(lo, _)| lo <= l.length)
-                .map(|(lo, hi)| (l.sigma_end + lo / self.k, l.sigma_end + hi.min(l.length) / self.k))
+                .map(|(lo, hi)| {
+                    (
+                        l.sigma_end + lo / self.k,
+                        l.sigma_end + hi.min(l.length) / self.k,
+                    )
+                })
                 .filter(|iv| iv.0 <= g)
                 .map(|iv| iv.1.min(g))
                 .fold(f64::NEG_INFINITY, f64::max);
@@ -268,12 +277,26 @@ mod tests {
         let mut seen = [false; 2];
         for i in 1..160 {
             let t = 0.05 * i as f64;
-            let one = Path::new(&env, 0.5, Vec2::zeros(), &[Stage { heading: h, duration: t }]);
-            let third = Stage { heading: h, duration: t / 3.0 };
+            let one = Path::new(
+                &env,
+                0.5,
+                Vec2::zeros(),
+                &[Stage {
+                    heading: h,
+                    duration: t,
+                }],
+            );
+            let third = Stage {
+                heading: h,
+                duration: t / 3.0,
+            };
             let three = Path::new(&env, 0.5, Vec2::zeros(), &[third; 3]);
             for sense in [Sense::Positive, Sense::Negative] {
                 let d = goal.delta_from(phi, sense);
-                let (a, b) = (one.reaches(phi, d, sense, 64, 0.0), three.reaches(phi, d, sense, 64, 0.0));
+                let (a, b) = (
+                    one.reaches(phi, d, sense, 64, 0.0),
+                    three.reaches(phi, d, sense, 64, 0.0),
+                );
                 assert_eq!(a, b, "T = {t}, {sense}");
                 if sense == Sense::Negative {
                     assert!(!a, "the short sense is blocked (T = {t})");
@@ -309,12 +332,25 @@ mod tests {
                 let o = scene
                     .bracket(Vec2::zeros(), h, phi, &safe, &ObstacleSettings::default())
                     .unwrap();
-                let ObstacleOutcome::Bracket(b) = o else { continue };
+                let ObstacleOutcome::Bracket(b) = o else {
+                    continue;
+                };
                 let t = b.upper / 0.5;
-                let path = Path::new(&env, 0.5, Vec2::zeros(), &[Stage { heading: h, duration: t }]);
+                let path = Path::new(
+                    &env,
+                    0.5,
+                    Vec2::zeros(),
+                    &[Stage {
+                        heading: h,
+                        duration: t,
+                    }],
+                );
                 let d = b.goal.as_safe_arc().delta_from(phi, b.sense);
                 for n in [16, 64, 256] {
-                    assert!(path.reaches(phi, d, b.sense, n, 0.0), "h {h} φ {phi} N {n}: {b:?}");
+                    assert!(
+                        path.reaches(phi, d, b.sense, n, 0.0),
+                        "h {h} φ {phi} N {n}: {b:?}"
+                    );
                 }
                 checked += 1;
             }
