@@ -159,6 +159,14 @@ fn compare_on_the_convex_corner_in_json_csv_and_svg() {
         let (lo, up) = (num(&o["lower"]), num(&o["upper"]));
         assert!(lo >= s - 1e-9 && lo <= up, "{p}");
         assert!(lo <= l + cell, "L_obs {lo} above L* {l} + {cell}");
+        // The antagonistic bound among walls: the straight run is a candidate, and it is a
+        // lower bound on L* (to a cell); its path ends at the escape point.
+        let w = &p["antagonistic_walls"];
+        let anta = num(&w["lower"]);
+        assert!(anta >= lo && anta <= l + cell, "among walls {anta}: {p}");
+        let path = w["path"].as_array().unwrap();
+        let end = &path[path.len() - 1];
+        assert!((num(&end[0]) - num(&p["position"][0])).abs() < 1e-9, "{p}");
         assert!(num(&p["fixed_sense"]["distance"]) <= num(&p["guaranteed"]["upper"]) * 1.000001);
     }
 
@@ -189,7 +197,10 @@ fn compare_on_the_convex_corner_in_json_csv_and_svg() {
         for (c, v) in [
             ("straight_distance", &p["straight"]["distance"]),
             ("kernel_distance", &p["kernel"]["distance"]),
-            ("antagonistic_lower", &p["antagonistic"]["lower"]),
+            (
+                "antagonistic_walls_lower",
+                &p["antagonistic_walls"]["lower"],
+            ),
             ("obstacle_lower_distance", &p["obstacle"]["lower"]),
             ("obstacle_upper_distance", &p["obstacle"]["upper"]),
             ("fixed_sense_distance", &p["fixed_sense"]["distance"]),
