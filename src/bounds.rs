@@ -52,6 +52,8 @@ use serde::Serialize;
 use crate::error::{require_finite, require_magnitude, Error, Parameter, Result};
 use crate::plane::{ccw_delta, wrap_pi, SafeArc, Sense, Vec2};
 
+mod near_one;
+
 /// What the rotation must achieve: one final angle (mod 2π) or any angle of a safe arc.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Goal {
@@ -383,6 +385,15 @@ impl Kinematics {
         if delta < SHORT_ROTATION && delta < self.short_rotation() {
             return self.short_time(a, delta, sense);
         }
+        if 1.0 - self.m < near_one::NEAR_ONE_KC2 {
+            return self.split_time(a, delta, sense);
+        }
+        self.closed_time(a, delta, sense)
+    }
+
+    /// The closed form of [`Kinematics::time_from`] (Δ > 0 finite), without the short and
+    /// near-one routes.
+    fn closed_time(&self, a: f64, delta: f64, sense: Sense) -> f64 {
         let b = a + sense.sign() * delta;
         let de = self.elliptic_e_between(a, b);
         // sin b − sin a without cancellation for small Δ.

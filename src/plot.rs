@@ -219,6 +219,12 @@ fn socp_top(r: &Row) -> f64 {
     r.socp_upper_distance.unwrap_or(r.exact_distance)
 }
 
+/// The bottom of a row's SOCP band: the certified lower end, or the exact straight-line
+/// distance (which every lower end lies below) when the solver gave none.
+fn socp_bottom(r: &Row) -> f64 {
+    r.socp_lower_distance.unwrap_or(r.exact_distance)
+}
+
 #[allow(clippy::too_many_arguments)]
 fn draw_table_chart(
     root: &DrawingArea<SVGBackend, Shift>,
@@ -258,7 +264,7 @@ fn draw_table_chart(
     // The band: the L* bracket when every row has it, else the SOCP bracket.
     let band_of = |r: &Row| match r.lstar {
         Some(l) if lstar => (l.lstar_lower_distance, l.lstar_upper_distance),
-        _ => (r.socp_lower_distance, socp_top(r)),
+        _ => (socp_bottom(r), socp_top(r)),
     };
     for (i, (_, pts)) in series.iter().enumerate() {
         let c = colour(i);

@@ -16,7 +16,8 @@
 //! assert_eq!(row.exact_sense, vigil::plane::Sense::Negative);
 //! assert!(row.tightening < 0.5);
 //! let upper = row.socp_upper_distance.expect("a schedule at 64 headings");
-//! assert!(row.socp_lower_distance <= row.exact_distance && row.exact_distance <= upper);
+//! let lower = row.socp_lower_distance.expect("a certified bound far from Vt/Vo = 1");
+//! assert!(lower <= row.exact_distance && row.exact_distance <= upper);
 //! # Ok::<(), vigil::Error>(())
 //! ```
 
@@ -150,27 +151,70 @@ pub struct Evaluation {
 pub const UPPER_UNDETERMINED: &str =
     "undetermined: no schedule met the SOCP's sufficient conditions at this number of headings";
 
-/// The free-space SOCP's answer for one requirement: the certified lower end always; the
+/// Why a row has no SOCP end at all (JSON `socp_lower_reason` and `socp_upper_reason`,
+/// text "none"): the conic solver stopped without an answer in the regime of
+/// [`NEAR_ONE`].
+pub const SOLVER_FAILED: &str =
+    "unavailable: the conic solver gave no usable answer at Vt/Vo this close to 1 (numerical)";
+
+/// How close to 1 Vt/Vo must be (1 − Vt/Vo at most this) for a failure of the conic solver
+/// to be a result ([`SOLVER_FAILED`]) rather than an error.
+///
+/// There, 1 − (Vt/Vo)² is the curvature of every chord cone (`socp::lower`'s rotated cones
+/// are scaled by its square root), so the programmes' data span 1/√(1 − (Vt/Vo)²) ≈ 7·10⁷
+/// at one ulp below 1: Clarabel can stop with DualInfeasible on the lower-bound programme,
+/// which is bounded below by 0 and always feasible, so the status is numerical (found by
+/// the long property run at Vt/Vo = 1 − 2⁻⁵³, N = 32, θ₁ = −68.54°; 1 − 1e-15 fails too,
+/// 1 − 1e-12 gives a bracket), or find the relaxation PrimalInfeasible (`plot bounds
+/// --ratio 0.9999999999999999`). 10⁻⁵ is five times the regime where the upper schedule is
+/// already not found ([`UPPER_UNDETERMINED`]); farther from 1 a solver failure is
+/// unexpected and stays an error (exit 1).
+pub const NEAR_ONE: f64 = 1e-5;
+
+/// The free-space SOCP's answer for one requirement: the certified lower end, and the
 /// verified upper schedule when one meets the sufficient conditions at N headings.
 ///
 /// The relaxation of an unconstrained rotation is always feasible, so the lower end
-/// always exists. The upper programme can fail to find a schedule when Vt/Vo is within
-/// about 2e-6 of 1 (measured at a 90° rotation: 1 − 3e-6 gives a bracket and 1 − 1e-6
+/// exists mathematically. The upper programme can fail to find a schedule when Vt/Vo is
+/// within about 2e-6 of 1 (measured at a 90° rotation: 1 − 3e-6 gives a bracket and 1 − 1e-6
 /// none, at every N from 256 to 4096; the time grows as Lss/(Vo − Vt)): the outcome is then
 /// a result — the exact straight-line distance, which is exact, and the certified lower
-/// bound — with `upper` `None` ([`UPPER_UNDETERMINED`]), not an error.
+/// bound — with `upper` `None` ([`UPPER_UNDETERMINED`]), not an error. Within [`NEAR_ONE`]
+/// of 1 the conic solver itself can stop without an answer: then both ends are `None`,
+/// `failure` says why ([`SOLVER_FAILED`]), and the exact distance is still exact (no
+/// number is derived from the failed run).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FreeSpaceBracket {
-    /// Sense of the upper schedule, or of the lower bound when there is none.
+    /// Sense of the upper schedule, or of the lower bound when there is none (the exact
+    /// minimum's sense when there is neither).
     pub sense: Sense,
     /// Number of heading steps N.
     pub headings: usize,
-    /// Certified lower bound.
-    pub lower: LowerBound,
+    /// Certified lower bound, unless the solver failed (`failure`).
+    pub lower: Option<LowerBound>,
     /// Verified upper schedule, when one was found.
     pub upper: Option<Schedule>,
+    /// The solver's own message when it stopped without an answer (Vt/Vo within
+    /// [`NEAR_ONE`] of 1); `None` otherwise.
+    pub failure: Option<String>,
     /// Wall-clock time of all solves, in seconds.
     pub solve_seconds: f64,
+}
+
+impl FreeSpaceBracket {
+    /// Why the lower end is `None` (absent when there is one).
+    pub fn lower_reason(&self) -> Option<&'static str> {
+        self.lower.is_none().then_some(SOLVER_FAILED)
+    }
+
+    /// Why the upper end is `None` (absent when there is one).
+    pub fn upper_reason(&self) -> Option<&'static str> {
+        match (&self.upper, &self.failure) {
+            (Some(_), _) => None,
+            (None, Some(_)) => Some(SOLVER_FAILED),
+            (None, None) => Some(UPPER_UNDETERMINED),
+        }
+    }
 }
 
 /// One line of an escape-distance table (the CSV columns, in order).
@@ -192,8 +236,13 @@ pub struct Row {
     pub exact_distance: f64,
     /// Sense of the exact minimum.
     pub exact_sense: Sense,
-    /// Certified SOCP lower bound on the escape distance.
-    pub socp_lower_distance: f64,
+    /// Certified SOCP lower bound on the escape distance; `None` (JSON `null`, an empty CSV
+    /// cell) when the conic solver stopped without one, with the reason in
+    /// `socp_lower_reason`.
+    pub socp_lower_distance: Option<f64>,
+    /// Why `socp_lower_distance` is `None` (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub socp_lower_reason: Option<&'static str>,
     /// SOCP upper bound (a verified strategy); `None` (JSON `null`, an empty CSV cell) when
     /// no schedule met the sufficient conditions, with the reason in `socp_upper_reason`.
     pub socp_upper_distance: Option<f64>,
@@ -237,9 +286,10 @@ impl Evaluation {
             paper_distance: self.paper.distance,
             exact_distance: self.exact.distance,
             exact_sense: self.exact.sense,
-            socp_lower_distance: self.socp.lower.distance,
+            socp_lower_distance: self.socp.lower.as_ref().map(|l| l.distance),
+            socp_lower_reason: self.socp.lower_reason(),
             socp_upper_distance: self.socp.upper.as_ref().map(|u| u.distance),
-            socp_upper_reason: self.socp.upper.is_none().then_some(UPPER_UNDETERMINED),
+            socp_upper_reason: self.socp.upper_reason(),
             tightening: tightening(self.exact.distance, self.paper.distance),
             lstar: None,
         }
@@ -269,36 +319,75 @@ pub fn evaluate(input: &RowInput, settings: &SocpSettings) -> Result<Evaluation>
     let t1 = crate::error::require_finite(Parameter::Theta1Deg, input.theta1_deg).map(radians)?;
     let paper = k.paper(t0, t1);
     let exact = k.exact(t0, Goal::Angle(t1));
-    let socp = match socp::free_space(&k, t0, Goal::Angle(t1), exact.sense.into(), settings)? {
-        SocpOutcome::Bracket(b) => FreeSpaceBracket {
-            sense: b.sense,
-            headings: b.headings,
-            lower: b.lower,
-            upper: Some(b.upper),
-            solve_seconds: b.solve_seconds,
-        },
-        SocpOutcome::Undetermined {
-            lower,
-            solve_seconds,
-        } => FreeSpaceBracket {
-            sense: lower.sense,
-            headings: settings.headings,
-            lower,
-            upper: None,
-            solve_seconds,
-        },
-        other => {
-            return Err(Error::Verification(format!(
-                "free-space SOCP gave no bracket ({other}): the relaxation of an unconstrained rotation cannot be infeasible"
-            )))
-        }
-    };
+    let socp = free_space_bracket(&k, input, (t0, t1), exact.sense, settings)?;
     Ok(Evaluation {
         input: *input,
         paper,
         exact,
         socp,
     })
+}
+
+/// The SOCP bracket of [`evaluate`], in the exact minimum's sense `sense`; a solver that
+/// stops without an answer, or reports the relaxation infeasible, within [`NEAR_ONE`] of
+/// Vt/Vo = 1 is a result with both ends `None` ([`FreeSpaceBracket::failure`]).
+///
+/// # Errors
+/// As [`evaluate`].
+fn free_space_bracket(
+    k: &Kinematics,
+    input: &RowInput,
+    (t0, t1): (f64, f64),
+    sense: Sense,
+    settings: &SocpSettings,
+) -> Result<FreeSpaceBracket> {
+    let started = std::time::Instant::now();
+    // Within NEAR_ONE of 1 the solver's failure (or its claim that the always feasible
+    // relaxation is infeasible, which is numerical) is a result with no SOCP end.
+    let near_one = |e: Error| {
+        if 1.0 - input.vt / input.vo > NEAR_ONE {
+            return Err(e);
+        }
+        Ok(FreeSpaceBracket {
+            sense,
+            headings: settings.headings,
+            lower: None,
+            upper: None,
+            failure: Some(e.to_string()),
+            solve_seconds: started.elapsed().as_secs_f64(),
+        })
+    };
+    Ok(
+        match socp::free_space(k, t0, Goal::Angle(t1), sense.into(), settings) {
+            Ok(SocpOutcome::Bracket(b)) => FreeSpaceBracket {
+                sense: b.sense,
+                headings: b.headings,
+                lower: Some(b.lower),
+                upper: Some(b.upper),
+                failure: None,
+                solve_seconds: b.solve_seconds,
+            },
+            Ok(SocpOutcome::Undetermined {
+                lower,
+                solve_seconds,
+            }) => FreeSpaceBracket {
+                sense: lower.sense,
+                headings: settings.headings,
+                lower: Some(lower),
+                upper: None,
+                failure: None,
+                solve_seconds,
+            },
+            Ok(other) => {
+                let e = Error::Verification(format!(
+                "free-space SOCP gave no bracket ({other}): the relaxation of an unconstrained rotation cannot be infeasible"
+            ));
+                near_one(e)?
+            }
+            Err(e @ Error::Solver { .. }) => near_one(e)?,
+            Err(e) => return Err(e),
+        },
+    )
 }
 
 /// Evaluates every input in parallel (rayon), keeping the input order. `progress`, when
@@ -469,16 +558,17 @@ pub fn convergence(
         .iter()
         .zip(headings)
         .map(|(e, &n)| {
-            let upper = e.socp.upper.as_ref().ok_or_else(|| {
-                Error::invalid(
+            let (Some(lower), Some(upper)) = (&e.socp.lower, &e.socp.upper) else {
+                let reason = e.socp.upper_reason().unwrap_or(SOLVER_FAILED);
+                return Err(Error::invalid(
                     Parameter::Vt,
-                    format!("gives no SOCP upper schedule at N = {n} ({UPPER_UNDETERMINED}): a convergence study needs Vt/Vo farther from 1"),
+                    format!("gives no SOCP bracket at N = {n} ({reason}): a convergence study needs Vt/Vo farther from 1"),
                     input.vt,
-                )
-            })?;
+                ));
+            };
             Ok(ConvergencePoint {
                 headings: n,
-                lower_gap: (exact.time - e.socp.lower.time) / exact.time,
+                lower_gap: (exact.time - lower.time) / exact.time,
                 upper_gap: (upper.time - exact.time) / exact.time,
             })
         })

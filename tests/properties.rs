@@ -327,15 +327,16 @@ proptest! {
         let scaled = evaluate(&RowInput { lss: s, ..input }, &settings).unwrap().row();
         // Vt/Vo ≤ 0.95: far from 1, where the upper schedule may be undetermined.
         let upper = |r: &vigil::table::Row| r.socp_upper_distance.expect("an upper schedule");
+        let lower = |r: &vigil::table::Row| r.socp_lower_distance.expect("a certified bound");
         for (a, b) in [
             (row.exact_distance, scaled.exact_distance),
-            (row.socp_lower_distance, scaled.socp_lower_distance),
+            (lower(&row), lower(&scaled)),
             (upper(&row), upper(&scaled)),
         ] {
             prop_assert!(a.is_finite() && b.is_finite());
             prop_assert!((b - a * s).abs() <= 1e-4 * (a * s) + 1e-12 * s, "{} × {} vs {}", a, s, b);
         }
-        prop_assert!(row.socp_lower_distance <= row.exact_distance * (1.0 + 1e-6) + 1e-12);
+        prop_assert!(lower(&row) <= row.exact_distance * (1.0 + 1e-6) + 1e-12);
         prop_assert!(row.exact_distance <= upper(&row) * (1.0 + 1e-6) + 1e-12);
     }
 }

@@ -9,7 +9,7 @@ use super::{human, optional, shown, write_csv, write_json, write_text, Column, R
 use crate::bounds::Rotation;
 use crate::plane::Sense;
 use crate::socp::ScheduleNode;
-use crate::table::{tightening, Evaluation, Row, RowInput, UPPER_UNDETERMINED};
+use crate::table::{tightening, Evaluation, Row, RowInput};
 
 /// The CSV columns of an escape-distance table: the fields of [`Row`], in order, which are
 /// also the keys of its JSON rows.
@@ -22,7 +22,7 @@ pub const TABLE_CSV: &[Column<Row>] = &[
     Column::new("paper_distance", |r| r.paper_distance.to_string()),
     Column::new("exact_distance", |r| r.exact_distance.to_string()),
     Column::new("exact_sense", |r| r.exact_sense.to_string()),
-    Column::new("socp_lower_distance", |r| r.socp_lower_distance.to_string()),
+    Column::new("socp_lower_distance", |r| optional(r.socp_lower_distance)),
     Column::new("socp_upper_distance", |r| optional(r.socp_upper_distance)),
     Column::new("tightening", |r| r.tightening.to_string()),
 ];
@@ -38,7 +38,9 @@ pub const TABLE_TEXT: &[Column<Row>] = &[
     Column::new("L paper", |r| human(r.paper_distance)),
     Column::new("L exact", |r| human(r.exact_distance)),
     Column::new("sense", |r| r.exact_sense.to_string()),
-    Column::new("L socp low", |r| human(r.socp_lower_distance)),
+    Column::new("L socp low", |r| {
+        r.socp_lower_distance.map_or(NONE.into(), human)
+    }),
     Column::new("L socp up", |r| {
         r.socp_upper_distance.map_or(NONE.into(), human)
     }),
@@ -101,6 +103,21 @@ impl Table<'_> {
 impl Report for Table<'_> {
     fn text(&self, out: &mut dyn Write) -> io::Result<()> {
         write_text(out, &self.columns(TABLE_TEXT, LSTAR_TEXT), self.0)?;
+        // Each reason for a "none" once, in the order met.
+        let mut reasons: Vec<&str> = Vec::new();
+        for r in self.0 {
+            for reason in [r.socp_lower_reason, r.socp_upper_reason]
+                .into_iter()
+                .flatten()
+            {
+                if !reasons.contains(&reason) {
+                    reasons.push(reason);
+                }
+            }
+        }
+        for reason in reasons {
+            writeln!(out, "{NONE}: {reason}")?;
+        }
         if self.0.first().is_some_and(|r| r.lstar.is_some()) {
             writeln!(
                 out,
@@ -134,8 +151,12 @@ pub const BOUND_CSV: &[Column<Evaluation>] = &[
     Column::new("exact_sense", |e| e.exact.sense.to_string()),
     Column::new("socp_sense", |e| e.socp.sense.to_string()),
     Column::new("socp_headings", |e| e.socp.headings.to_string()),
-    Column::new("socp_lower_time", |e| e.socp.lower.time.to_string()),
-    Column::new("socp_lower_distance", |e| e.socp.lower.distance.to_string()),
+    Column::new("socp_lower_time", |e| {
+        optional(e.socp.lower.as_ref().map(|l| l.time))
+    }),
+    Column::new("socp_lower_distance", |e| {
+        optional(e.socp.lower.as_ref().map(|l| l.distance))
+    }),
     Column::new("socp_upper_time", |e| {
         optional(e.socp.upper.as_ref().map(|u| u.time))
     }),
@@ -147,11 +168,11 @@ pub const BOUND_CSV: &[Column<Evaluation>] = &[
     }),
 ];
 
-/// What the text shows for an SOCP upper end that does not exist.
+/// What the text shows for an SOCP end that does not exist.
 const NONE: &str = "none";
 
 /// One line of `vigil bound`'s text table: a method, its sense, rotation, time and distance
-/// (`None` for an SOCP upper end that was not found).
+/// (`None` for an SOCP end that was not found).
 struct Method {
     name: &'static str,
     sense: Sense,
@@ -204,11 +225,14 @@ struct SocpJson<'a> {
     solve_seconds: f64,
 }
 
-/// The lower end of the bracket.
+/// The lower end of the bracket; `null` time and distance with `reason` when the solver
+/// stopped without a certificate.
 #[derive(Serialize)]
 struct End {
-    time: f64,
-    distance: f64,
+    time: Option<f64>,
+    distance: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<&'static str>,
 }
 
 /// The upper end of the bracket, with the schedule's nodes when asked for; `null` times
@@ -251,11 +275,15 @@ impl Report for Bound<'_> {
             time,
             distance,
         };
-        let (lower, upper) = (&e.socp.lower, e.socp.upper.as_ref());
+        let (lower, upper) = (e.socp.lower.as_ref(), e.socp.upper.as_ref());
         let methods = [
             method("paper", &e.paper),
             method("exact", &e.exact),
-            socp("socp lower", Some(lower.time), Some(lower.distance)),
+            socp(
+                "socp lower",
+                lower.map(|l| l.time),
+                lower.map(|l| l.distance),
+            ),
             socp(
                 "socp upper",
                 upper.map(|u| u.time),
@@ -263,10 +291,10 @@ impl Report for Bound<'_> {
             ),
         ];
         write_text(out, METHOD_TEXT, &methods)?;
-        let gap = match upper {
-            None => format!("none ({UPPER_UNDETERMINED})"),
-            Some(u) if e.exact.time > 0.0 => human((u.time - lower.time) / e.exact.time),
-            Some(_) => "0".to_string(),
+        let gap = match (lower, upper, e.socp.upper_reason()) {
+            (Some(l), Some(u), _) if e.exact.time > 0.0 => human((u.time - l.time) / e.exact.time),
+            (Some(_), Some(_), _) => "0".to_string(),
+            (_, _, reason) => format!("none ({})", reason.unwrap_or_default()),
         };
         writeln!(
             out,
@@ -287,7 +315,7 @@ impl Report for Bound<'_> {
 
     fn json(&self, out: &mut dyn Write) -> io::Result<()> {
         let e = self.evaluation;
-        let (lower, upper) = (&e.socp.lower, e.socp.upper.as_ref());
+        let (lower, upper) = (e.socp.lower.as_ref(), e.socp.upper.as_ref());
         let doc = BoundJson {
             input: &e.input,
             paper: &e.paper,
@@ -296,13 +324,14 @@ impl Report for Bound<'_> {
                 sense: e.socp.sense,
                 headings: e.socp.headings,
                 lower: End {
-                    time: lower.time,
-                    distance: lower.distance,
+                    time: lower.map(|l| l.time),
+                    distance: lower.map(|l| l.distance),
+                    reason: e.socp.lower_reason(),
                 },
                 upper: UpperEnd {
                     time: upper.map(|u| u.time),
                     distance: upper.map(|u| u.distance),
-                    reason: upper.is_none().then_some(UPPER_UNDETERMINED),
+                    reason: e.socp.upper_reason(),
                     nodes: upper.filter(|_| self.schedule).map(|u| u.nodes.as_slice()),
                 },
                 solve_seconds: e.socp.solve_seconds,

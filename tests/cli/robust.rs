@@ -858,3 +858,129 @@ fn scale_numbers(line: &str, s: f64) -> String {
     out.pop();
     out
 }
+
+/// The fast straight-line rotation 0 → −x (negative sense, Vo = Lss = 1) at Vt next to 1:
+/// Vt · ½ ln(sec x + tan x), the limit Vt → 1 of the time (at Vt = Vo the rate is
+/// 2 cos θ), with an error O(1 − Vt) relative: independent of vigil's elliptic integrals
+/// and quadrature.
+fn fast_distance_limit(vt: f64, x_deg: f64) -> f64 {
+    let x = x_deg.to_radians();
+    vt * 0.5 * (1.0 / x.cos() + x.tan()).ln()
+}
+
+#[test]
+fn a_speed_ratio_one_ulp_below_one_gives_the_exact_distance_and_says_what_the_socp_gave() {
+    // The long property run's minimal case (seed 20261221): exit 1, "conic solver failed
+    // (lower-bound SOCP): status DualInfeasible"; and its closed form gave 2.5 for the
+    // true 0.8318 (the terms cancel as Vt/Vo → 1). Its neighbours 1 − 2⁻⁵², 1 − 1e-15 and
+    // 1 − 1e-12 too (the closed form was 1.125, 0.944, 0.83196).
+    let theta1 = "-68.54290317287374";
+    for vt in [
+        "0.9999999999999999",
+        "0.9999999999999998",
+        "0.999999999999999",
+        "0.999999999999",
+    ] {
+        let args = [
+            "bound",
+            "--headings",
+            "32",
+            "--vt",
+            vt,
+            "--vo",
+            "1",
+            "--lss",
+            "1",
+            "--theta0-deg",
+            "0",
+            "--theta1-deg",
+            theta1,
+            "--format",
+            "json",
+        ];
+        let doc: serde_json::Value = serde_json::from_str(&finite(&args)).unwrap();
+        let exact = doc["exact"]["distance"].as_f64().unwrap();
+        let want = fast_distance_limit(vt.parse().unwrap(), 68.54290317287374);
+        assert!(
+            (exact - want).abs() <= 1e-10 * want,
+            "{vt}: {exact} vs {want}"
+        );
+        // Each SOCP end is a number on the right side of the exact distance, or null with
+        // its reason.
+        let socp = &doc["socp"];
+        let (lower, upper) = (&socp["lower"], &socp["upper"]);
+        match lower["distance"].as_f64() {
+            Some(l) => assert!(l <= exact * (1.0 + 1e-9), "{vt}: {socp}"),
+            None => assert!(lower["reason"].as_str().unwrap().starts_with("unavailable")),
+        }
+        match upper["distance"].as_f64() {
+            Some(u) => assert!(u >= exact * (1.0 - 1e-9), "{vt}: {socp}"),
+            None => assert!(upper["reason"].is_string(), "{vt}: {socp}"),
+        }
+        // table: JSON null with the reason, an empty CSV cell, "none" in the text.
+        let table = |format: &str| {
+            finite(&[
+                "table",
+                "--no-game",
+                "--headings",
+                "32",
+                "--vt",
+                vt,
+                "--vo",
+                "1",
+                "--lss",
+                "1",
+                "--theta0-deg",
+                "0",
+                "--theta1-deg",
+                theta1,
+                "--format",
+                format,
+            ])
+        };
+        let rows: serde_json::Value = serde_json::from_str(&table("json")).unwrap();
+        let row = &rows[0];
+        assert_eq!(row["exact_distance"].as_f64(), Some(exact), "{row}");
+        assert_eq!(row["socp_lower_distance"], lower["distance"], "{row}");
+        assert_eq!(row["socp_lower_reason"], lower["reason"], "{row}");
+        let csv = table("csv");
+        let cells: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+        let lower_cell = lower["distance"]
+            .as_f64()
+            .map_or(String::new(), |l| l.to_string());
+        assert_eq!(cells[8], lower_cell, "{csv}");
+        if lower["distance"].is_null() {
+            assert!(table("table").contains("none: unavailable"), "{vt}");
+        }
+    }
+    // The case itself has no certified lower end from the solver (were one found, it would
+    // be checked above): today it is null with its reason.
+    let out = finite(&[
+        "bound",
+        "--headings",
+        "32",
+        "--vt",
+        "0.9999999999999999",
+        "--vo",
+        "1",
+        "--lss",
+        "1",
+        "--theta0-deg",
+        "0",
+        "--theta1-deg",
+        theta1,
+    ]);
+    assert!(out.contains("none (unavailable"), "{out}");
+    // plot bounds at one ulp below 1 (it exited 1: the relaxation "infeasible").
+    let svg = std::env::temp_dir().join(format!("vigil-robust-ulp-{}.svg", std::process::id()));
+    let svg = svg.to_str().unwrap();
+    finite(&[
+        "plot",
+        "bounds",
+        "--ratio",
+        "0.9999999999999999",
+        "--out",
+        svg,
+    ]);
+    fs::remove_file(svg).ok();
+}
