@@ -139,7 +139,7 @@ mod tests {
     fn split_route_matches_the_closed_form_where_it_holds() {
         for ratio in [0.3, 0.9, 0.99] {
             let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
-            for a in [-3.0, -1.5707963267948966, -0.4, 0.0, 1.0, 2.5, 3.1] {
+            for a in [-3.0, -FRAC_PI_2, -0.4, 0.0, 1.0, 2.5, 3.1] {
                 for delta in [0.07, 0.5, 1.3, 3.0, 4.7, 6.5, 20.0] {
                     for sense in [Sense::Positive, Sense::Negative] {
                         let closed = k.closed_time(a, delta, sense);
@@ -187,7 +187,7 @@ mod tests {
         let got = k.time(-FRAC_PI_2, PI, Sense::Positive);
         assert!((got - want).abs() <= 1e-13 * want, "{got} vs {want}");
         let paper = k.time(0.0, 291.45709682712624_f64.to_radians(), Sense::Positive);
-        let want = 9_631_472_528_093_498.1357;
+        let want = 9_631_472_528_093_498.135_7;
         assert!((paper - want).abs() <= 1e-13 * want, "{paper} vs {want}");
     }
 
