@@ -2,11 +2,13 @@
 //! docs/game.md: `cargo run --release --example widths [RATIO ...]` (default: 0.25, 0.5,
 //! 0.75, 0.9). Δ is the positive-sense rotation θ₁ − θ₀; Δ ∈ (0°, 180°] over every θ₀
 //! covers every requirement (the mirror x ↦ −x maps (θ₀, Δ) to (180° − θ₀, 360° − Δ)).
+//! The reactive bound may react a second time where one reaction leaves a width above
+//! 1e-3 (`ReactiveSettings::reactions` = 1; `vigil table` keeps one, for time).
 
 use std::time::Instant;
 
 use vigil::bounds::Kinematics;
-use vigil::game::{BracketSettings, BracketTable};
+use vigil::game::{BracketSettings, BracketTable, ReactiveSettings};
 
 const THETA0_DEG: [f64; 8] = [-135.0, -90.0, -45.0, 0.0, 45.0, 90.0, 135.0, 180.0];
 const DELTA_DEG: [f64; 6] = [30.0, 60.0, 90.0, 120.0, 150.0, 180.0];
@@ -22,7 +24,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for ratio in ratios {
         let start = Instant::now();
         let k = Kinematics::from_ratio(ratio, 1.0, 1.0)?;
-        let table = BracketTable::new(&k, &BracketSettings::default())?;
+        let settings = BracketSettings {
+            reactive: ReactiveSettings {
+                reactions: 1,
+                ..ReactiveSettings::default()
+            },
+            ..BracketSettings::default()
+        };
+        let table = BracketTable::new(&k, &settings)?;
         let head: Vec<String> = DELTA_DEG.iter().map(|d| format!("Δ = {d}°")).collect();
         println!("\nVt/Vo = {ratio}\n\n| θ₀ | {} |", head.join(" | "));
         println!("|---|{}", "---|".repeat(DELTA_DEG.len()));

@@ -59,6 +59,21 @@ pub struct ReactiveSettings {
     pub blends: usize,
     /// Bisection steps on D (default 10).
     pub bisection: usize,
+    /// Further reactions inside phase 2 (default 0; `vigil table` uses the default): a smallest piece that no path wins
+    /// may run an intermediate path and read the rod again, up to this many times. The
+    /// search with r + 1 reactions runs only where the one with r leaves a relative width
+    /// (ceiling − bound)/ceiling above `again_above`, from that bound up.
+    pub reactions: usize,
+    /// See `reactions` (default 1e-3, the goal of issue 14).
+    pub again_above: f64,
+    /// Halvings of the interval after an inner reaction (default 3).
+    pub inner_depth: usize,
+    /// Straight inner runs: headings spread evenly over ±90° about the chord to E
+    /// (default 5: every 45°) × lengths (i/n)·`longest` of the chord, i = 1…n (default 2).
+    pub inner_runs: [usize; 2],
+    /// Curved inner runs: the first i of n legs of the threatening sense's fixed-sense
+    /// path to E, i = 1…n − 1 (default 16; 0 or 1: none).
+    pub inner_prefixes: usize,
     /// Relative time margin of every win (default 1e-4, as the antagonistic search).
     pub margin: f64,
 }
@@ -74,6 +89,11 @@ impl Default for ReactiveSettings {
             prefixes: 32,
             blends: 8,
             bisection: 10,
+            reactions: 0,
+            again_above: 1e-3,
+            inner_depth: 3,
+            inner_runs: [5, 2],
+            inner_prefixes: 16,
             margin: 1e-4,
         }
     }
@@ -83,14 +103,15 @@ impl ReactiveSettings {
     /// Checks the settings.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a depth above 16, stages, headings, durations or
-    /// blends outside 1…1024, or a margin outside [0, 1).
+    /// [`Error::InvalidParameter`] for a depth above 16, more than 4 reactions, stages,
+    /// headings, durations, blends or inner runs outside 1…1024, more than 1024 prefixes,
+    /// a negative or NaN `again_above`, or a margin outside [0, 1).
     pub fn validate(&self) -> Result<()> {
-        if self.depth > 16 {
+        if self.depth > 16 || self.inner_depth > 16 || self.reactions > 4 {
             return Err(Error::invalid(
                 Parameter::Pieces,
-                "depth must be at most 16",
-                self.depth,
+                "depths must be at most 16 and reactions at most 4",
+                self.depth.max(self.inner_depth).max(self.reactions),
             ));
         }
         for (p, n) in [
@@ -98,6 +119,8 @@ impl ReactiveSettings {
             (Parameter::Pieces, self.headings),
             (Parameter::Pieces, self.durations),
             (Parameter::Pieces, self.blends),
+            (Parameter::Pieces, self.inner_runs[0]),
+            (Parameter::Pieces, self.inner_runs[1]),
         ] {
             if n == 0 || n > 1024 {
                 return Err(Error::invalid(p, "must be between 1 and 1024", n));
@@ -110,11 +133,18 @@ impl ReactiveSettings {
                 self.longest,
             ));
         }
-        if self.prefixes > 1024 {
+        if self.prefixes.max(self.inner_prefixes) > 1024 {
             return Err(Error::invalid(
                 Parameter::Pieces,
                 "at most 1024 prefixes",
-                self.prefixes,
+                self.prefixes.max(self.inner_prefixes),
+            ));
+        }
+        if self.again_above.is_nan() || self.again_above < 0.0 {
+            return Err(Error::invalid(
+                Parameter::Pieces,
+                "the width above which to react again must be at least 0",
+                self.again_above,
             ));
         }
         if !(0.0..1.0).contains(&self.margin) {
@@ -133,8 +163,13 @@ impl ReactiveSettings {
 pub struct Piece {
     /// Rod angles [a, b] (radians, in the frame where E lies on +y from the start).
     pub rod: [f64; 2],
-    /// Vertices of the phase-2 path, from the phase-1 end to E (caller's units).
+    /// Vertices of the target's run for this piece, from the previous run's end
+    /// (caller's units): to E when `then` is empty, otherwise an intermediate run after
+    /// which the target reads the rod again.
     pub path: Vec<[f64; 2]>,
+    /// The pieces of the reaction at the end of `path` (empty: `path` ends at E), in
+    /// order of rod angle, covering the angles reachable from [a, b] during it.
+    pub then: Vec<Piece>,
 }
 
 /// A verified two-phase target strategy.
@@ -235,10 +270,22 @@ impl ReactiveSolver {
             phi0: theta0,
             goal,
             curves: Vec::new(),
+            reactions: 0,
         };
         game.curves = game.curves();
-        let (lo, hi) = (floor / self.lss, ceiling / self.lss);
-        Ok(game.search(lo, hi).map(|w| self.scaled(&w)))
+        let (mut lo, hi) = (floor / self.lss, ceiling / self.lss);
+        let mut best = None;
+        for reactions in 0..=self.settings.reactions {
+            if reactions > 0 && hi - lo <= self.settings.again_above * hi {
+                break;
+            }
+            game.reactions = reactions;
+            if let Some(w) = game.search(lo, hi) {
+                lo = w.distance;
+                best = Some(w);
+            }
+        }
+        Ok(best.map(|w| self.scaled(&w)))
     }
 
     /// A unit-scale win in the caller's units.
@@ -249,16 +296,21 @@ impl ReactiveSolver {
             heading: w.stages[0].heading,
             duration: w.stages.iter().map(|t| t.duration).sum::<f64>() * self.time_unit,
             phase1: w.phase1.iter().map(|q| [q[0] * s, q[1] * s]).collect(),
-            pieces: w
-                .pieces
-                .iter()
-                .map(|p| Piece {
-                    rod: p.rod,
-                    path: p.path.iter().map(|q| [q[0] * s, q[1] * s]).collect(),
-                })
-                .collect(),
+            pieces: scaled_pieces(&w.pieces, s),
         }
     }
+}
+
+/// Pieces (and their reactions) with every vertex multiplied by `s`.
+fn scaled_pieces(pieces: &[Piece], s: f64) -> Vec<Piece> {
+    pieces
+        .iter()
+        .map(|p| Piece {
+            rod: p.rod,
+            path: p.path.iter().map(|q| [q[0] * s, q[1] * s]).collect(),
+            then: scaled_pieces(&p.then, s),
+        })
+        .collect()
 }
 
 /// Relative difference of the two senses' fixed-sense distances below which no curved
@@ -284,6 +336,8 @@ struct Game<'a> {
     /// The curved phase-1 candidates: at most one fixed-sense optimal path from the start,
     /// scaled to end at (0, 1), resampled to `prefixes` legs.
     curves: Vec<Vec<Vec2>>,
+    /// Further reactions allowed inside phase 2.
+    reactions: usize,
 }
 
 /// A phase-1 configuration: a straight run (heading relative to +y, fraction of D/Vt) or
@@ -361,24 +415,32 @@ impl Game<'_> {
             .unwrap_or_default()
     }
 
-    /// Phase-1 configurations: the straight runs, then the curved prefixes.
-    fn configs(&self) -> Vec<Phase1> {
-        let s = self.settings();
-        let headings: Vec<f64> = (0..s.headings)
-            .map(|i| match s.headings {
+    /// The straight runs' (heading about the chord, fraction of its length) pairs:
+    /// `headings` spread over ±90°, `durations` fractions up to `longest`.
+    fn straight_configs(&self, headings: usize, durations: usize) -> Vec<(f64, f64)> {
+        let longest = self.settings().longest;
+        let headings: Vec<f64> = (0..headings)
+            .map(|i| match headings {
                 1 => 0.0,
                 n => -FRAC_PI_2 + std::f64::consts::PI * i as f64 / (n - 1) as f64,
             })
             .collect();
-        let mut out = Vec::new();
-        for j in 1..=s.durations {
-            for &h in &headings {
-                out.push(Phase1::Straight(
-                    h,
-                    s.longest * j as f64 / s.durations as f64,
-                ));
-            }
-        }
+        (1..=durations)
+            .flat_map(|j| {
+                let frac = longest * j as f64 / durations as f64;
+                headings.iter().map(move |&h| (h, frac))
+            })
+            .collect()
+    }
+
+    /// Phase-1 configurations: the straight runs, then the curved prefixes.
+    fn configs(&self) -> Vec<Phase1> {
+        let s = self.settings();
+        let mut out: Vec<Phase1> = self
+            .straight_configs(s.headings, s.durations)
+            .into_iter()
+            .map(|(h, frac)| Phase1::Straight(h, frac))
+            .collect();
         for curve in 0..self.curves.len() {
             for legs in 1..s.prefixes {
                 out.push(Phase1::Prefix { curve, legs });
@@ -402,72 +464,158 @@ impl Game<'_> {
     /// The two-phase strategy with phase-1 configuration `config` from distance `d`, if
     /// every piece is won.
     fn at(&self, d: f64, index: usize, config: Phase1) -> Option<Win> {
-        let k = self.k();
         let run = self.phase1(d, config);
-        let phase1 = stages(&run, k.vt());
-        if phase1.is_empty() {
-            return None;
-        }
-        let (lo, hi) = self.interval(&phase1)?;
-        let x1 = run[run.len() - 1];
         let e = Vec2::new(0.0, d);
-        if (e - x1).norm() <= 1e-12 * d {
-            return None;
-        }
-        // Necessary: the observer that turned to an extreme and keeps turning that way
-        // at the maximal rate is beaten by no path from beyond its fixed-sense distance.
-        let chord = e - x1;
-        let rot = chord.y.atan2(chord.x) - FRAC_PI_2;
-        let pos = self
-            .solver
-            .positive
-            .distance(hi - rot, self.goal.delta_from(hi, Sense::Positive));
-        let neg = self
-            .solver
-            .negative
-            .distance(lo - rot, self.goal.delta_from(lo, Sense::Negative));
-        if pos.ok()? <= chord.norm() || neg.ok()? <= chord.norm() {
-            return None;
-        }
-        let pieces = self.cover(x1, e, lo, hi, self.settings().depth)?;
+        let depth = self.settings().depth;
+        let pieces = self.after(&run, e, self.phi0, self.phi0, depth, self.reactions)?;
         Some(Win {
             distance: d,
-            stages: phase1,
+            stages: stages(&run, self.k().vt()),
             phase1: vertices(&run),
             config: index,
             pieces,
         })
     }
 
-    /// Pieces covering [a, b], each won by one phase-2 path: [a, b] itself, or else its
-    /// two halves, down to `depth` more halvings.
-    fn cover(&self, x1: Vec2, e: Vec2, a: f64, b: f64, depth: usize) -> Option<Vec<Piece>> {
-        if let Some(path) = self.piece(x1, e, a, b) {
-            return Some(vec![Piece { rod: [a, b], path }]);
-        }
-        if depth == 0 {
+    /// The pieces that win after the target runs `run` towards `e` with the rod anywhere
+    /// in [a, b] at its start: the reachable interval after it, covered with `depth`
+    /// halvings and `reactions` further reactions; `None` when an extreme rotation
+    /// reaches the goal during the run or some piece is not won.
+    fn after(
+        &self,
+        run: &[Vec2],
+        e: Vec2,
+        a: f64,
+        b: f64,
+        depth: usize,
+        reactions: usize,
+    ) -> Option<Vec<Piece>> {
+        let stages = stages(run, self.k().vt());
+        if stages.is_empty() {
             return None;
         }
+        let (lo, hi) = self.interval(a, b, &stages)?;
+        let x1 = run[run.len() - 1];
+        if (e - x1).norm() <= 1e-12 * e.norm() {
+            return None;
+        }
+        // Necessary: the observer that turned to an extreme and keeps turning that way
+        // at the maximal rate is beaten by no target from beyond its fixed-sense distance.
+        if !self.feasible(x1, e, lo, hi) {
+            return None;
+        }
+        self.cover(x1, e, lo, hi, depth, reactions)
+    }
+
+    /// False when a maximal-rate observer of one sense, from b (positive) or a
+    /// (negative), holds the target at `x1` from reaching `e` whatever it does.
+    fn feasible(&self, x1: Vec2, e: Vec2, a: f64, b: f64) -> bool {
+        let chord = e - x1;
+        let rot = chord.y.atan2(chord.x) - FRAC_PI_2;
+        let pos = self
+            .solver
+            .positive
+            .distance(b - rot, self.goal.delta_from(b, Sense::Positive));
+        let neg = self
+            .solver
+            .negative
+            .distance(a - rot, self.goal.delta_from(a, Sense::Negative));
+        matches!((pos, neg), (Ok(p), Ok(n)) if p > chord.norm() && n > chord.norm())
+    }
+
+    /// Pieces covering [a, b], each won by one phase-2 path: [a, b] itself, or else its
+    /// two halves, down to `depth` more halvings; a smallest piece that no path wins may
+    /// react once more (if `reactions` > 0).
+    fn cover(
+        &self,
+        x1: Vec2,
+        e: Vec2,
+        a: f64,
+        b: f64,
+        depth: usize,
+        reactions: usize,
+    ) -> Option<Vec<Piece>> {
+        if let Some(path) = self.piece(x1, e, a, b) {
+            let then = Vec::new();
+            return Some(vec![Piece {
+                rod: [a, b],
+                path,
+                then,
+            }]);
+        }
+        if depth == 0 {
+            return (reactions > 0)
+                .then(|| self.react(x1, e, a, b, reactions - 1))
+                .flatten()
+                .map(|p| vec![p]);
+        }
         let mid = 0.5 * (a + b);
-        let mut left = self.cover(x1, e, a, mid, depth - 1)?;
-        left.extend(self.cover(x1, e, mid, b, depth - 1)?);
+        let mut left = self.cover(x1, e, a, mid, depth - 1, reactions)?;
+        left.extend(self.cover(x1, e, mid, b, depth - 1, reactions)?);
         Some(left)
     }
 
-    /// [φ⁻, φ⁺] after the phase-1 stages (rounded outwards by the closed forms), or `None`
-    /// when an extreme rotation reaches the goal during them.
-    fn interval(&self, phase1: &[Stage]) -> Option<(f64, f64)> {
+    /// A reaction from `x1` with the rod in [a, b]: an intermediate run (straight, or a
+    /// prefix of the threatening sense's fixed-sense path to `e`) after which every
+    /// piece of the reachable interval is won.
+    fn react(&self, x1: Vec2, e: Vec2, a: f64, b: f64, reactions: usize) -> Option<Piece> {
+        let depth = self.settings().inner_depth;
+        self.runs(x1, e, a, b).into_iter().find_map(|run| {
+            let then = self.after(&run, e, a, b, depth, reactions)?;
+            Some(Piece {
+                rod: [a, b],
+                path: vertices(&run),
+                then,
+            })
+        })
+    }
+
+    /// Candidate intermediate runs from `x1` towards `e` with the rod in [a, b]: straight
+    /// runs (`inner_runs`: headings about the chord, fractions of its length),
+    /// then the prefixes of the fixed-sense optimal path of the sense that threatens more.
+    fn runs(&self, x1: Vec2, e: Vec2, a: f64, b: f64) -> Vec<Vec<Vec2>> {
+        let s = self.settings();
+        let chord = e - x1;
+        let (len, rot) = (chord.norm(), chord.y.atan2(chord.x) - FRAC_PI_2);
+        let [headings, durations] = s.inner_runs;
+        let mut out: Vec<Vec<Vec2>> = self
+            .straight_configs(headings, durations)
+            .into_iter()
+            .map(|(h, frac)| vec![x1, x1 + unit(FRAC_PI_2 + rot + h) * (frac * len)])
+            .collect();
+        if s.inner_prefixes >= 2 {
+            let up = self.goal.delta_from(b, Sense::Positive);
+            let down = self.goal.delta_from(a, Sense::Negative);
+            let pos = self.solver.positive.distance(b - rot, up).ok();
+            let neg = self.solver.negative.distance(a - rot, down).ok();
+            let fs = match (pos, neg) {
+                (Some(p), Some(n)) if p <= n => self.solver.positive.solve(b - rot, up).ok(),
+                (Some(_), Some(_)) => self.solver.negative.solve(a - rot, down).ok(),
+                _ => None,
+            };
+            if let Some(curve) = fs.and_then(|fs| placed(&fs.path, x1, e)) {
+                let curve = resample(&curve, s.inner_prefixes);
+                out.extend((1..s.inner_prefixes).map(|legs| curve[..=legs].to_vec()));
+            }
+        }
+        out
+    }
+
+    /// [φ⁻, φ⁺] after the stages from the rod anywhere in [a, b] (φ⁻ from a, φ⁺ from b,
+    /// rounded outwards by the closed forms), or `None` when an extreme rotation reaches
+    /// the goal during them.
+    fn interval(&self, a: f64, b: f64, stages: &[Stage]) -> Option<(f64, f64)> {
         let k = self.k();
-        let turned = |sense: Sense| {
-            let delta = self.goal.delta_from(self.phi0, sense);
-            match advance(k, self.phi0, delta, phase1, sense) {
+        let turned = |phi: f64, sense: Sense| {
+            let delta = self.goal.delta_from(phi, sense);
+            match advance(k, phi, delta, stages, sense) {
                 Progress::Turning(t) if t < delta => Some(t),
                 _ => None,
             }
         };
-        let up = turned(Sense::Positive)?;
-        let down = turned(Sense::Negative)?;
-        Some((self.phi0 - down, self.phi0 + up))
+        let up = turned(b, Sense::Positive)?;
+        let down = turned(a, Sense::Negative)?;
+        Some((a - down, b + up))
     }
 
     /// A phase-2 polyline from `x1` to `e` that beats the clairvoyant observer from every
@@ -626,7 +774,11 @@ mod tests {
             .unwrap()
             .bracket(t0, t0 + d)
             .unwrap();
-        let solver = ReactiveSolver::new(k, &ReactiveSettings::default()).unwrap();
+        let once = ReactiveSettings {
+            reactions: 0,
+            ..ReactiveSettings::default()
+        };
+        let solver = ReactiveSolver::new(k, &once).unwrap();
         let r = solver.lower(t0, d, 0.0, b.lower, b.upper.distance).unwrap();
         (b.lower, b.upper.distance, r)
     }
@@ -673,41 +825,64 @@ mod tests {
                 "{open} {upper} {r:?}"
             );
             assert!(!curved || r.phase1.len() > 2, "{:?}", r.phase1);
-            brute_force(&k, t0, t0 + d, &r);
+            brute_force(&k, t0, t0 + d, &r, 80);
         }
     }
 
     /// The checks of [`every_sampled_observer_is_too_late`] on one strategy.
-    fn brute_force(k: &Kinematics, t0: f64, goal: f64, r: &Reactive) {
+    fn brute_force(k: &Kinematics, t0: f64, goal: f64, r: &Reactive, samples: usize) {
         let end = r.phase1[r.phase1.len() - 1];
-        let x1 = Vec2::new(end[0], end[1]);
         let (hi, _) = rk4(k, t0, &r.phase1, Sense::Positive);
         let (lo, _) = rk4(k, t0, &r.phase1, Sense::Negative);
         assert!(
             hi < goal && lo > goal - TAU,
             "goal reached in phase 1: {lo} {hi}"
         );
-        let (first, last) = (&r.pieces[0], &r.pieces[r.pieces.len() - 1]);
+        let e = [0.0, r.lower];
+        node(k, goal, end, e, &r.pieces, lo, hi, samples);
+    }
+
+    /// One reaction, checked by brute force: the pieces are contiguous, cover the RK4
+    /// interval [lo, hi] (to 1e-9), start at `x1`; from `samples` + 1 rod angles spread
+    /// over it, a final piece's maximal-rate rotations of both senses (RK4) are short of
+    /// the goal when the target reaches `e`, and a reacting piece's are short of it at the
+    /// end of its run, whose own interval (from that angle) is checked in turn from 5
+    /// rod angles.
+    #[allow(clippy::too_many_arguments)]
+    fn node(
+        k: &Kinematics,
+        goal: f64,
+        x1: [f64; 2],
+        e: [f64; 2],
+        pieces: &[Piece],
+        lo: f64,
+        hi: f64,
+        samples: usize,
+    ) {
+        let (first, last) = (&pieces[0], &pieces[pieces.len() - 1]);
         assert!(
             first.rod[0] <= lo + 1e-9 && last.rod[1] >= hi - 1e-9,
             "{lo} {hi} {:?} {:?}",
             first.rod,
             last.rod
         );
-        for w in r.pieces.windows(2) {
+        for w in pieces.windows(2) {
             assert_eq!(w[0].rod[1], w[1].rod[0]);
         }
-        for p in &r.pieces {
-            let (s, e) = (p.path[0], p.path[p.path.len() - 1]);
-            assert!((s[0] - x1.x).abs() + (s[1] - x1.y).abs() < 1e-9 * r.lower);
-            assert!(e[0].abs() + (e[1] - r.lower).abs() < 1e-9 * r.lower);
+        let scale = e[0].abs() + e[1].abs();
+        for p in pieces {
+            let s = p.path[0];
+            assert!((s[0] - x1[0]).abs() + (s[1] - x1[1]).abs() < 1e-9 * scale);
+            if p.then.is_empty() {
+                let f = p.path[p.path.len() - 1];
+                assert!((f[0] - e[0]).abs() + (f[1] - e[1]).abs() < 1e-9 * scale);
+            }
         }
         // Within 1e-9 of the RK4 extremes (checked above), inside the pieces' span.
         let (lo, hi) = (lo.max(first.rod[0]), hi.min(last.rod[1]));
-        for i in 0..=80 {
-            let phi = lo + (hi - lo) * i as f64 / 80.0;
-            let p = r
-                .pieces
+        for i in 0..=samples {
+            let phi = lo + (hi - lo) * i as f64 / samples as f64;
+            let p = pieces
                 .iter()
                 .find(|p| p.rod[0] <= phi && phi <= p.rod[1])
                 .expect("covered");
@@ -716,7 +891,55 @@ mod tests {
             let at = format!("start {phi}, piece {:?}, arrival {arrival}", p.rod);
             assert!(up < goal - 1e-6, "positive reaches the goal: {up} {at}");
             assert!(down > goal - TAU + 1e-6, "negative reaches it: {down} {at}");
+            if !p.then.is_empty() {
+                let end = p.path[p.path.len() - 1];
+                node(k, goal, end, e, &p.then, down, up, 4);
+            }
         }
+    }
+
+    /// A target that reacts twice, at Vt/Vo = 0.9, θ₀ = 135°, Δ = 120° in units where
+    /// Vo = 1.3, Lss = 0.7 (a short search: 2 bisection steps up from the open-loop
+    /// bound). The bound rises by more than 5 % above the open-loop one, stays below the
+    /// upper end, uses a second reaction, and passes the brute force above, reactions
+    /// included; the one-reaction search (default settings) wins nothing at that D.
+    #[test]
+    fn a_second_reaction_passes_the_brute_force() {
+        let k = Kinematics::new(0.9 * 1.3, 1.3, 0.7).unwrap();
+        let (t0, d) = (135f64.to_radians(), 120f64.to_radians());
+        let open = BracketSettings {
+            reactive_above: f64::INFINITY,
+            ..BracketSettings::default()
+        };
+        let b = BracketTable::new(&k, &open).unwrap().bracket(t0, t0 + d);
+        let (floor, upper) = b.map(|b| (b.lower, b.upper.distance)).unwrap();
+        let twice = ReactiveSettings {
+            reactions: 1,
+            bisection: 2,
+            ..ReactiveSettings::default()
+        };
+        let solver = ReactiveSolver::new(&k, &twice).unwrap();
+        let r = solver.lower(t0, d, 0.0, floor, upper).unwrap();
+        let r = r.expect("a second reaction beats the open loop here");
+        assert!(
+            r.lower > 1.05 * floor && r.lower < upper,
+            "{floor} {upper} {r:?}"
+        );
+        assert!(has_reaction(&r.pieces), "{r:?}");
+        brute_force(&k, t0, t0 + d, &r, 40);
+        let once = ReactiveSettings {
+            bisection: 1,
+            reactions: 0,
+            ..ReactiveSettings::default()
+        };
+        let solver = ReactiveSolver::new(&k, &once).unwrap();
+        let at = solver.lower(t0, d, 0.0, r.lower * (1.0 - 1e-9), r.lower * (1.0 + 1e-9));
+        assert!(at.unwrap().is_none(), "one reaction wins from {}", r.lower);
+    }
+
+    /// True when some piece reacts again.
+    fn has_reaction(pieces: &[Piece]) -> bool {
+        pieces.iter().any(|p| !p.then.is_empty())
     }
 
     /// Units do not matter: the same case in metres and millimetres (and a time unit 60
@@ -733,5 +956,60 @@ mod tests {
         assert!((r_mm.lower / r_m.lower / 1000.0 - 1.0).abs() < 1e-12);
         assert!((r_mm.duration / r_m.duration / 60.0 - 1.0).abs() < 1e-12);
         assert_eq!(r_m.pieces.len(), r_mm.pieces.len());
+    }
+}
+
+#[cfg(test)]
+mod diag {
+    use super::*;
+
+    #[test]
+    #[ignore]
+    fn diag_135() {
+        let get = |n: &str, d: f64| std::env::var(n).map(|s| s.parse().unwrap()).unwrap_or(d);
+        let ratio = get("R", 0.9);
+        let t0d = get("T0", 135.0);
+        let dd = get("DD", 120.0);
+        let lo = get("LO", 2.43946);
+        let hi = get("HI", 2.60260);
+        let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+        let settings = ReactiveSettings {
+            reactions: get("RE", 1.0) as usize,
+            inner_depth: get("ID", 3.0) as usize,
+            depth: get("DE", 4.0) as usize,
+            bisection: get("BI", 10.0) as usize,
+            headings: get("HE", 9.0) as usize,
+            durations: get("DU", 4.0) as usize,
+            inner_runs: [get("IH", 5.0) as usize, get("IU", 2.0) as usize],
+            inner_prefixes: get("IP", 16.0) as usize,
+            ..ReactiveSettings::default()
+        };
+        let solver = ReactiveSolver::new(&k, &settings).unwrap();
+        let (t0, d) = (t0d.to_radians(), dd.to_radians());
+        let start = std::time::Instant::now();
+        let r = solver.lower(t0, d, 0.0, lo, hi).unwrap();
+        eprintln!(
+            "{:?} {:.1}s",
+            r.as_ref().map(|r| r.lower),
+            start.elapsed().as_secs_f64()
+        );
+        if let Some(r) = r {
+            eprintln!("phase1 {:?}", r.phase1.len());
+            fn show(p: &[Piece], lvl: usize) {
+                for q in p {
+                    eprintln!(
+                        "{:w$}[{:.2} {:.2}] {} pts then {}",
+                        "",
+                        q.rod[0].to_degrees(),
+                        q.rod[1].to_degrees(),
+                        q.path.len(),
+                        q.then.len(),
+                        w = 2 * lvl
+                    );
+                    show(&q.then, lvl + 1);
+                }
+            }
+            show(&r.pieces, 0);
+        }
     }
 }
