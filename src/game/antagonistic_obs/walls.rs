@@ -371,9 +371,22 @@ mod tests {
                 for j in 0..=(60 - i) {
                     let (s, t) = (i as f64 / 60.0, j as f64 / 60.0);
                     let w = v[0] * s + v[1] * t + v[2] * (1.0 - s - t);
-                    // Least y with |c + y w| ≤ y: the root of the straight step.
-                    let y = min_duration(&[w], c);
-                    best = best.min(y);
+                    // Least y with |c + y w| ≤ y, by bisection on that inequality itself
+                    // (|c + y w| − y is convex in y, positive at 0 and → −∞): independent of
+                    // `min_duration`'s exit-of-the-ray construction.
+                    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+                    while (c + w * hi).norm() > hi {
+                        hi *= 2.0;
+                    }
+                    for _ in 0..200 {
+                        let mid = 0.5 * (lo + hi);
+                        if (c + w * mid).norm() > mid {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    best = best.min(hi);
                 }
             }
             assert!(x <= best * (1.0 + 1e-9), "{ang}: {x} > {best}");
