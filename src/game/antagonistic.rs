@@ -248,9 +248,11 @@ struct Search<'a> {
 
 /// A candidate: its shape (stages with relative durations) and its verified distance.
 #[derive(Debug, Clone)]
-struct Candidate {
-    shape: Vec<Stage>,
-    distance: f64,
+pub(super) struct Candidate {
+    /// The committed path's stages.
+    pub(super) shape: Vec<Stage>,
+    /// The largest start distance from which it is shown to win.
+    pub(super) distance: f64,
 }
 
 impl Search<'_> {
@@ -297,43 +299,11 @@ impl Search<'_> {
     }
 
     /// Coordinate search on the headings of `self.settings.stages` equal-duration stages,
-    /// from `start` resampled; returns the better of `start` and the search's best, and
-    /// the number of shapes tried.
+    /// from `start` resampled ([`refine_headings`]).
     fn refine(&self, start: Candidate) -> (Candidate, usize) {
-        let m = self.settings.stages;
-        let mut headings = resample(&start.shape, m);
-        let mut best = start;
-        let mut tried = 0;
-        let mut step = self.settings.initial_step_deg.to_radians();
-        for _ in 0..self.settings.rounds {
-            let trials: Vec<Vec<f64>> = (0..m)
-                .flat_map(|i| {
-                    [-1.0, 1.0].map(|s| {
-                        let mut t = headings.clone();
-                        t[i] += s * step;
-                        t
-                    })
-                })
-                .collect();
-            tried += trials.len();
-            let floor = best.distance;
-            let scored: Vec<(Candidate, Vec<f64>)> = trials
-                .into_par_iter()
-                .map(|t| (self.candidate(equal_stages(&t), floor), t))
-                .collect();
-            let mut improved = false;
-            for (c, t) in scored {
-                if c.distance > best.distance {
-                    best = c;
-                    headings = t;
-                    improved = true;
-                }
-            }
-            if !improved {
-                step *= 0.5;
-            }
-        }
-        (best, tried)
+        refine_headings(self.settings, start, |shape, floor| {
+            self.candidate(shape, floor)
+        })
     }
 
     /// The goal from the start rod angle `phi` (relative angles: the goal is Δ beyond).
@@ -452,6 +422,53 @@ impl Search<'_> {
 }
 
 /// Equal-duration stages with these headings.
+/// Coordinate search on the headings of `settings.stages` equal-duration stages, from
+/// `start` resampled: each round tries ±step on every heading (scored in parallel by
+/// `score(shape, floor)`, floor the best distance so far), keeps the best improvement, and
+/// halves the step when none improves, for `settings.rounds` rounds. Returns the better of
+/// `start` and the search's best, and the number of shapes tried. Shared by the free-space
+/// search and the one among walls (`game::antagonistic_obs`).
+pub(super) fn refine_headings(
+    settings: &AntagonisticSettings,
+    start: Candidate,
+    score: impl Fn(Vec<Stage>, f64) -> Candidate + Sync,
+) -> (Candidate, usize) {
+    let m = settings.stages;
+    let mut headings = resample(&start.shape, m);
+    let mut best = start;
+    let mut tried = 0;
+    let mut step = settings.initial_step_deg.to_radians();
+    for _ in 0..settings.rounds {
+        let trials: Vec<Vec<f64>> = (0..m)
+            .flat_map(|i| {
+                [-1.0, 1.0].map(|s| {
+                    let mut t = headings.clone();
+                    t[i] += s * step;
+                    t
+                })
+            })
+            .collect();
+        tried += trials.len();
+        let floor = best.distance;
+        let scored: Vec<(Candidate, Vec<f64>)> = trials
+            .into_par_iter()
+            .map(|t| (score(equal_stages(&t), floor), t))
+            .collect();
+        let mut improved = false;
+        for (c, t) in scored {
+            if c.distance > best.distance {
+                best = c;
+                headings = t;
+                improved = true;
+            }
+        }
+        if !improved {
+            step *= 0.5;
+        }
+    }
+    (best, tried)
+}
+
 pub(super) fn equal_stages(headings: &[f64]) -> Vec<Stage> {
     headings
         .iter()

@@ -47,7 +47,6 @@ use crate::geometry::{Environment, FreeArc};
 use crate::obstacle::Scene;
 use crate::plane::{Sense, Vec2};
 
-use super::clairvoyant::Stage;
 use super::{AntagonisticSettings, Seed};
 
 /// Settings of the search among walls, with documented defaults.
@@ -202,13 +201,6 @@ struct Search<'a> {
     delta: f64,
     reach: f64,
     settings: &'a WallSettings,
-}
-
-/// A candidate: its shape (stages with relative durations) and its verified distance.
-#[derive(Debug, Clone)]
-struct Candidate {
-    shape: Vec<Stage>,
-    distance: f64,
 }
 
 #[cfg(test)]

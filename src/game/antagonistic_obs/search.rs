@@ -6,9 +6,10 @@ use std::f64::consts::FRAC_PI_2;
 use rayon::prelude::*;
 
 use super::walls::Path;
-use super::{Candidate, Search};
+use super::Search;
 use crate::bounds::Goal;
-use crate::game::antagonistic::{equal_stages, resample, stages_of};
+use crate::game::antagonistic::Candidate;
+use crate::game::antagonistic::{refine_headings, stages_of};
 use crate::game::clairvoyant::{self, Stage};
 use crate::game::Seed;
 use crate::plane::{unit, SafeArc, Sense, Vec2};
@@ -53,44 +54,12 @@ impl Search<'_> {
         (best, candidates)
     }
 
-    /// Coordinate search on the headings of equal-duration stages from `start` resampled;
-    /// the better of `start` and the search's best, and the number of shapes tried.
+    /// Coordinate search on the headings of equal-duration stages from `start` resampled
+    /// (the free-space search's [`refine_headings`]).
     fn refine(&self, start: Candidate) -> (Candidate, usize) {
-        let s = &self.settings.search;
-        let m = s.stages;
-        let mut headings = resample(&start.shape, m);
-        let mut best = start;
-        let mut tried = 0;
-        let mut step = s.initial_step_deg.to_radians();
-        for _ in 0..s.rounds {
-            let trials: Vec<Vec<f64>> = (0..m)
-                .flat_map(|i| {
-                    [-1.0, 1.0].map(|sign| {
-                        let mut t = headings.clone();
-                        t[i] += sign * step;
-                        t
-                    })
-                })
-                .collect();
-            tried += trials.len();
-            let floor = best.distance;
-            let scored: Vec<(Candidate, Vec<f64>)> = trials
-                .into_par_iter()
-                .map(|t| (self.candidate(equal_stages(&t), floor), t))
-                .collect();
-            let mut improved = false;
-            for (c, t) in scored {
-                if c.distance > best.distance {
-                    best = c;
-                    headings = t;
-                    improved = true;
-                }
-            }
-            if !improved {
-                step *= 0.5;
-            }
-        }
-        (best, tried)
+        refine_headings(&self.settings.search, start, |shape, floor| {
+            self.candidate(shape, floor)
+        })
     }
 
     /// A seed expected to reach `expected`: screened at 1e-3 below it, then bisected in
