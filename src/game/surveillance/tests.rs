@@ -252,3 +252,49 @@ fn the_start_is_kept_near_best_and_deep() {
         assert!(depth >= brute_depth(&k, best_i), "{name}");
     }
 }
+
+/// The side a* of the smallest square box, in the open plane, round which the observer can
+/// follow a target that hugs it (docs/synthesis.md, *A small box*): on each side the rod's
+/// angle ψ to the target's heading must advance by a quarter turn, from the backward tangent
+/// (−π) to the outward normal (−π/2), at a rate limited by |v + Lss ψ̇ u⊥| ≤ Vo to
+/// Lss ψ̇ ≤ Vt sin ψ + √(Vo² − Vt² cos² ψ); a* = Vt ∫ dψ / ψ̇max over [−π, −π/2]. Composite
+/// Simpson quadrature, 400 intervals (the integrand is smooth: Vo > Vt).
+fn hugged_square_side(vt: f64, vo: f64, lss: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let rate = |psi: f64| (vt * psi.sin() + (vo * vo - (vt * psi.cos()).powi(2)).sqrt()) / lss;
+    let n = 400;
+    let h = FRAC_PI_2 / n as f64;
+    let sum: f64 = (0..=n)
+        .map(|k| {
+            let w = if k == 0 || k == n {
+                1.0
+            } else {
+                2.0 + 2.0 * (k % 2) as f64
+            };
+            w / rate(-PI + k as f64 * h)
+        })
+        .sum();
+    vt * sum * h / 3.0
+}
+
+/// The kernel of one square box of side `side` (corner at the origin) in the open plane.
+fn box_kernel(side: f64, kinematics: Kinematics, settings: &SurveillanceSettings) -> Surveillance {
+    let square = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side)].map(|(x, y)| Vec2::new(x, y));
+    let env = Environment::new(kinematics.lss(), None, vec![square.to_vec()]).unwrap();
+    surveillance(&env, kinematics, settings, None).unwrap()
+}
+
+/// A square box a cell smaller than a* (hugged_square_side: a target hugging it forces the
+/// rod round it faster than Vo allows) keeps nothing; one a cell larger keeps most states.
+/// Vt = 1, Vo = 2, Lss = 1: a* = 1.312 (the measured kernel switches between 1.125 and 1.25
+/// at this cell, between 1.125 and 1.25 at Lss/8 too: docs/synthesis.md).
+#[test]
+fn a_box_smaller_than_the_hugged_side_keeps_nothing() {
+    let k = Kinematics::new(1.0, 2.0, 1.0).unwrap();
+    let settings = coarse();
+    let h = settings.cell.unwrap();
+    let side = hugged_square_side(k.vt(), k.vo(), k.lss());
+    assert!((1.30..1.32).contains(&side), "a* = {side}");
+    assert_eq!(box_kernel(side - h, k, &settings).kept_fraction(), 0.0);
+    assert!(box_kernel(side + h, k, &settings).kept_fraction() > 0.5);
+}
