@@ -287,7 +287,8 @@ fn box_kernel(side: f64, kinematics: Kinematics, settings: &SurveillanceSettings
 /// A square box a cell smaller than a* (hugged_square_side: a target hugging it forces the
 /// rod round it faster than Vo allows) keeps nothing; one a cell larger keeps most states.
 /// Vt = 1, Vo = 2, Lss = 1: a* = 1.312 (the measured kernel switches between 1.125 and 1.25
-/// at this cell, between 1.125 and 1.25 at Lss/8 too: docs/synthesis.md).
+/// at this cell, between 1.1875 and 1.25 at Lss/8: below a*, the unsafe side; docs/synthesis.md,
+/// *A small box*).
 #[test]
 fn a_box_smaller_than_the_hugged_side_keeps_nothing() {
     let k = Kinematics::new(1.0, 2.0, 1.0).unwrap();
