@@ -118,60 +118,13 @@ impl Program {
     /// infeasible, naming `context`; [`Error::Unsupported`] when the faer back end is asked
     /// for in a build without it.
     pub(crate) fn solve(&self, settings: &SocpSettings, context: &str) -> Result<Solved> {
-        let (a, b) = self.matrix();
-        let p = CscMatrix::zeros((self.n, self.n));
-        let cones = self.cones();
-        let method = match settings.linear_solver {
-            LinearSolver::Qdldl => "qdldl",
-            LinearSolver::Faer => {
-                if cfg!(feature = "faer-backend") {
-                    "faer"
-                } else {
-                    return Err(Error::Unsupported(
-                        "the faer linear solver needs vigil built with `--features faer-backend`"
-                            .into(),
-                    ));
-                }
-            }
-        };
-        let run = |robust: bool| -> Result<DefaultSolver<f64>> {
-            let clarabel_settings = DefaultSettings {
-                verbose: false,
-                max_iter: settings.max_iter,
-                tol_gap_abs: settings.tol_gap_abs,
-                tol_gap_rel: settings.tol_gap_rel,
-                tol_feas: settings.tol_feas,
-                direct_solve_method: method.to_string(),
-                max_threads: 1,
-                equilibrate_enable: settings.equilibrate || robust,
-                iterative_refinement_enable: settings.iterative_refinement || robust,
-                // vigil never passes infinite bounds, so there is nothing to presolve away.
-                presolve_enable: false,
-                ..DefaultSettings::default()
-            };
-            let mut solver = DefaultSolver::new(&p, &self.q, &a, &b, &cones, clarabel_settings)
-                .map_err(|e| Error::Solver {
-                    status: super::SolverStatus::SetupError(e.to_string()),
-                    context: context.to_string(),
-                })?;
-            solver.solve();
-            Ok(solver)
-        };
-        let mut solver = run(false)?;
-        let failed = |s: SolverStatus| {
-            matches!(
-                s,
-                SolverStatus::NumericalError
-                    | SolverStatus::InsufficientProgress
-                    | SolverStatus::MaxIterations
-            )
-        };
-        if failed(solver.solution.status)
+        let mut solver = self.attempt(settings, false, context)?;
+        if stalled(solver.solution.status)
             && !(settings.equilibrate && settings.iterative_refinement)
         {
             // The fast settings stalled: try once more with equilibration and iterative
             // refinement of the KKT solves switched on.
-            solver = run(true)?;
+            solver = self.attempt(settings, true, context)?;
         }
         let sol = &solver.solution;
         match sol.status {
@@ -187,6 +140,53 @@ impl Program {
                 context: context.to_string(),
             }),
         }
+    }
+
+    /// One Clarabel solve with `settings`, with equilibration and iterative refinement
+    /// forced on when `robust`.
+    ///
+    /// # Errors
+    /// [`Error::Solver`] when Clarabel rejects the data, [`Error::Unsupported`] when the faer
+    /// back end is asked for in a build without it.
+    fn attempt(
+        &self,
+        settings: &SocpSettings,
+        robust: bool,
+        context: &str,
+    ) -> Result<DefaultSolver<f64>> {
+        let method = match settings.linear_solver {
+            LinearSolver::Qdldl => "qdldl",
+            LinearSolver::Faer if cfg!(feature = "faer-backend") => "faer",
+            LinearSolver::Faer => {
+                return Err(Error::Unsupported(
+                    "the faer linear solver needs vigil built with `--features faer-backend`"
+                        .into(),
+                ))
+            }
+        };
+        let (a, b) = self.matrix();
+        let p = CscMatrix::zeros((self.n, self.n));
+        let clarabel_settings = DefaultSettings {
+            verbose: false,
+            max_iter: settings.max_iter,
+            tol_gap_abs: settings.tol_gap_abs,
+            tol_gap_rel: settings.tol_gap_rel,
+            tol_feas: settings.tol_feas,
+            direct_solve_method: method.to_string(),
+            max_threads: 1,
+            equilibrate_enable: settings.equilibrate || robust,
+            iterative_refinement_enable: settings.iterative_refinement || robust,
+            // vigil never passes infinite bounds, so there is nothing to presolve away.
+            presolve_enable: false,
+            ..DefaultSettings::default()
+        };
+        let mut solver = DefaultSolver::new(&p, &self.q, &a, &b, &self.cones(), clarabel_settings)
+            .map_err(|e| Error::Solver {
+                status: super::SolverStatus::SetupError(e.to_string()),
+                context: context.to_string(),
+            })?;
+        solver.solve();
+        Ok(solver)
     }
 
     /// A lower bound on the optimal value that holds despite solver tolerances, for a
@@ -222,6 +222,16 @@ impl Program {
             0.0
         }
     }
+}
+
+/// Whether Clarabel stopped without an answer it might find with more robust settings.
+fn stalled(status: SolverStatus) -> bool {
+    matches!(
+        status,
+        SolverStatus::NumericalError
+            | SolverStatus::InsufficientProgress
+            | SolverStatus::MaxIterations
+    )
 }
 
 /// Projects (t, x) onto the second-order cone {‖x‖ ≤ t} in place.
@@ -289,6 +299,51 @@ mod tests {
         p.at_least(&[(0, 1.0)], 2.0);
         p.at_least(&[(0, -1.0)], -1.0);
         assert!(matches!(p.solve(&s, "test").unwrap(), Solved::Infeasible));
+    }
+
+    /// minimise x₀ s.t. ‖(s·x₁, 1)‖ ≤ x₀, s·x₁ ≥ 1 and x₁/s ≤ 1.5/s²: the optimum is
+    /// x₀ = √2 at x₁ = 1/s whatever s, but rows scaled by s and 1/s stall Clarabel without
+    /// equilibration.
+    fn badly_scaled(s: f64) -> Program {
+        let mut p = Program::new(2);
+        p.set_objective(0, 1.0);
+        p.cone([(&[(0, 1.0)], 0.0), (&[(1, s)], 0.0), (&[], 1.0)]);
+        p.at_least(&[(1, s)], 1.0);
+        p.at_least(&[(1, -1.0 / s)], -1.5 / (s * s));
+        p
+    }
+
+    /// The retry with robust settings: at s = 1e10 the fast settings stall (checked, so the
+    /// test exercises the retry) and `solve` still returns √2 with a certificate below it;
+    /// at s = 1e-10 both attempts fail and `solve` reports the solver's status as an error,
+    /// never a number.
+    #[test]
+    fn stalled_solve_is_retried_with_robust_settings() {
+        let s = SocpSettings::default();
+        let p = badly_scaled(1e10);
+        let fast = p.attempt(&s, false, "test").unwrap().solution.status;
+        assert!(stalled(fast), "the fast settings no longer stall: {fast:?}");
+        match p.solve(&s, "test").unwrap() {
+            Solved::Optimal { x, z } => {
+                assert!((x[0] - 2f64.sqrt()).abs() < 1e-6, "{x:?}");
+                let lb = p.certified_lower_bound(&z);
+                // The certificate pays for the bad scaling (measured √2 − 1.4e-6).
+                assert!(lb <= 2f64.sqrt() && lb > 2f64.sqrt() - 1e-5, "{lb}");
+            }
+            Solved::Infeasible => panic!("feasible"),
+        }
+        let p = badly_scaled(1e-10);
+        for robust in [false, true] {
+            let status = p.attempt(&s, robust, "test").unwrap().solution.status;
+            assert!(stalled(status), "robust {robust}: {status:?}");
+        }
+        match p.solve(&s, "hard") {
+            Err(Error::Solver { status, context }) => {
+                assert!(matches!(status, super::super::SolverStatus::NumericalError));
+                assert_eq!(context, "hard");
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
