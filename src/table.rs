@@ -721,6 +721,91 @@ mod tests {
         }
     }
 
+    /// The grid of `plots/unsafe.svg` (`vigil plot all`): θ₀, θ₁ ∈ −180°, −150°, …, 180°.
+    fn unsafe_grid() -> Vec<f64> {
+        (0..13).map(|i| -180.0 + 30.0 * f64::from(i)).collect()
+    }
+
+    /// The four cells that `tests/cli/engine.rs::unsafe_figure_peaks_where_the_readme_says`
+    /// computes through the binary (the README's peak 1.36 at θ₀ = 120°, θ₁ = −90°, and the
+    /// largest of them).
+    fn peak_cells(t0: f64, t1: f64) -> bool {
+        [90.0, 120.0].contains(&t0) && [-120.0, -90.0].contains(&t1)
+    }
+
+    /// The README's figures for `plots/unsafe.svg` (Vt/Vo = 0.75), the cheap half: the value
+    /// drawn, L* lower / paper, is at most L* upper / paper (the bracket's order, checked in
+    /// `game::bracket`), and the upper end is a fixed-sense distance, a table look-up. Outside
+    /// the four peak cells it stays below 1.355, under the quoted maximum 1.36, so the maximum
+    /// over the grid is the peak cells' (asserted through the binary); where the positive
+    /// rotation exceeds 180° (70 cells) it is below the paper's number, and where there is no
+    /// rotation (15 cells) the value is 1: at most the README's 84 of 169 cells are above 1.
+    /// The full grid is `unsafe_figure_grid_at_the_readme_values` (ignored, run by `.ci/run`).
+    #[test]
+    fn unsafe_figure_maximum_and_count_bounded_by_the_upper_end() {
+        let k = Kinematics::from_ratio(0.75, 1.0, 1.0).unwrap();
+        let table = BracketTable::new(&k, &BracketSettings::default()).unwrap();
+        let (mut below, mut still) = (0, 0);
+        for &a in &unsafe_grid() {
+            for &b in &unsafe_grid() {
+                let (t0, t1) = (a.to_radians(), b.to_radians());
+                let paper = k.paper(t0, t1).distance;
+                let upper = table.upper(t0, t1).unwrap().distance;
+                let delta = crate::plane::ccw_delta(t0, t1);
+                if delta == 0.0 {
+                    assert_eq!((paper, upper), (0.0, 0.0), "{a} {b}");
+                    assert_eq!(tightening(upper, paper), 1.0);
+                    still += 1;
+                    continue;
+                }
+                if !peak_cells(a, b) {
+                    assert!(upper / paper < 1.355, "{a} {b}: {}", upper / paper);
+                }
+                if delta > std::f64::consts::PI + 1e-9 {
+                    assert!(upper < paper, "{a} {b}: {upper} ≥ {paper}");
+                    below += 1;
+                }
+            }
+        }
+        assert_eq!((below, still), (70, 15));
+    }
+
+    /// The README's figures for `plots/unsafe.svg` on the whole grid, through the function
+    /// that builds the figure's data ([`heat_map`], [`Quantity::Unsafe`]): "up to 1.36, at
+    /// θ₀ = 120°, θ₁ = −90°" (the maximum of the 169 cells, at the value quoted to its two
+    /// decimals) and "84 of the 169 cells … are above 1", each cell with a positive rotation of
+    /// at most 180° (where the paper's number is the straight-line minimum) among them, and
+    /// every value at most L* upper / paper. 40 s of CPU: ignored here, run by `.ci/run`.
+    #[test]
+    #[ignore = "40 s of CPU (the 169 antagonistic searches of plots/unsafe.svg): .ci/run runs it"]
+    fn unsafe_figure_grid_at_the_readme_values() {
+        let k = Kinematics::from_ratio(0.75, 1.0, 1.0).unwrap();
+        let grid = unsafe_grid();
+        let m = heat_map(&k, &grid, &grid, Quantity::Unsafe).unwrap();
+        let table = BracketTable::new(&k, &BracketSettings::default()).unwrap();
+        let (mut above, mut top) = (0, (0.0, 0.0, 0.0));
+        for (i, &a) in grid.iter().enumerate() {
+            for (j, &b) in grid.iter().enumerate() {
+                let (t0, t1) = (a.to_radians(), b.to_radians());
+                let v = m[i][j];
+                let upper = table.upper(t0, t1).unwrap().distance;
+                let paper = k.paper(t0, t1).distance;
+                assert!(v <= tightening(upper, paper), "{a} {b}: {v}");
+                let delta = crate::plane::ccw_delta(t0, t1);
+                if delta > 0.0 && delta <= std::f64::consts::PI + 1e-9 {
+                    assert!(v > 1.0, "{a} {b}: {v}");
+                }
+                above += usize::from(v > 1.0);
+                if v > top.0 {
+                    top = (v, a, b);
+                }
+            }
+        }
+        assert_eq!(above, 84);
+        assert_eq!((top.1, top.2), (120.0, -90.0), "{top:?}");
+        assert!((1.355..1.365).contains(&top.0), "{top:?}");
+    }
+
     #[test]
     fn sweeps_run_speeds_outermost_and_check_before_computing() {
         let sweep = Sweep {
