@@ -30,6 +30,32 @@ pub fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&ok(args)).expect("valid JSON")
 }
 
+/// A run's stdout as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
+}
+
+/// A run's stderr as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
+}
+
+/// The JSON on a run's stdout; the run must have succeeded.
+pub fn parsed(o: &Output) -> Value {
+    assert!(o.status.success(), "vigil failed: {}", stderr(o));
+    serde_json::from_slice(&o.stdout).expect("valid JSON on stdout")
+}
+
+/// The number at a dotted key path (`"socp.lower.time"`) of a JSON value.
+pub fn num_at(v: &Value, path: &str) -> f64 {
+    let mut cur = v;
+    for key in path.split('.') {
+        cur = cur.get(key).unwrap_or_else(|| panic!("missing key {path}"));
+    }
+    cur.as_f64()
+        .unwrap_or_else(|| panic!("{path} is not a number: {cur}"))
+}
+
 /// A JSON number.
 pub fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))

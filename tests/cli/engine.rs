@@ -2,36 +2,8 @@
 //! CSV header and row counts, exit codes and one-line errors for each bad-input class.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn vigil(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vigil"))
-        .args(args)
-        .output()
-        .expect("the vigil binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "vigil failed: {}", stderr(o));
-    serde_json::from_slice(&o.stdout).expect("valid JSON on stdout")
-}
-
-fn num(v: &serde_json::Value, path: &str) -> f64 {
-    let mut cur = v;
-    for key in path.split('.') {
-        cur = cur.get(key).unwrap_or_else(|| panic!("missing key {path}"));
-    }
-    cur.as_f64()
-        .unwrap_or_else(|| panic!("{path} is not a number: {cur}"))
-}
+use crate::common::{num_at, parsed, stderr, stdout, vigil};
 
 const BOUND: &[&str] = &[
     "bound",
@@ -51,7 +23,7 @@ const BOUND: &[&str] = &[
 fn bound_json_has_every_key_and_a_consistent_bracket() {
     let mut args = BOUND.to_vec();
     args.extend(["--format", "json", "--headings", "128"]);
-    let v = json(&vigil(&args));
+    let v = parsed(&vigil(&args));
     for key in [
         "paper.time",
         "paper.distance",
@@ -64,33 +36,33 @@ fn bound_json_has_every_key_and_a_consistent_bracket() {
         "socp.upper.distance",
         "socp.solve_seconds",
     ] {
-        num(&v, key);
+        num_at(&v, key);
     }
     for key in ["exact", "socp"] {
         let s = v[key]["sense"].as_str().expect("sense is a string");
         assert!(s == "positive" || s == "negative", "{key}.sense = {s}");
     }
     assert_eq!(v["paper"]["sense"], "positive");
-    assert_eq!(num(&v, "socp.headings"), 128.0);
+    assert_eq!(num_at(&v, "socp.headings"), 128.0);
     // 280° the paper's way, 80° the other: exact takes the negative sense.
     assert_eq!(v["exact"]["sense"], "negative");
     assert_eq!(v["socp"]["sense"], v["exact"]["sense"]);
     let (lo, ex, up) = (
-        num(&v, "socp.lower.time"),
-        num(&v, "exact.time"),
-        num(&v, "socp.upper.time"),
+        num_at(&v, "socp.lower.time"),
+        num_at(&v, "exact.time"),
+        num_at(&v, "socp.upper.time"),
     );
     assert!(
         lo <= ex && ex <= up && (up - lo) / ex < 1e-3,
         "{lo} {ex} {up}"
     );
-    assert!(num(&v, "exact.distance") < num(&v, "paper.distance"));
+    assert!(num_at(&v, "exact.distance") < num_at(&v, "paper.distance"));
     // L = Vt t.
-    assert!((num(&v, "paper.distance") - 0.75 * num(&v, "paper.time")).abs() < 1e-12);
+    assert!((num_at(&v, "paper.distance") - 0.75 * num_at(&v, "paper.time")).abs() < 1e-12);
     // No schedule unless asked for; with --schedule one node per heading plus the start.
     assert!(v["socp"]["upper"].get("nodes").is_none());
     args.push("--schedule");
-    let v = json(&vigil(&args));
+    let v = parsed(&vigil(&args));
     let nodes = v["socp"]["upper"]["nodes"].as_array().expect("nodes");
     assert_eq!(nodes.len(), 129);
     assert!((nodes[0]["phi_deg"].as_f64().unwrap() - (-30.0)).abs() < 1e-9);
@@ -171,7 +143,7 @@ fn bound_csv_and_table() {
 
     let mut jargs = BOUND.to_vec();
     jargs.extend(["--format", "json"]);
-    let j = json(&vigil(&jargs));
+    let j = parsed(&vigil(&jargs));
     let csv = &csv_rows(&text)[0];
     let field = |k: &str| {
         csv[k]
@@ -192,7 +164,7 @@ fn bound_csv_and_table() {
         ("vt", "input.vt"),
         ("theta1_deg", "input.theta1_deg"),
     ] {
-        assert_eq!(field(key), num(&j, path), "{key}");
+        assert_eq!(field(key), num_at(&j, path), "{key}");
     }
     assert_eq!(csv["exact_sense"], j["exact"]["sense"].as_str().unwrap());
     assert_eq!(csv["socp_sense"], j["socp"]["sense"].as_str().unwrap());
@@ -211,32 +183,32 @@ fn bound_csv_and_table() {
         let n = words.len();
         let (t, d): (f64, f64) = (words[n - 2].parse().unwrap(), words[n - 1].parse().unwrap());
         assert!(
-            close(t, num(&j, &format!("{key}.time")), 5e-6),
+            close(t, num_at(&j, &format!("{key}.time")), 5e-6),
             "{label}: {line}"
         );
         assert!(
-            close(d, num(&j, &format!("{key}.distance")), 5e-6),
+            close(d, num_at(&j, &format!("{key}.distance")), 5e-6),
             "{label}: {line}"
         );
     }
     // Independent numbers: the rates integrated.
     let vt = 0.75;
     let (pos, neg) = quadrature_times(vt, 1.0, 2.0, -30.0, 250.0);
-    assert!(close(num(&j, "paper.time"), pos, 1e-9), "{pos}");
-    assert!(close(num(&j, "exact.time"), pos.min(neg), 1e-9), "{neg}");
+    assert!(close(num_at(&j, "paper.time"), pos, 1e-9), "{pos}");
+    assert!(close(num_at(&j, "exact.time"), pos.min(neg), 1e-9), "{neg}");
     assert_eq!(
         j["exact"]["sense"],
         if neg < pos { "negative" } else { "positive" }
     );
     for m in ["paper", "exact", "socp.lower", "socp.upper"] {
         let (t, d) = (
-            num(&j, &format!("{m}.time")),
-            num(&j, &format!("{m}.distance")),
+            num_at(&j, &format!("{m}.time")),
+            num_at(&j, &format!("{m}.distance")),
         );
         assert!(close(d, vt * t, 1e-12), "{m}: L = Vt t");
     }
-    let tightening = num(&j, "exact.distance") / num(&j, "paper.distance");
-    assert!(close(num(&j, "tightening"), tightening, 1e-12));
+    let tightening = num_at(&j, "exact.distance") / num_at(&j, "paper.distance");
+    assert!(close(num_at(&j, "tightening"), tightening, 1e-12));
 }
 
 /// Every row of a sweep over all five flags comes in the documented order (speeds — each
@@ -534,19 +506,19 @@ fn table_lstar_columns() {
             "--format",
             "json",
         ]);
-        let fixed = json(&game)["fixed_sense"]["distance"].as_f64().unwrap();
+        let fixed = parsed(&game)["fixed_sense"]["distance"].as_f64().unwrap();
         assert!((fixed - upper).abs() <= 1e-9, "{r:?}: game {fixed}");
     }
     // The JSON rows carry the same keys; --no-game drops them.
     let mut json_args = args.to_vec();
     let last = json_args.len() - 1;
     json_args[last] = "json";
-    let v = json(&vigil(&json_args));
+    let v = parsed(&vigil(&json_args));
     for key in lstar.split(',').skip(1) {
         assert!(v[0].get(key).is_some(), "{key}");
     }
     json_args.push("--no-game");
-    let v = json(&vigil(&json_args));
+    let v = parsed(&vigil(&json_args));
     assert!(v[0].get("lstar_lower_distance").is_none());
 }
 
@@ -570,7 +542,7 @@ fn table_sweeps_json_and_determinism() {
         "json",
     ];
     let a = vigil(&args);
-    let v = json(&a);
+    let v = parsed(&a);
     let rows = v.as_array().expect("an array of rows");
     assert_eq!(rows.len(), 2 * 2 * 3 * 2);
     for r in rows {
@@ -730,12 +702,12 @@ fn faer_backend_without_the_feature_is_reported() {
     if cfg!(feature = "faer-backend") {
         // Same programmes, another factorisation: the certified numbers agree closely.
         args.extend(["--format", "json"]);
-        let faer = json(&vigil(&args));
+        let faer = parsed(&vigil(&args));
         let mut q = BOUND.to_vec();
         q.extend(["--format", "json"]);
-        let qdldl = json(&vigil(&q));
+        let qdldl = parsed(&vigil(&q));
         for key in ["socp.lower.time", "socp.upper.time"] {
-            let (a, b) = (num(&faer, key), num(&qdldl, key));
+            let (a, b) = (num_at(&faer, key), num_at(&qdldl, key));
             assert!((a - b).abs() <= 1e-6 * b, "{key}: faer {a} vs qdldl {b}");
         }
     } else {

@@ -2,14 +2,8 @@
 //! deterministic and reproduces the committed `plots/` exactly.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn vigil(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_vigil"))
-        .args(args)
-        .output()
-        .expect("the vigil binary runs")
-}
+use crate::common::{json, vigil};
 
 fn tmp(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -233,16 +227,6 @@ fn bad_plot_arguments() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(flag), "{args:?}: {err}");
     }
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let o = vigil(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
 }
 
 fn problem(name: &str) -> String {
