@@ -341,9 +341,11 @@ fn closed_stdout_exits_0() {
 /// paper "up to 1.36, at θ₀ = 120°, θ₁ = −90°", asserted at the value it quotes (to its two
 /// decimals) and as the largest of θ₀ ∈ {90°, 120°}, θ₁ ∈ {−120°, −90°} (measured 1.3635;
 /// the runner-up of the whole grid, 1.3603 at θ₀ = 90°, θ₁ = −120°, is among them; 3.9 s of
-/// CPU), with `paper_unsafe` set exactly where the ratio exceeds 1. (The maximum over the
-/// grid and the count, 84 of 169 cells, need the whole grid, 40 s of CPU: they are left to
-/// `plot all`'s byte-for-byte comparison, which fixes the figure but not these numbers.)
+/// CPU), with `paper_unsafe` set exactly where the ratio exceeds 1. That these four hold the
+/// maximum over the grid, and that at most 84 of the 169 cells are above 1, is
+/// `table::tests::unsafe_figure_maximum_and_count_bounded_by_the_upper_end` (every other
+/// cell's upper end is below 1.355); the whole grid, 40 s of CPU, is the ignored
+/// `table::tests::unsafe_figure_grid_at_the_readme_values`, which `.ci/run` runs.
 #[test]
 fn unsafe_figure_peaks_where_the_readme_says() {
     let o = vigil(&[
