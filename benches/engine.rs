@@ -181,23 +181,29 @@ fn lstar_table() {
         secs
     );
 
+    // The tables are a fixed cost per speed ratio (two 8192-node tabulations, built on
+    // all cores), the rows a cost per row on one core: timed apart, so that the quick
+    // run's 2,000 rows do not read as a slow column.
     let rows_wanted = if quick() { 2_000 } else { 100_000 };
     let per_ratio = rows_wanted / 4;
-    let start = Instant::now();
-    let mut done = 0;
+    let (mut tables, mut rows_secs, mut done) = (0.0, 0.0, 0);
     for ratio in [0.25, 0.5, 0.75, 0.9] {
         let k = Kinematics::new(ratio, 1.0, 1.0).expect("valid kinematics");
+        let start = Instant::now();
         let t = BracketTable::new(&k, &BracketSettings::default()).expect("bracket table");
+        tables += start.elapsed().as_secs_f64();
+        let start = Instant::now();
         for i in 0..per_ratio {
             let theta1 = (0.5 + 359.0 * i as f64 / per_ratio as f64).to_radians();
             black_box(t.upper(0.0, black_box(theta1)).expect("upper"));
             done += 1;
         }
+        rows_secs += start.elapsed().as_secs_f64();
     }
-    let secs = start.elapsed().as_secs_f64();
     println!(
-        "lstar_upper column alone, one core: {done} rows (4 ratios, tables included) in {secs:.2} s = {:.0} rows/s (target ≥ 10,000)",
-        done as f64 / secs
+        "lstar_upper column alone: {done} rows in {rows_secs:.2} s on one core = {:.0} rows/s (target ≥ 10,000), after the 4 ratios' tables ({tables:.2} s on all cores; {:.0} rows/s with them)",
+        done as f64 / rows_secs,
+        done as f64 / (rows_secs + tables)
     );
 }
 

@@ -7,7 +7,8 @@
 //!   that beats even the observer that knows it in advance), seeded with the fixed-sense
 //!   optimal paths of both senses; and, where these leave a relative width above
 //!   [`BracketSettings::reactive_above`], the [`reactive`](super::reactive) bound of a
-//!   two-phase target that reads the rod angle once.
+//!   target that reads the rod angle and, where one reading leaves the width above
+//!   [`ReactiveSettings::again_above`], reads it again ([`ReactiveSettings::reactions`]).
 //! * **Upper**: min over the two senses of the exact [`fixed_sense`](super::fixed_sense)
 //!   distance: the seed's maximal-rate observer, turning the better way, guarantees it
 //!   against every target path.

@@ -275,7 +275,8 @@ impl FixedSenseSolver {
         }
         let (distance, normal) = self.fine.radial(lo, len, heading);
         let (coarse, _) = self.fine.every_other().radial(lo, len, heading);
-        let (path, time) = optimal_path(&self.inner, phi0, phi1, normal, &self.settings);
+        let best = |chi: f64| self.inner.max(chi).2;
+        let (path, time) = optimal_path(&self.inner, [phi0, phi1], normal, &self.settings, best);
         Ok(FixedSense {
             distance,
             error: (distance - coarse).abs(),
@@ -283,6 +284,23 @@ impl FixedSenseSolver {
             normal,
             path,
         })
+    }
+
+    /// A cheap approximation of [`FixedSenseSolver::solve`]'s optimal path, for seeding
+    /// searches whose candidates are verified on their own (`game::reactive`): the normal
+    /// from the coarse scan of [`FixedSenseSolver::distance`], and at each of the
+    /// `path_steps` steps the maximiser β* of the table node nearest to φ − ψ (within half
+    /// a table cell, 2π/`table`/2, of the exact argument) instead of a fresh maximisation.
+    /// The path's end is therefore not exactly the escape point: callers rescale it.
+    ///
+    /// # Errors
+    /// As [`fixed_sense`].
+    pub(crate) fn sketch(&self, theta0: f64, delta: f64) -> Result<Vec<PathPoint>> {
+        let (lo, len) = self.span(theta0, delta)?;
+        let phi1 = theta0 + self.sense.sign() * delta;
+        let (_, normal) = self.fine.radial_scanned(lo, len, FRAC_PI_2, DISTANCE_SCAN);
+        let best = |chi: f64| self.fine.nearest_beta(chi);
+        Ok(optimal_path(&self.inner, [theta0, phi1], normal, &self.settings, best).0)
     }
 
     /// The rod angles [lo, lo + len] the rotation sweeps, as (lo, len), after checking the input.
@@ -424,19 +442,30 @@ struct Table {
     dg: Vec<f64>,
     /// cum[i] = ∫₀^{χᵢ} G, i = 0..=M.
     cum: Vec<f64>,
+    /// The maximiser β* at each node (empty in [`Table::every_other`]'s copy).
+    beta: Vec<f64>,
 }
 
 impl Table {
     fn new(inner: &Inner, m: usize) -> Self {
         let h = TAU / m as f64;
-        let (g, dg): (Vec<f64>, Vec<f64>) = (0..m)
+        let nodes: Vec<(f64, f64, f64)> = (0..m)
             .into_par_iter()
-            .map(|i| {
-                let (g, dg, _) = inner.max(i as f64 * h);
-                (g, dg)
-            })
-            .unzip();
-        Self::from_nodes(h, g, dg)
+            .map(|i| inner.max(i as f64 * h))
+            .collect();
+        let g = nodes.iter().map(|n| n.0).collect();
+        let dg = nodes.iter().map(|n| n.1).collect();
+        Table {
+            beta: nodes.iter().map(|n| n.2).collect(),
+            ..Self::from_nodes(h, g, dg)
+        }
+    }
+
+    /// β* at the node nearest to χ (no interpolation: β* may jump between two local
+    /// maxima).
+    fn nearest_beta(&self, chi: f64) -> f64 {
+        let (i, j, t, _) = self.locate(chi);
+        self.beta[if t < 0.5 { i } else { j }]
     }
 
     fn from_nodes(h: f64, g: Vec<f64>, dg: Vec<f64>) -> Self {
@@ -448,7 +477,13 @@ impl Table {
             let seg = 0.5 * h * (g[i] + g[j]) + h * h * (dg[i] - dg[j]) / 12.0;
             cum.push(cum[i] + seg);
         }
-        Table { h, g, dg, cum }
+        Table {
+            h,
+            g,
+            dg,
+            cum,
+            beta: Vec::new(),
+        }
     }
 
     fn every_other(&self) -> Table {
@@ -642,10 +677,10 @@ impl SupportTable {
 /// in φ; returns the decimated path and the total time.
 fn optimal_path(
     inner: &Inner,
-    phi0: f64,
-    phi1: f64,
+    [phi0, phi1]: [f64; 2],
     psi: f64,
     settings: &FixedSenseSettings,
+    best: impl Fn(f64) -> f64,
 ) -> (Vec<PathPoint>, f64) {
     let steps = settings.path_steps;
     let dphi = (phi1 - phi0) / steps as f64;
@@ -653,7 +688,7 @@ fn optimal_path(
     let mut next_mark = 1usize;
     let (mut p, mut t) = (Vec2::zeros(), 0.0);
     let mut out = Vec::with_capacity(settings.path_points);
-    let first_heading = psi + inner.max(phi0 + 0.5 * dphi - psi).2;
+    let first_heading = psi + best(phi0 + 0.5 * dphi - psi);
     out.push(PathPoint {
         t: 0.0,
         phi: phi0,
@@ -662,8 +697,7 @@ fn optimal_path(
     });
     for s in 0..steps {
         let phi = phi0 + (s as f64 + 0.5) * dphi;
-        let beta = inner.max(phi - psi).2;
-        let heading = psi + beta;
+        let heading = psi + best(phi - psi);
         let slow = inner.slowness(phi + FRAC_PI_2 - heading);
         p += unit(heading) * (inner.vt * slow * dphi.abs());
         t += slow * dphi.abs();

@@ -1,5 +1,6 @@
-//! A lower bound on L* from a target that reacts to the rod once: a two-phase target
-//! (docs/game.md, "The reactive lower bound").
+//! A lower bound on L* from a target that reacts to the rod angle: a two-phase target, and
+//! where that leaves the bracket wide one that reacts again (docs/game.md, "The reactive
+//! lower bound", "More than one reaction").
 //!
 //! An open-loop path cannot threaten both senses of rotation at once: the observer that
 //! knows it turns whichever way the path favours. A target that *sees* the rod can.
@@ -17,13 +18,17 @@
 //!   margin), it is too late from every start in the piece, whatever it did in phase 1.
 //!
 //! The target wins from D when every piece is won; D is found by bisection between the
-//! open-loop bound (a win) and the fixed-sense upper end, keeping only verified wins.
+//! open-loop bound (a win) and the fixed-sense upper end, keeping only verified wins, to a
+//! relative resolution; each attempt (one phase-1 configuration at one D) may try a
+//! bounded number of pieces ([`ReactiveSettings::budget`]), so the cost is bounded and the
+//! bound stays certified (a budget only makes it less tight).
 //! Phase-2 paths are blends of the straight chord with the fixed-sense optimal path of the
-//! sense that threatens more (each verified exactly; the fixed-sense distances only screen
-//! pieces that no path can win).
+//! sense that threatens more (sketched from the tabulated maximiser, each candidate
+//! verified exactly; the fixed-sense distances only screen pieces that no path can win).
 //!
 //! Everything runs in unit scale (lengths in Lss, times in Lss/Vo) and is scaled back.
 
+use std::cell::Cell;
 use std::f64::consts::FRAC_PI_2;
 
 use rayon::prelude::*;
@@ -57,10 +62,24 @@ pub struct ReactiveSettings {
     /// Blend weights tried between the straight chord and a fixed-sense path, i/n for
     /// i = 1…n (default 8).
     pub blends: usize,
-    /// Bisection steps on D (default 10).
+    /// Bisection steps on D, at most (default 10).
     pub bisection: usize,
-    /// Further reactions inside phase 2 (default 0; `vigil table` uses the default): a smallest piece that no path wins
-    /// may run an intermediate path and read the rod again, up to this many times. The
+    /// The bisection on D stops once the bracket (hi − lo) it has left is at most this
+    /// fraction of hi (default 1e-4, the win margin; 0: always `bisection` steps). Only
+    /// tightness depends on it: every D returned is a verified win.
+    pub resolution: f64,
+    /// Work allowed to one phase-1 attempt (one configuration at one D): the pieces it
+    /// may try to win, counting every piece of every reaction (default 400). An attempt
+    /// that runs out fails, so the bound stays certified whatever the budget, only less
+    /// tight; the count, not a clock, keeps the result deterministic.
+    pub budget: usize,
+    /// Integration steps of the fixed-sense optimal paths that seed the candidate runs
+    /// (default 64; they are resampled to `stages`, `prefixes` or `inner_prefixes` legs,
+    /// and every candidate is verified exactly, so this sets only their shape).
+    pub path_steps: usize,
+    /// Further reactions inside phase 2 (default 1, as `vigil table`): a smallest piece that
+    /// no path wins may run an intermediate path and read the rod again, up to this many
+    /// times. The
     /// search with r + 1 reactions runs only where the one with r leaves a relative width
     /// (ceiling − bound)/ceiling above `again_above`, from that bound up.
     pub reactions: usize,
@@ -89,7 +108,10 @@ impl Default for ReactiveSettings {
             prefixes: 32,
             blends: 8,
             bisection: 10,
-            reactions: 0,
+            resolution: 1e-4,
+            budget: 400,
+            path_steps: 64,
+            reactions: 1,
             again_above: 1e-3,
             inner_depth: 3,
             inner_runs: [5, 2],
@@ -105,7 +127,8 @@ impl ReactiveSettings {
     /// # Errors
     /// [`Error::InvalidParameter`] for a depth above 16, more than 4 reactions, stages,
     /// headings, durations, blends or inner runs outside 1…1024, more than 1024 prefixes,
-    /// a negative or NaN `again_above`, or a margin outside [0, 1).
+    /// path steps outside 1…2²⁰, a budget of 0, a negative or NaN `again_above` or
+    /// `resolution`, a resolution of 1 or more, or a margin outside [0, 1).
     pub fn validate(&self) -> Result<()> {
         if self.depth > 16 || self.inner_depth > 16 || self.reactions > 4 {
             return Err(Error::invalid(
@@ -138,6 +161,27 @@ impl ReactiveSettings {
                 Parameter::Pieces,
                 "at most 1024 prefixes",
                 self.prefixes.max(self.inner_prefixes),
+            ));
+        }
+        if self.path_steps == 0 || self.path_steps > 1 << 20 {
+            return Err(Error::invalid(
+                Parameter::Stages,
+                "path steps must be between 1 and 2^20",
+                self.path_steps,
+            ));
+        }
+        if self.budget == 0 {
+            return Err(Error::invalid(
+                Parameter::Pieces,
+                "the budget of pieces per attempt must be at least 1",
+                self.budget,
+            ));
+        }
+        if !(0.0..1.0).contains(&self.resolution) {
+            return Err(Error::invalid(
+                Parameter::Pieces,
+                "the bisection's relative resolution must lie in [0, 1)",
+                self.resolution,
             ));
         }
         if self.again_above.is_nan() || self.again_above < 0.0 {
@@ -209,8 +253,8 @@ impl ReactiveSolver {
         settings.validate()?;
         let unit = kinematics.normalized();
         let coarse = FixedSenseSettings {
-            path_steps: 256,
-            path_points: 65,
+            path_steps: settings.path_steps,
+            path_points: settings.path_steps.min(64) + 1,
             ..FixedSenseSettings::default()
         };
         let (positive, negative) = rayon::join(
@@ -274,13 +318,13 @@ impl ReactiveSolver {
         };
         game.curves = game.curves();
         let (mut lo, hi) = (floor / self.lss, ceiling / self.lss);
-        let mut best = None;
+        let mut best: Option<Win> = None;
         for reactions in 0..=self.settings.reactions {
             if reactions > 0 && hi - lo <= self.settings.again_above * hi {
                 break;
             }
             game.reactions = reactions;
-            if let Some(w) = game.search(lo, hi) {
+            if let Some(w) = game.search(lo, hi, best.as_ref().map(|w| w.config)) {
                 lo = w.distance;
                 best = Some(w);
             }
@@ -357,13 +401,18 @@ impl Game<'_> {
         &self.solver.settings
     }
 
-    /// Bisection on D in (lo, hi), trying the last winning phase-1 configuration first.
-    fn search(&self, mut lo: f64, mut hi: f64) -> Option<Win> {
+    /// Bisection on D in (lo, hi), trying the last winning phase-1 configuration first
+    /// (`first` before any win: the previous search's), until `bisection` steps or a
+    /// relative `resolution`.
+    fn search(&self, mut lo: f64, mut hi: f64, first: Option<usize>) -> Option<Win> {
         let configs = self.configs();
         let mut best: Option<Win> = None;
         for _ in 0..self.settings().bisection {
+            if hi - lo <= self.settings().resolution * hi {
+                break;
+            }
             let mid = 0.5 * (lo + hi);
-            let last = best.as_ref().map(|w| w.config);
+            let last = best.as_ref().map(|w| w.config).or(first);
             let first = last.and_then(|c| self.at(mid, c, configs[c]));
             let found = first.or_else(|| {
                 (0..configs.len())
@@ -408,9 +457,9 @@ impl Game<'_> {
         }
         let (_, solver, delta) = if pos.0 <= neg.0 { pos } else { neg };
         solver
-            .solve(self.phi0, delta)
+            .sketch(self.phi0, delta)
             .ok()
-            .and_then(|path| placed(&path.path, Vec2::new(0.0, 0.0), e))
+            .and_then(|path| placed(&path, Vec2::new(0.0, 0.0), e))
             .map(|path| vec![resample(&path, m)])
             .unwrap_or_default()
     }
@@ -467,7 +516,9 @@ impl Game<'_> {
         let run = self.phase1(d, config);
         let e = Vec2::new(0.0, d);
         let depth = self.settings().depth;
-        let pieces = self.after(&run, e, self.phi0, self.phi0, depth, self.reactions)?;
+        let budget = Budget(Cell::new(self.settings().budget));
+        let reactions = self.reactions;
+        let pieces = self.after(&run, e, [self.phi0, self.phi0], depth, reactions, &budget)?;
         Some(Win {
             distance: d,
             stages: stages(&run, self.k().vt()),
@@ -480,15 +531,15 @@ impl Game<'_> {
     /// The pieces that win after the target runs `run` towards `e` with the rod anywhere
     /// in [a, b] at its start: the reachable interval after it, covered with `depth`
     /// halvings and `reactions` further reactions; `None` when an extreme rotation
-    /// reaches the goal during the run or some piece is not won.
+    /// reaches the goal during the run, some piece is not won or the budget runs out.
     fn after(
         &self,
         run: &[Vec2],
         e: Vec2,
-        a: f64,
-        b: f64,
+        [a, b]: [f64; 2],
         depth: usize,
         reactions: usize,
+        budget: &Budget,
     ) -> Option<Vec<Piece>> {
         let stages = stages(run, self.k().vt());
         if stages.is_empty() {
@@ -504,7 +555,7 @@ impl Game<'_> {
         if !self.feasible(x1, e, lo, hi) {
             return None;
         }
-        self.cover(x1, e, lo, hi, depth, reactions)
+        self.cover(x1, e, lo, hi, depth, reactions, budget)
     }
 
     /// False when a maximal-rate observer of one sense, from b (positive) or a
@@ -525,7 +576,9 @@ impl Game<'_> {
 
     /// Pieces covering [a, b], each won by one phase-2 path: [a, b] itself, or else its
     /// two halves, down to `depth` more halvings; a smallest piece that no path wins may
-    /// react once more (if `reactions` > 0).
+    /// react once more (if `reactions` > 0). Every piece tried spends one unit of
+    /// `budget`; `None` once it is spent.
+    #[allow(clippy::too_many_arguments)]
     fn cover(
         &self,
         x1: Vec2,
@@ -534,7 +587,9 @@ impl Game<'_> {
         b: f64,
         depth: usize,
         reactions: usize,
+        budget: &Budget,
     ) -> Option<Vec<Piece>> {
+        budget.spend()?;
         if let Some(path) = self.piece(x1, e, a, b) {
             let then = Vec::new();
             return Some(vec![Piece {
@@ -545,23 +600,31 @@ impl Game<'_> {
         }
         if depth == 0 {
             return (reactions > 0)
-                .then(|| self.react(x1, e, a, b, reactions - 1))
+                .then(|| self.react(x1, e, [a, b], reactions - 1, budget))
                 .flatten()
                 .map(|p| vec![p]);
         }
         let mid = 0.5 * (a + b);
-        let mut left = self.cover(x1, e, a, mid, depth - 1, reactions)?;
-        left.extend(self.cover(x1, e, mid, b, depth - 1, reactions)?);
+        let mut left = self.cover(x1, e, a, mid, depth - 1, reactions, budget)?;
+        left.extend(self.cover(x1, e, mid, b, depth - 1, reactions, budget)?);
         Some(left)
     }
 
     /// A reaction from `x1` with the rod in [a, b]: an intermediate run (straight, or a
     /// prefix of the threatening sense's fixed-sense path to `e`) after which every
     /// piece of the reachable interval is won.
-    fn react(&self, x1: Vec2, e: Vec2, a: f64, b: f64, reactions: usize) -> Option<Piece> {
+    fn react(
+        &self,
+        x1: Vec2,
+        e: Vec2,
+        [a, b]: [f64; 2],
+        reactions: usize,
+        budget: &Budget,
+    ) -> Option<Piece> {
         let depth = self.settings().inner_depth;
         self.runs(x1, e, a, b).into_iter().find_map(|run| {
-            let then = self.after(&run, e, a, b, depth, reactions)?;
+            budget.left()?;
+            let then = self.after(&run, e, [a, b], depth, reactions, budget)?;
             Some(Piece {
                 rod: [a, b],
                 path: vertices(&run),
@@ -589,11 +652,11 @@ impl Game<'_> {
             let pos = self.solver.positive.distance(b - rot, up).ok();
             let neg = self.solver.negative.distance(a - rot, down).ok();
             let fs = match (pos, neg) {
-                (Some(p), Some(n)) if p <= n => self.solver.positive.solve(b - rot, up).ok(),
-                (Some(_), Some(_)) => self.solver.negative.solve(a - rot, down).ok(),
+                (Some(p), Some(n)) if p <= n => self.solver.positive.sketch(b - rot, up).ok(),
+                (Some(_), Some(_)) => self.solver.negative.sketch(a - rot, down).ok(),
                 _ => None,
             };
-            if let Some(curve) = fs.and_then(|fs| placed(&fs.path, x1, e)) {
+            if let Some(curve) = fs.and_then(|fs| placed(&fs, x1, e)) {
                 let curve = resample(&curve, s.inner_prefixes);
                 out.extend((1..s.inner_prefixes).map(|legs| curve[..=legs].to_vec()));
             }
@@ -656,8 +719,8 @@ impl Game<'_> {
                 Sense::Positive => &self.solver.positive,
                 Sense::Negative => &self.solver.negative,
             };
-            let fs = solver.solve(theta, rotation).ok()?;
-            let curve = resample(&placed(&fs.path, x1, e)?, m);
+            let fs = solver.sketch(theta, rotation).ok()?;
+            let curve = resample(&placed(&fs, x1, e)?, m);
             let n = self.settings().blends;
             for i in 1..=n {
                 let w = i as f64 / n as f64;
@@ -686,6 +749,23 @@ impl Game<'_> {
         let down = self.goal.delta_from(a, Sense::Negative);
         time_in_sense(k, b, up, &stages, Sense::Positive) > need
             && time_in_sense(k, a, down, &stages, Sense::Negative) > need
+    }
+}
+
+/// The pieces one phase-1 attempt may still try ([`ReactiveSettings::budget`]).
+struct Budget(Cell<usize>);
+
+impl Budget {
+    /// Spends one piece: `None` when none is left.
+    fn spend(&self) -> Option<()> {
+        let left = self.0.get().checked_sub(1)?;
+        self.0.set(left);
+        Some(())
+    }
+
+    /// `None` when the budget is spent.
+    fn left(&self) -> Option<()> {
+        (self.0.get() > 0).then_some(())
     }
 }
 

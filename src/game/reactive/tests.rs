@@ -197,3 +197,80 @@ fn same_bound_in_every_unit() {
     assert!((r_mm.duration / r_m.duration / 60.0 - 1.0).abs() < 1e-12);
     assert_eq!(r_m.pieces.len(), r_mm.pieces.len());
 }
+
+/// [`ReactiveSettings::budget`]: with one piece per attempt, a win can only be a single
+/// piece that no reaction splits (the budget is spent on the first piece tried), and it is
+/// still a win by the brute force; the default budget, on the same case, covers the
+/// interval with several pieces (so ignoring the budget fails this).
+#[test]
+fn a_budget_of_one_piece_wins_with_one_piece_or_not_at_all() {
+    let k = Kinematics::new(0.75 * 1.3, 1.3, 0.7).unwrap();
+    let (t0, d) = (90f64.to_radians(), 180f64.to_radians());
+    let (open, upper, full) = case(&k, t0, d);
+    let full = full.expect("the default search wins here");
+    assert!(full.pieces.len() > 1, "{full:?}");
+    let tight = ReactiveSettings {
+        budget: 1,
+        ..ReactiveSettings::default()
+    };
+    let solver = ReactiveSolver::new(&k, &tight).unwrap();
+    if let Some(r) = solver.lower(t0, d, 0.0, open, upper).unwrap() {
+        assert_eq!(r.pieces.len(), 1, "{r:?}");
+        assert!(!has_reaction(&r.pieces), "{r:?}");
+        assert!(r.lower > open && r.lower < upper, "{open} {upper} {r:?}");
+        brute_force(&k, t0, t0 + d, &r, 40);
+    }
+}
+
+/// [`FixedSenseSolver::sketch`] (the cheap path that seeds the candidates) follows
+/// [`FixedSenseSolver::solve`]'s path (fresh maximisation at every step, fine scan of the
+/// normal) to 1e-3 of the distance at every returned point, in both senses.
+#[test]
+fn sketched_paths_follow_the_optimal_ones() {
+    for (ratio, t0, d) in [(0.5, 0.0, 90.0), (0.9, 135.0, 120.0), (0.75, -85.0, 170.0)] {
+        let k = Kinematics::new(ratio * 1.3, 1.3, 0.7).unwrap();
+        let solver = ReactiveSolver::new(&k, &ReactiveSettings::default()).unwrap();
+        let (t0, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
+        for fs in [&solver.positive, &solver.negative] {
+            let exact = fs.solve(t0, d).unwrap();
+            let sketch = fs.sketch(t0, d).unwrap();
+            assert_eq!(exact.path.len(), sketch.len());
+            for (p, q) in exact.path.iter().zip(&sketch) {
+                let gap = Vec2::new(p.position[0] - q.position[0], p.position[1] - q.position[1]);
+                assert!(
+                    gap.norm() < 1e-3 * exact.distance,
+                    "{ratio} {t0} {d}: {:?} vs {:?}",
+                    p.position,
+                    q.position
+                );
+            }
+        }
+    }
+}
+
+/// The new settings are checked: a budget of 0, path steps of 0, a resolution of 1 or NaN.
+#[test]
+fn bad_search_budgets_are_rejected() {
+    let d = ReactiveSettings::default();
+    assert!(d.validate().is_ok());
+    for bad in [
+        ReactiveSettings {
+            budget: 0,
+            ..d.clone()
+        },
+        ReactiveSettings {
+            path_steps: 0,
+            ..d.clone()
+        },
+        ReactiveSettings {
+            resolution: 1.0,
+            ..d.clone()
+        },
+        ReactiveSettings {
+            resolution: f64::NAN,
+            ..d.clone()
+        },
+    ] {
+        assert!(bad.validate().is_err(), "{bad:?}");
+    }
+}
