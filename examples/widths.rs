@@ -1,9 +1,10 @@
 //! The L* bracket's relative width (upper − lower)/upper over Vt/Vo × θ₀ × Δ, as in
-//! docs/game.md: `cargo run --release --example widths [RATIO ...]` (default: 0.25, 0.5,
-//! 0.75, 0.9). Δ is the positive-sense rotation θ₁ − θ₀; Δ ∈ (0°, 180°] over every θ₀
-//! covers every requirement (the mirror x ↦ −x maps (θ₀, Δ) to (180° − θ₀, 360° − Δ)).
-//! The reactive bound may react a second time where one reaction leaves a width above
-//! 1e-3 (`ReactiveSettings::reactions` = 1; `vigil table` keeps one, for time).
+//! docs/game.md: `cargo run --release --example widths [--reactions N] [RATIO ...]`
+//! (default: 0.25, 0.5, 0.75, 0.9). Δ is the positive-sense rotation θ₁ − θ₀;
+//! Δ ∈ (0°, 180°] over every θ₀ covers every requirement (the mirror x ↦ −x maps (θ₀, Δ)
+//! to (180° − θ₀, 360° − Δ)). The bracket is `vigil table`'s (`BracketSettings::default`:
+//! the reactive bound may react a second time where one reaction leaves a width above
+//! 1e-3); `--reactions N` sets `ReactiveSettings::reactions` (default 1).
 
 use std::time::Instant;
 
@@ -14,8 +15,14 @@ const THETA0_DEG: [f64; 8] = [-135.0, -90.0, -45.0, 0.0, 45.0, 90.0, 135.0, 180.
 const DELTA_DEG: [f64; 6] = [30.0, 60.0, 90.0, 120.0, 150.0, 180.0];
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut ratios = std::env::args()
-        .skip(1)
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let mut reactions = ReactiveSettings::default().reactions;
+    if let Some(i) = args.iter().position(|a| a == "--reactions") {
+        reactions = args.get(i + 1).ok_or("--reactions needs a value")?.parse()?;
+        args.drain(i..i + 2);
+    }
+    let mut ratios = args
+        .iter()
         .map(|a| a.parse::<f64>())
         .collect::<Result<Vec<f64>, _>>()?;
     if ratios.is_empty() {
@@ -26,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let k = Kinematics::from_ratio(ratio, 1.0, 1.0)?;
         let settings = BracketSettings {
             reactive: ReactiveSettings {
-                reactions: 1,
+                reactions,
                 ..ReactiveSettings::default()
             },
             ..BracketSettings::default()
