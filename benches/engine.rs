@@ -186,25 +186,42 @@ fn lstar_table() {
     // run's 2,000 rows do not read as a slow column.
     let rows_wanted = if quick() { 2_000 } else { 100_000 };
     let per_ratio = rows_wanted / 4;
-    let (mut tables, mut rows_secs, mut done) = (0.0, 0.0, 0);
+    let (mut tables, mut rows_secs, mut rows_cpu, mut done) = (0.0, 0.0, Some(0.0), 0);
     for ratio in [0.25, 0.5, 0.75, 0.9] {
         let k = Kinematics::new(ratio, 1.0, 1.0).expect("valid kinematics");
         let start = Instant::now();
         let t = BracketTable::new(&k, &BracketSettings::default()).expect("bracket table");
         tables += start.elapsed().as_secs_f64();
-        let start = Instant::now();
+        let (start, cpu) = (Instant::now(), thread_cpu_seconds());
         for i in 0..per_ratio {
             let theta1 = (0.5 + 359.0 * i as f64 / per_ratio as f64).to_radians();
             black_box(t.upper(0.0, black_box(theta1)).expect("upper"));
             done += 1;
         }
         rows_secs += start.elapsed().as_secs_f64();
+        let used = cpu.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
+        rows_cpu = rows_cpu.zip(used).map(|(a, b)| a + b);
     }
+    // The rows run on this thread only: its CPU time is the rows' cost whatever the load.
+    let cpu = rows_cpu
+        .map(|c| format!(", {:.0} rows/s of CPU time ({c:.2} s)", done as f64 / c))
+        .unwrap_or_default();
     println!(
         "lstar_upper column alone: {done} rows in {rows_secs:.2} s on one core = {:.0} rows/s (target ≥ 10,000), after the 4 ratios' tables ({tables:.2} s on all cores; {:.0} rows/s with them)",
         done as f64 / rows_secs,
         done as f64 / (rows_secs + tables)
     );
+    if !cpu.is_empty() {
+        println!("  (on a loaded machine the wall-clock rate is the load's{cpu})");
+    }
+}
+
+/// CPU time of the calling thread in seconds (Linux: `/proc/thread-self/schedstat`, its
+/// first field in nanoseconds), `None` elsewhere.
+fn thread_cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
 }
 
 /// One row of `vigil table problems/pillar.toml` (escape point 1, heading 345°, rod 30°, a

@@ -18,7 +18,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let mut reactions = ReactiveSettings::default().reactions;
     if let Some(i) = args.iter().position(|a| a == "--reactions") {
-        reactions = args.get(i + 1).ok_or("--reactions needs a value")?.parse()?;
+        reactions = args
+            .get(i + 1)
+            .ok_or("--reactions needs a value")?
+            .parse()?;
         args.drain(i..i + 2);
     }
     let mut ratios = args

@@ -366,10 +366,11 @@ fn closed_stdout_exits_0() {
 }
 
 /// The README's figure for `plots/unsafe.svg` (Vt/Vo = 0.75, the 30° grid): lstar_lower /
-/// paper "up to 1.36, at θ₀ = 120°, θ₁ = −90°", asserted at the value it quotes (to its two
-/// decimals) and as the largest of θ₀ ∈ {90°, 120°}, θ₁ ∈ {−120°, −90°} (measured 1.3635;
-/// the runner-up of the whole grid, 1.3603 at θ₀ = 90°, θ₁ = −120°, is among them; 3.9 s of
-/// CPU), with `paper_unsafe` set exactly where the ratio exceeds 1. (The maximum over the
+/// paper "up to 1.36, at θ₀ = 90°, θ₁ = −120°", asserted at the value it quotes (to its two
+/// decimals) and as the largest of θ₀ ∈ {90°, 120°}, θ₁ ∈ {−120°, −90°} (measured 1.3646
+/// with a second reaction; the runner-up of the whole grid, 1.3642 at θ₀ = 120°,
+/// θ₁ = −90°, the peak with one reaction, is among them), with `paper_unsafe` set exactly
+/// where the ratio exceeds 1. (The maximum over the
 /// grid and the count, 84 of 169 cells, need the whole grid, 40 s of CPU: they are left to
 /// `plot all`'s byte-for-byte comparison, which fixes the figure but not these numbers.)
 #[test]
@@ -391,7 +392,7 @@ fn unsafe_figure_peaks_where_the_readme_says() {
     let ratio = |r| f(r, "lstar_lower_distance") / f(r, "paper_distance");
     let peak = rows
         .iter()
-        .find(|r| f(r, "theta0_deg") == 120.0 && f(r, "theta1_deg") == -90.0)
+        .find(|r| f(r, "theta0_deg") == 90.0 && f(r, "theta1_deg") == -120.0)
         .unwrap();
     let top = ratio(peak);
     assert!((1.355..1.365).contains(&top), "{top}");
