@@ -65,8 +65,9 @@ pub struct ReactiveSettings {
     /// Bisection steps on D, at most (default 10).
     pub bisection: usize,
     /// The bisection on D stops once the bracket (hi − lo) it has left is at most this
-    /// fraction of hi (default 1e-4, the win margin; 0: always `bisection` steps). Only
-    /// tightness depends on it: every D returned is a verified win.
+    /// fraction of hi (default 1e-5, a tenth of the win margin: at 1e-4 cells of width
+    /// 9e-4 rose to 1e-3; 0: always `bisection` steps). Only tightness depends on it:
+    /// every D returned is a verified win.
     pub resolution: f64,
     /// Work allowed to one phase-1 attempt (one configuration at one D): the pieces it
     /// may try to win, counting every piece of every reaction (default 400). An attempt
@@ -108,7 +109,7 @@ impl Default for ReactiveSettings {
             prefixes: 32,
             blends: 8,
             bisection: 10,
-            resolution: 1e-4,
+            resolution: 1e-5,
             budget: 400,
             path_steps: 64,
             reactions: 1,
