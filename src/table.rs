@@ -727,7 +727,7 @@ mod tests {
     }
 
     /// The four cells that `tests/cli/engine.rs::unsafe_figure_peaks_where_the_readme_says`
-    /// computes through the binary (the README's peak 1.36 at θ₀ = 120°, θ₁ = −90°, and the
+    /// computes through the binary (the README's peak 1.36 at θ₀ = 90°, θ₁ = −120°, and the
     /// largest of them).
     fn peak_cells(t0: f64, t1: f64) -> bool {
         [90.0, 120.0].contains(&t0) && [-120.0, -90.0].contains(&t1)
@@ -772,7 +772,7 @@ mod tests {
 
     /// The README's figures for `plots/unsafe.svg` on the whole grid, through the function
     /// that builds the figure's data ([`heat_map`], [`Quantity::Unsafe`]): "up to 1.36, at
-    /// θ₀ = 120°, θ₁ = −90°" (the maximum of the 169 cells, at the value quoted to its two
+    /// θ₀ = 90°, θ₁ = −120°" (the maximum of the 169 cells, at the value quoted to its two
     /// decimals) and "84 of the 169 cells … are above 1", each cell with a positive rotation of
     /// at most 180° (where the paper's number is the straight-line minimum) among them, and
     /// every value at most L* upper / paper. 40 s of CPU: ignored here, run by `.ci/run`.
@@ -802,7 +802,7 @@ mod tests {
             }
         }
         assert_eq!(above, 84);
-        assert_eq!((top.1, top.2), (120.0, -90.0), "{top:?}");
+        assert_eq!((top.1, top.2), (90.0, -120.0), "{top:?}");
         assert!((1.355..1.365).contains(&top.0), "{top:?}");
     }
 

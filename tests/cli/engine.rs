@@ -338,13 +338,14 @@ fn closed_stdout_exits_0() {
 }
 
 /// The README's figure for `plots/unsafe.svg` (Vt/Vo = 0.75, the 30° grid): lstar_lower /
-/// paper "up to 1.36, at θ₀ = 120°, θ₁ = −90°", asserted at the value it quotes (to its two
-/// decimals) and as the largest of θ₀ ∈ {90°, 120°}, θ₁ ∈ {−120°, −90°} (measured 1.3635;
-/// the runner-up of the whole grid, 1.3603 at θ₀ = 90°, θ₁ = −120°, is among them; 3.9 s of
-/// CPU), with `paper_unsafe` set exactly where the ratio exceeds 1. That these four hold the
-/// maximum over the grid, and that at most 84 of the 169 cells are above 1, is
+/// paper "up to 1.36, at θ₀ = 90°, θ₁ = −120°", asserted at the value it quotes (to its two
+/// decimals) and as the largest of θ₀ ∈ {90°, 120°}, θ₁ ∈ {−120°, −90°} (measured 1.3646
+/// with a second reaction; the runner-up of the whole grid, 1.3642 at θ₀ = 120°,
+/// θ₁ = −90°, the peak with one reaction, is among them), with `paper_unsafe` set exactly
+/// where the ratio exceeds 1. That these four hold the maximum over the grid, and that at
+/// most 84 of the 169 cells are above 1, is
 /// `table::tests::unsafe_figure_maximum_and_count_bounded_by_the_upper_end` (every other
-/// cell's upper end is below 1.355); the whole grid, 40 s of CPU, is the ignored
+/// cell's upper end is below 1.355); the whole grid is the ignored
 /// `table::tests::unsafe_figure_grid_at_the_readme_values`, which `.ci/run` runs.
 #[test]
 fn unsafe_figure_peaks_where_the_readme_says() {
@@ -365,7 +366,7 @@ fn unsafe_figure_peaks_where_the_readme_says() {
     let ratio = |r| f(r, "lstar_lower_distance") / f(r, "paper_distance");
     let peak = rows
         .iter()
-        .find(|r| f(r, "theta0_deg") == 120.0 && f(r, "theta1_deg") == -90.0)
+        .find(|r| f(r, "theta0_deg") == 90.0 && f(r, "theta1_deg") == -120.0)
         .unwrap();
     let top = ratio(peak);
     assert!((1.355..1.365).contains(&top), "{top}");
