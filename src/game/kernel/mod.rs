@@ -88,6 +88,7 @@ mod goal;
 mod grid;
 mod iterate;
 mod mask;
+mod units;
 mod update;
 
 use serde::Serialize;
@@ -99,6 +100,7 @@ use self::envelope::Envelope;
 use self::goal::{Goal, Mode};
 use self::grid::Grid;
 use self::mask::Mask;
+use self::units::{Scaled, Units};
 use self::update::Sweep;
 use super::arena::Arena;
 use crate::bounds::Kinematics;
@@ -316,11 +318,16 @@ pub struct Resolution {
     pub converged: bool,
 }
 
-/// The computed value function and kernel.
+/// The computed value function and kernel, computed in units of Lss (`units`) and read in
+/// the caller's.
 pub struct Kernel {
     game: Game,
     values: Vec<f32>,
     resolution: Resolution,
+    /// The kernel's units in the caller's.
+    units: Units,
+    /// The escape point as the caller gave it.
+    point: Option<Vec2>,
 }
 
 /// The discretised game, fixed before the sweeps: the grid, the goal and the mask.
@@ -408,16 +415,17 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
         require_finite(Parameter::EscapePoint, req.point.x)?;
         require_finite(Parameter::EscapePoint, req.point.y)?;
     }
-    let k = &problem.kinematics;
-    check_memory(&Grid::new(
-        &problem.window,
-        settings,
-        k,
-        problem.safe_arcs(),
-    ))?;
-    let game = Game::new(problem, settings);
+    let units = Units::of(&problem.kinematics);
+    let scaled = Scaled {
+        inner: problem.arena,
+        scale: units.length,
+    };
+    let unit = units.problem(problem, &scaled);
+    let k = &unit.kinematics;
+    check_memory(&Grid::new(&unit.window, settings, k, unit.safe_arcs()))?;
+    let game = Game::new(&unit, settings);
     let aim = (game.goal.mode == Mode::Reach).then_some(game.goal.e);
-    let actions = Actions::new(&game, problem.arena, settings.headings, k.vt(), aim);
+    let actions = Actions::new(&game, unit.arena, settings.headings, k.vt(), aim);
     let tables = Tables::new(&game, &actions, settings, k);
     let sweep = Sweep {
         game: &game,
@@ -426,11 +434,13 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
     };
     let tol = (settings.tolerance * game.grid.h) as f32;
     let run = iterate::iterate(&sweep, tol, settings.max_sweeps);
-    let resolution = Resolution::new(problem, settings, &game, &run);
+    let resolution = Resolution::new(problem, settings, &game, &run, units);
     Ok(Kernel {
         game,
         values: run.values,
         resolution,
+        units,
+        point: problem.requirement.as_ref().map(|r| r.point),
     })
 }
 
@@ -471,14 +481,15 @@ impl Resolution {
         settings: &KernelSettings,
         game: &Game,
         run: &iterate::Iteration,
+        units: Units,
     ) -> Self {
         let optimal = settings.observer == Observer::Optimal;
         Resolution {
             nodes: game.grid.n,
             angles: game.grid.nphi,
-            cell: game.grid.h,
+            cell: game.grid.h * units.length,
             angle_cell_deg: game.grid.hphi.to_degrees(),
-            time_step: game.grid.dt,
+            time_step: game.grid.dt * units.time,
             headings: settings.headings,
             rates: if optimal { settings.rates } else { 1 },
             hold: settings.hold && optimal,
@@ -505,8 +516,22 @@ impl Kernel {
 
     /// The escape point the kernel was computed for (`None` for a viability kernel).
     pub fn escape_point(&self) -> Option<Vec2> {
+        self.point
+    }
+
+    /// The escape point in kernel units.
+    fn unit_escape_point(&self) -> Option<Vec2> {
         let goal = &self.game.goal;
         (goal.mode == Mode::Reach).then_some(goal.e)
+    }
+
+    /// A value in kernel units in the caller's: a distance (a requirement) × Lss, an
+    /// indicator (viability) as it is.
+    fn value_out(&self, v: f64) -> f64 {
+        match self.game.goal.mode {
+            Mode::Reach => v * self.units.length,
+            Mode::Viability => v,
+        }
     }
 
     /// The value V(p, φ): for a requirement the distance to E the target can still force
@@ -514,6 +539,11 @@ impl Kernel {
     /// between nodes over the corners whose target position is allowed (0 when none is),
     /// the outer bound beyond the grid.
     pub fn value(&self, p: Vec2, phi: f64) -> f64 {
+        self.value_out(self.unit_value(self.units.point_in(p), phi))
+    }
+
+    /// [`Kernel::value`] in kernel units, at `p` in kernel units.
+    fn unit_value(&self, p: Vec2, phi: f64) -> f64 {
         let (g, mask) = (&self.game.grid, &self.game.mask);
         let u = g.cell_coord(phi);
         let Some(cell) = g.cell(p) else {
@@ -544,11 +574,16 @@ impl Kernel {
     /// is about half a cell, so the kernel is taken as {V > cell/2}; for viability it is
     /// {V > ½}.
     pub fn keeps(&self, p: Vec2, phi: f64) -> bool {
-        self.value(p, phi) > self.threshold()
+        self.unit_value(self.units.point_in(p), phi) > self.unit_threshold()
     }
 
     /// The level of [`Kernel::value`] above which a state is kept.
     pub fn threshold(&self) -> f64 {
+        self.value_out(self.unit_threshold())
+    }
+
+    /// [`Kernel::threshold`] in kernel units.
+    fn unit_threshold(&self) -> f64 {
         self.game.goal.threshold(self.game.grid.h)
     }
 
@@ -563,7 +598,7 @@ impl Kernel {
             for k in 0..g.n {
                 let c = (i + g.pad) * g.nt + k + g.pad;
                 out[k * g.n + i] = if self.game.mask.column_allowed(c) {
-                    self.values[c * g.nphi + j] as f64
+                    self.value_out(self.values[c * g.nphi + j] as f64)
                 } else {
                     f64::NAN
                 };
@@ -595,10 +630,16 @@ impl Kernel {
     /// `None` for a viability kernel, or when the last sample of the ray is lost (the
     /// target wins from every start on it).
     pub fn escape_distance_within(&self, direction: Vec2, phi: f64, reach: f64) -> Option<f64> {
-        let e = self.escape_point()?;
+        let unit = self.unit_escape_distance(direction, phi, reach / self.units.length)?;
+        Some(unit * self.units.length)
+    }
+
+    /// [`Kernel::escape_distance_within`] in kernel units (`reach` too).
+    fn unit_escape_distance(&self, direction: Vec2, phi: f64, reach: f64) -> Option<f64> {
+        let e = self.unit_escape_point()?;
         let g = &self.game.grid;
         let dir = direction.normalize();
-        let at = |d: f64| self.value(e - dir * d, phi);
+        let at = |d: f64| self.unit_value(e - dir * d, phi);
         let extent =
             (g.h * (g.n - 1) as f64 / 2.0 / dir.x.abs().max(dir.y.abs())).min(reach.max(0.0));
         let level = 3.0 * g.h;
@@ -608,7 +649,7 @@ impl Kernel {
             .take_while(|&d| d <= extent)
             .map(|d| (d, at(d)))
             .collect();
-        let lost = |v: f64| v <= self.threshold();
+        let lost = |v: f64| v <= self.unit_threshold();
         if samples.last().is_none_or(|s| lost(s.1)) {
             return None;
         }
@@ -620,7 +661,7 @@ impl Kernel {
         let floor_level = if self.game.envelope.is_active() {
             0.125 * g.h
         } else {
-            self.threshold()
+            self.unit_threshold()
         };
         let last_lost = |d: f64| {
             samples

@@ -9,6 +9,8 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+mod units;
+
 /// How long a command may take before it counts as a hang.
 const PATIENCE: Duration = Duration::from_secs(60);
 
@@ -22,6 +24,12 @@ struct Run {
 /// Runs `vigil args` from the crate's root; fails the test if it takes longer than
 /// [`PATIENCE`].
 fn run(args: &[&str]) -> Run {
+    run_within(args, PATIENCE)
+}
+
+/// Runs `vigil args` from the crate's root; fails the test if it takes longer than
+/// `patience` (the binary is then killed).
+fn run_within(args: &[&str], patience: Duration) -> Run {
     let mut child = Command::new(env!("CARGO_BIN_EXE_vigil"))
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -45,10 +53,10 @@ fn run(args: &[&str]) -> Run {
         if let Some(status) = child.try_wait().expect("wait") {
             break status;
         }
-        if start.elapsed() > PATIENCE {
+        if start.elapsed() > patience {
             child.kill().ok();
             child.wait().ok();
-            panic!("vigil {args:?} did not return within {PATIENCE:?}");
+            panic!("vigil {args:?} did not return within {patience:?}");
         }
         std::thread::sleep(Duration::from_millis(20));
     };
