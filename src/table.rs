@@ -29,7 +29,7 @@ use crate::error::{Error, Parameter, Result};
 use crate::game::{BracketSettings, BracketTable};
 use crate::plane::{radians, Sense};
 use crate::progress::{Progress, Steps};
-use crate::socp::{self, LowerBound, Schedule, SocpOutcome, SocpSettings};
+use crate::socp::{self, LowerBound, Schedule, SenseChoice, SocpOutcome, SocpSettings};
 
 /// The largest sweep accepted, in rows.
 pub const MAX_ROWS: usize = 1_000_000;
@@ -319,7 +319,13 @@ pub fn evaluate(input: &RowInput, settings: &SocpSettings) -> Result<Evaluation>
     let t1 = crate::error::require_finite(Parameter::Theta1Deg, input.theta1_deg).map(radians)?;
     let paper = k.paper(t0, t1);
     let exact = k.exact(t0, Goal::Angle(t1));
-    let socp = free_space_bracket(&k, input, (t0, t1), exact.sense, settings)?;
+    let socp = free_space_bracket(
+        &k,
+        t0,
+        Goal::Angle(t1),
+        (exact.sense.into(), exact.sense),
+        settings,
+    )?;
     Ok(Evaluation {
         input: *input,
         paper,
@@ -328,28 +334,34 @@ pub fn evaluate(input: &RowInput, settings: &SocpSettings) -> Result<Evaluation>
     })
 }
 
-/// The SOCP bracket of [`evaluate`], in the exact minimum's sense `sense`; a solver that
-/// stops without an answer, or reports the relaxation infeasible, within [`NEAR_ONE`] of
-/// Vt/Vo = 1 is a result with both ends `None` ([`FreeSpaceBracket::failure`]).
+/// The free-space SOCP bracket of a target starting at relative angle `theta0` (radians)
+/// with the rod to reach `goal`, in the sense `choice` (`fallback`: the sense to report
+/// when the solver gives neither end, the exact minimum's): the one typed outcome of
+/// [`evaluate`] (`vigil bound`, `vigil table`) and of the decomposition's escape distances
+/// (`vigil decompose --at`). A solver that stops without an answer, or reports the
+/// relaxation infeasible, within [`NEAR_ONE`] of Vt/Vo = 1 is a result with both ends
+/// `None` ([`FreeSpaceBracket::failure`]).
 ///
 /// # Errors
-/// As [`evaluate`].
-fn free_space_bracket(
+/// [`Error::Solver`] from the SOCP layer and [`Error::Verification`] for an infeasible
+/// relaxation (not expected), both only farther than [`NEAR_ONE`] from Vt/Vo = 1; errors of
+/// the SOCP layer's input checks.
+pub fn free_space_bracket(
     k: &Kinematics,
-    input: &RowInput,
-    (t0, t1): (f64, f64),
-    sense: Sense,
+    theta0: f64,
+    goal: Goal,
+    (choice, fallback): (SenseChoice, Sense),
     settings: &SocpSettings,
 ) -> Result<FreeSpaceBracket> {
     let started = std::time::Instant::now();
     // Within NEAR_ONE of 1 the solver's failure (or its claim that the always feasible
     // relaxation is infeasible, which is numerical) is a result with no SOCP end.
     let near_one = |e: Error| {
-        if 1.0 - input.vt / input.vo > NEAR_ONE {
+        if 1.0 - k.ratio() > NEAR_ONE {
             return Err(e);
         }
         Ok(FreeSpaceBracket {
-            sense,
+            sense: fallback,
             headings: settings.headings,
             lower: None,
             upper: None,
@@ -358,7 +370,7 @@ fn free_space_bracket(
         })
     };
     Ok(
-        match socp::free_space(k, t0, Goal::Angle(t1), sense.into(), settings) {
+        match socp::free_space(k, theta0, goal, choice, settings) {
             Ok(SocpOutcome::Bracket(b)) => FreeSpaceBracket {
                 sense: b.sense,
                 headings: b.headings,

@@ -49,7 +49,8 @@ use crate::error::{Parameter, Result};
 use crate::geometry::{intersect_arcs, Contact, Environment, FreeArc, PointLocation, RodConfig};
 use crate::plane::{unit, Vec2};
 use crate::plane::{SafeArc, Sense};
-use crate::socp::{self, SenseChoice, SocpOutcome, SocpSettings};
+use crate::socp::{SenseChoice, SocpSettings};
+use crate::table::{free_space_bracket, FreeSpaceBracket};
 
 /// What makes a point an escape point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -299,6 +300,12 @@ pub struct EscapeDistance {
     pub socp_lower: Option<f64>,
     /// SOCP verified upper bound on L (when computed).
     pub socp_upper: Option<f64>,
+    /// Why the SOCP's lower end is `None` although the bracket was computed (the solver
+    /// gave no usable answer next to Vt/Vo = 1, [`crate::table::SOLVER_FAILED`]).
+    pub socp_lower_reason: Option<&'static str>,
+    /// Why the SOCP's upper end is `None` although the bracket was computed
+    /// ([`crate::table::UPPER_UNDETERMINED`] or [`crate::table::SOLVER_FAILED`]).
+    pub socp_upper_reason: Option<&'static str>,
     /// The bracket among the obstacles (when computed: [`crate::obstacle::assess`]).
     pub obstacle: Option<ObstacleSummary>,
 }
@@ -407,30 +414,25 @@ pub fn fastest_rotation(
         .min_by(|x, y| x.1.time.total_cmp(&y.1.time))
 }
 
+/// The free-space SOCP bracket onto `goal` ([`crate::table::free_space_bracket`], the
+/// outcome `vigil table` uses: next to Vt/Vo = 1 a solver failure is "none" with its
+/// reason); `None` when the settings ask for no bracket.
+///
+/// # Errors
+/// As [`crate::table::free_space_bracket`].
 fn bracket(
     kin: &Kinematics,
     phi: f64,
     heading: f64,
-    goal: &FreeArc,
+    (goal, exact): (&FreeArc, &Rotation),
     settings: &ConditionSettings,
-) -> Result<(Option<f64>, Option<f64>)> {
+) -> Result<Option<FreeSpaceBracket>> {
     if !settings.bracket {
-        return Ok((None, None));
+        return Ok(None);
     }
     let (theta0, g) = relative(phi, heading, goal);
-    Ok(
-        match socp::free_space(
-            kin,
-            theta0,
-            Goal::Arc(g),
-            SenseChoice::Fastest,
-            &settings.socp,
-        )? {
-            SocpOutcome::Bracket(b) => (Some(b.lower.distance), Some(b.upper.distance)),
-            SocpOutcome::Undetermined { lower, .. } => (Some(lower.distance), None),
-            SocpOutcome::Escapes { .. } => (None, None),
-        },
-    )
+    let choice = (SenseChoice::Fastest, exact.sense);
+    free_space_bracket(kin, theta0, Goal::Arc(g), choice, &settings.socp).map(Some)
 }
 
 fn escape_distance(
@@ -443,12 +445,15 @@ fn escape_distance(
     let Some((goal, exact)) = fastest_rotation(kin, phi, heading, safe) else {
         return Ok(None);
     };
-    let (socp_lower, socp_upper) = bracket(kin, phi, heading, &goal, settings)?;
+    let socp = bracket(kin, phi, heading, (&goal, &exact), settings)?;
+    let socp = socp.as_ref();
     Ok(Some(EscapeDistance {
         goal,
         exact,
-        socp_lower,
-        socp_upper,
+        socp_lower: socp.and_then(|b| b.lower.as_ref()).map(|l| l.distance),
+        socp_upper: socp.and_then(|b| b.upper.as_ref()).map(|u| u.distance),
+        socp_lower_reason: socp.and_then(FreeSpaceBracket::lower_reason),
+        socp_upper_reason: socp.and_then(FreeSpaceBracket::upper_reason),
         obstacle: None,
     }))
 }

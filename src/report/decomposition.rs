@@ -5,6 +5,7 @@ use std::io::{self, Write};
 
 use serde::{Serialize, Serializer};
 
+use super::engine::NONE;
 use super::{human, no_csv, optional, shown, write_csv, write_json, write_text, Column, Report};
 use crate::decomposition::{
     Cell, Decision, Decomposition, Diagnostics, EscapeKind, EscapePoint, EscapeStatus,
@@ -236,6 +237,10 @@ struct DistanceJson<'a> {
     socp_lower: Option<f64>,
     socp_upper: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    socp_lower_reason: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    socp_upper_reason: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     obstacle: Option<crate::decomposition::ObstacleSummary>,
     goal: &'a FreeArc,
 }
@@ -254,6 +259,8 @@ impl<'a> From<&'a EscapeStatus> for StatusJson<'a> {
                 rotation_deg: e.exact.delta.to_degrees(),
                 socp_lower: e.socp_lower,
                 socp_upper: e.socp_upper,
+                socp_lower_reason: e.socp_lower_reason,
+                socp_upper_reason: e.socp_upper_reason,
                 obstacle: e.obstacle,
                 goal: &e.goal,
             }),
@@ -601,14 +608,12 @@ const STATUS_TEXT: &[Column<EscapeStatus>] = &[
     Column::new("L socp low", |x| {
         x.escape
             .as_ref()
-            .and_then(|e| e.socp_lower)
-            .map_or("-".into(), human)
+            .map_or("-".into(), |e| socp_end(e.socp_lower, e.socp_lower_reason))
     }),
     Column::new("L socp up", |x| {
         x.escape
             .as_ref()
-            .and_then(|e| e.socp_upper)
-            .map_or("-".into(), human)
+            .map_or("-".into(), |e| socp_end(e.socp_upper, e.socp_upper_reason))
     }),
     Column::new("L obs low", |x| {
         x.escape
@@ -627,6 +632,32 @@ const STATUS_TEXT: &[Column<EscapeStatus>] = &[
     }),
 ];
 
+/// One end of the SOCP bracket in text: the distance, "none" when it was computed and has
+/// no value (its reason follows the table), "-" when it was not computed.
+fn socp_end(distance: Option<f64>, reason: Option<&str>) -> String {
+    match (distance, reason) {
+        (Some(d), _) => human(d),
+        (None, Some(_)) => NONE.into(),
+        (None, None) => "-".into(),
+    }
+}
+
+/// Each reason for a "none" SOCP end among `statuses` once, in the order met.
+fn socp_reasons(statuses: &[EscapeStatus]) -> Vec<&'static str> {
+    let mut reasons = Vec::new();
+    for e in statuses.iter().filter_map(|x| x.escape.as_ref()) {
+        for reason in [e.socp_lower_reason, e.socp_upper_reason]
+            .into_iter()
+            .flatten()
+        {
+            if !reasons.contains(&reason) {
+                reasons.push(reason);
+            }
+        }
+    }
+    reasons
+}
+
 /// The rod configuration, the motion and every escape point's status.
 fn state_text(out: &mut dyn Write, st: &StateAssessment) -> io::Result<()> {
     writeln!(
@@ -638,6 +669,9 @@ fn state_text(out: &mut dyn Write, st: &StateAssessment) -> io::Result<()> {
         motion_text(&st.motion)
     )?;
     write_text(out, STATUS_TEXT, &st.statuses)?;
+    for reason in socp_reasons(&st.statuses) {
+        writeln!(out, "{NONE}: {reason}")?;
+    }
     writeln!(
         out,
         "Escape distances assume a target running straight at the escape point."

@@ -169,7 +169,7 @@ pub const BOUND_CSV: &[Column<Evaluation>] = &[
 ];
 
 /// What the text shows for an SOCP end that does not exist.
-const NONE: &str = "none";
+pub(super) const NONE: &str = "none";
 
 /// One line of `vigil bound`'s text table: a method, its sense, rotation, time and distance
 /// (`None` for an SOCP end that was not found).

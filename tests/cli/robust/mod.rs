@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+mod near_one;
 mod units;
 
 /// How long a command may take before it counts as a hang.
