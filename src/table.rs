@@ -369,37 +369,35 @@ pub fn free_space_bracket(
             solve_seconds: started.elapsed().as_secs_f64(),
         })
     };
-    Ok(
-        match socp::free_space(k, theta0, goal, choice, settings) {
-            Ok(SocpOutcome::Bracket(b)) => FreeSpaceBracket {
-                sense: b.sense,
-                headings: b.headings,
-                lower: Some(b.lower),
-                upper: Some(b.upper),
-                failure: None,
-                solve_seconds: b.solve_seconds,
-            },
-            Ok(SocpOutcome::Undetermined {
-                lower,
-                solve_seconds,
-            }) => FreeSpaceBracket {
-                sense: lower.sense,
-                headings: settings.headings,
-                lower: Some(lower),
-                upper: None,
-                failure: None,
-                solve_seconds,
-            },
-            Ok(other) => {
-                let e = Error::Verification(format!(
+    Ok(match socp::free_space(k, theta0, goal, choice, settings) {
+        Ok(SocpOutcome::Bracket(b)) => FreeSpaceBracket {
+            sense: b.sense,
+            headings: b.headings,
+            lower: Some(b.lower),
+            upper: Some(b.upper),
+            failure: None,
+            solve_seconds: b.solve_seconds,
+        },
+        Ok(SocpOutcome::Undetermined {
+            lower,
+            solve_seconds,
+        }) => FreeSpaceBracket {
+            sense: lower.sense,
+            headings: settings.headings,
+            lower: Some(lower),
+            upper: None,
+            failure: None,
+            solve_seconds,
+        },
+        Ok(other) => {
+            let e = Error::Verification(format!(
                 "free-space SOCP gave no bracket ({other}): the relaxation of an unconstrained rotation cannot be infeasible"
             ));
-                near_one(e)?
-            }
-            Err(e @ Error::Solver { .. }) => near_one(e)?,
-            Err(e) => return Err(e),
-        },
-    )
+            near_one(e)?
+        }
+        Err(e @ Error::Solver { .. }) => near_one(e)?,
+        Err(e) => return Err(e),
+    })
 }
 
 /// Evaluates every input in parallel (rayon), keeping the input order. `progress`, when

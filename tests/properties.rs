@@ -18,6 +18,7 @@
 
 use std::f64::consts::TAU;
 use std::fs;
+use std::io::Read;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -344,27 +345,46 @@ proptest! {
 /// How long one run of the binary may take before it counts as a hang.
 const PATIENCE: Duration = Duration::from_secs(120);
 
-/// Runs `vigil args`; gives (exit code, stdout, stderr), failing on a hang.
+/// The binary under test: `VIGIL_BIN` when set (a long run on a copy of the binaries, so
+/// that a rebuild meanwhile does not change what it runs), else the one cargo built.
+fn binary() -> PathBuf {
+    std::env::var_os("VIGIL_BIN").map_or_else(|| env!("CARGO_BIN_EXE_vigil").into(), PathBuf::from)
+}
+
+/// Runs `vigil args`; gives (exit code, stdout, stderr), failing on a hang. Its output is
+/// read as it comes (a child that fills a pipe nobody reads would block and count as a hang).
 fn vigil(args: &[String]) -> (Option<i32>, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_vigil"))
+    let mut child = Command::new(binary())
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("run vigil");
+    let read = |mut pipe: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            pipe.read_to_end(&mut bytes).ok();
+            String::from_utf8_lossy(&bytes).into_owned()
+        })
+    };
+    let out = read(Box::new(child.stdout.take().expect("stdout")));
+    let err = read(Box::new(child.stderr.take().expect("stderr")));
     let start = Instant::now();
-    while child.try_wait().expect("wait").is_none() {
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
         if start.elapsed() > PATIENCE {
             child.kill().ok();
+            child.wait().ok();
             panic!("vigil {args:?} did not return within {PATIENCE:?}");
         }
         std::thread::sleep(Duration::from_millis(5));
-    }
-    let out = child.wait_with_output().expect("output");
+    };
     (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
+        status.code(),
+        out.join().expect("stdout reader"),
+        err.join().expect("stderr reader"),
     )
 }
 

@@ -44,10 +44,13 @@ impl Units {
         KernelProblem {
             kinematics: problem.kinematics.normalized(),
             arena,
-            requirement: problem.requirement.as_ref().map(|r| super::EscapeRequirement {
-                point: self.point_in(r.point),
-                safe_arcs: r.safe_arcs.clone(),
-            }),
+            requirement: problem
+                .requirement
+                .as_ref()
+                .map(|r| super::EscapeRequirement {
+                    point: self.point_in(r.point),
+                    safe_arcs: r.safe_arcs.clone(),
+                }),
             window: GridWindow {
                 center: [w.center[0] / self.length, w.center[1] / self.length],
                 half_width: w.half_width / self.length,

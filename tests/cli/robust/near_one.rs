@@ -56,7 +56,10 @@ fn decompose_next_to_a_speed_ratio_of_one_says_none_with_the_reason() {
     // Corner 1: both ends unavailable; the others have their bracket or an undetermined
     // upper end.
     let one = &points[1]["escape_distance"];
-    assert!(one["socp_lower"].is_null() && one["socp_upper"].is_null(), "{one}");
+    assert!(
+        one["socp_lower"].is_null() && one["socp_upper"].is_null(),
+        "{one}"
+    );
     assert_eq!(unavailable, 2, "{doc}");
     assert!(points[2]["escape_distance"]["socp_lower"].is_number());
 }

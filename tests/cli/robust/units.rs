@@ -56,19 +56,22 @@ fn same_scaled(a: &Value, b: &Value, s: f64) {
         &["guaranteed", "upper"],
     ] {
         let (x, y) = (num(a, path), num(b, path) * s);
-        assert!(
-            (x - y).abs() <= 1e-9 * y.abs(),
-            "{path:?}: {x} against {y}"
-        );
+        assert!((x - y).abs() <= 1e-9 * y.abs(), "{path:?}: {x} against {y}");
     }
     let cell = num(a, &["kernel", "resolution", "cell"]);
     let other = num(b, &["kernel", "resolution", "cell"]) * s;
-    assert!((cell - other).abs() <= 1e-12 * other, "cell {cell} against {other}");
+    assert!(
+        (cell - other).abs() <= 1e-12 * other,
+        "cell {cell} against {other}"
+    );
     let (x, y) = (
         num(a, &["kernel", "distance"]),
         num(b, &["kernel", "distance"]) * s,
     );
-    assert!((x - y).abs() <= cell, "kernel L* {x} against {y} (cell {cell})");
+    assert!(
+        (x - y).abs() <= cell,
+        "kernel L* {x} against {y} (cell {cell})"
+    );
     assert_eq!(a["kernel"]["resolution"]["converged"], true, "{a}");
 }
 
@@ -91,5 +94,8 @@ fn the_game_at_a_speed_ratio_of_1e_minus_38_and_lss_1e41_returns_the_scaled_answ
     let delta = 85.6525071834825f64.to_radians();
     let limit = 1e-38 * 1e41 * delta;
     let straight = num(&hang, &["straight", "distance"]);
-    assert!((straight - limit).abs() <= 1e-9 * limit, "{straight} against {limit}");
+    assert!(
+        (straight - limit).abs() <= 1e-9 * limit,
+        "{straight} against {limit}"
+    );
 }
