@@ -86,10 +86,10 @@ fn synthesize_writes_a_kernel_file() {
     // header.
     assert!(path.metadata().unwrap().len() > 25 * 21 * (1 + 48 * 12));
     let bytes = std::fs::read(&path).unwrap();
-    assert!(bytes.starts_with(b"vigil-kernel 2\n"));
-    // A version-1 file (no time to loss) is refused with one line, exit 2.
-    let mut old = b"vigil-kernel 1\n".to_vec();
-    old.extend_from_slice(&bytes[b"vigil-kernel 2\n".len()..]);
+    assert!(bytes.starts_with(b"vigil-kernel 3\n"));
+    // A version-2 file (the lattice in the file's units) is refused with one line, exit 2.
+    let mut old = b"vigil-kernel 2\n".to_vec();
+    old.extend_from_slice(&bytes[b"vigil-kernel 3\n".len()..]);
     std::fs::write(&path, &old).unwrap();
     let out = vigil(&[
         "simulate",
@@ -108,7 +108,7 @@ fn synthesize_writes_a_kernel_file() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert!(err.contains("version 1"), "{err}");
+    assert!(err.contains("version 2"), "{err}");
     std::fs::remove_file(&path).unwrap();
 }
 

@@ -1,10 +1,10 @@
 //! Kernel files: a computed [`Surveillance`] on disk, with the problem and the resolution it
 //! was computed for, so that it is never used for another.
 //!
-//! # Format (version 2)
+//! # Format (version 3)
 //!
 //! ```text
-//! vigil-kernel 2\n                 magic and version
+//! vigil-kernel 3\n                 magic and version
 //! {JSON header}\n                  problem name, fingerprint, settings, resolution
 //! allowed                          one byte per lattice column (1: a target position)
 //! clearance                        one little-endian f32 per node, node order
@@ -12,7 +12,10 @@
 //! time to loss                     likewise
 //! ```
 //!
-//! Version 1 had no time to loss; a version-1 file is refused (compute the kernel again).
+//! The lattice and the payload are in the kernel's units (lengths in Lss from the lower-left
+//! corner of the environment's box, times in Lss/Vo: module `units`); the header's settings
+//! and resolution are in the problem's. Version 2 had them in the problem's units and
+//! version 1 had no time to loss; either is refused (compute the kernel again).
 //!
 //! Loading checks the version, compares the fingerprint (speeds, rod length, boundary and
 //! obstacles) with the problem at hand and, when asked, the settings with the requested
@@ -27,13 +30,14 @@ use serde::{Deserialize, Serialize};
 
 use super::lattice::Lattice;
 use super::rules::Rule;
+use super::units::Scale;
 use super::{lattice_for, Surveillance, SurveillanceResolution, SurveillanceSettings};
 use crate::bounds::Kinematics;
 use crate::error::{Error, Parameter, Result};
 use crate::geometry::Environment;
 
 /// The version of the kernel file format this build writes and reads.
-pub const KERNEL_FILE_VERSION: u32 = 2;
+pub const KERNEL_FILE_VERSION: u32 = 3;
 
 /// The first line of a kernel file, before the version.
 const MAGIC: &str = "vigil-kernel";
@@ -225,7 +229,8 @@ impl Surveillance {
                 return Err(refused(path, why));
             }
         }
-        let expected = lattice_for(env, &kinematics, &header.settings)?;
+        let (scale, local, unit) = Scale::of(env, &kinematics, &header.settings);
+        let expected = lattice_for(&local, &unit.0, &unit.1)?;
         let Some(lattice) = header.lattice.lattice(&expected) else {
             return Err(refused(
                 path,
@@ -244,6 +249,7 @@ impl Surveillance {
             loss,
             resolution: header.resolution,
             fingerprint: here,
+            scale,
         })
     }
 }

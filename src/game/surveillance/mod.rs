@@ -55,6 +55,12 @@
 //!   won; it can only come back, which the grid resolves).
 //! * **Target moves** that would cross a wall are not allowed (standing always is); landings
 //!   interpolate over the cell's corners that are target positions.
+//! * **Units.** The kernel is computed in units of Lss ([`Environment::normalised`]: lengths
+//!   in Lss from the lower-left corner of the vertices' box, times in Lss/Vo, speeds in Vo;
+//!   module `units`) and read in the problem's: its lattice, its `f32` values and every
+//!   tolerance see the same numbers whatever the file's units, so a room in metres and the
+//!   same room in millimetres keep the same nodes. The shipped files (Lss = 1, a corner at
+//!   the origin) map lengths by the identity, exactly.
 //!
 //! ```
 //! use vigil::bounds::Kinematics;
@@ -80,6 +86,7 @@ mod lattice;
 mod rules;
 mod start;
 mod sweep;
+mod units;
 
 use serde::{Deserialize, Serialize};
 
@@ -89,6 +96,7 @@ pub use self::start::START_TOLERANCE_CELLS;
 
 use self::lattice::Lattice;
 use self::rules::Tables;
+use self::units::Scale;
 use crate::bounds::Kinematics;
 use crate::error::{require_finite, Error, Parameter, Result};
 use crate::geometry::{Environment, RodConfig};
@@ -257,6 +265,9 @@ pub struct Surveillance {
     loss: Vec<f32>,
     resolution: SurveillanceResolution,
     fingerprint: Fingerprint,
+    /// The kernel's units (the lattice, values and times to loss are in them) in the
+    /// problem's; `kinematics`, `settings`, `resolution` and `fingerprint` are the problem's.
+    scale: Scale,
 }
 
 impl std::fmt::Debug for Surveillance {
@@ -307,15 +318,13 @@ pub fn surveillance(
 ) -> Result<Surveillance> {
     settings.validate()?;
     env.require_lss(kinematics.lss())?;
-    let lattice = lattice_for(env, &kinematics, settings)?;
+    let fingerprint = Fingerprint::of(env, &kinematics);
+    let (scale, local, unit) = Scale::of(env, &kinematics, settings);
+    let (env, k, settings_in) = (&local, &unit.0, &unit.1);
+    let lattice = lattice_for(env, k, settings_in)?;
     let rules = Rule::all(settings.rates, settings.hold);
-    let tables = Tables::new(&lattice, &kinematics, settings.headings);
-    let field = clearance::field(
-        env,
-        &lattice,
-        kinematics.lss(),
-        cap_of(settings, &kinematics),
-    );
+    let tables = Tables::new(&lattice, k, settings.headings);
+    let field = clearance::field(env, &lattice, k.lss(), cap_of(settings_in, k));
     let moves = sweep::allowed_moves(env, &lattice, &tables, &field.allowed);
     let s = sweep::Sweep {
         lattice: &lattice,
@@ -323,14 +332,14 @@ pub fn surveillance(
         allowed: &field.allowed,
         moves: &moves,
         clearance: &field.clearance,
-        beyond: beyond(&lattice, settings, &kinematics),
+        beyond: beyond(&lattice, settings_in, k),
         offset: 0.0,
     };
     let tol = (settings.tolerance * lattice.h) as f32;
-    let sweeps = (settings.horizon / lattice.dt).ceil().max(1.0) as usize;
+    let sweeps = (settings_in.horizon / lattice.dt).ceil().max(1.0) as usize;
     let run = sweep::iterate(&s, tol, sweeps, progress);
-    let loss = time_to_loss(&s, settings, sweeps);
-    let resolution = resolution(&lattice, settings, &kinematics, rules.len(), &run);
+    let loss = time_to_loss(&s, settings_in, sweeps);
+    let resolution = resolution(&lattice, settings, &scale, rules.len(), &run);
     Ok(Surveillance {
         lattice,
         kinematics,
@@ -341,7 +350,8 @@ pub fn surveillance(
         values: run.values,
         loss,
         resolution,
-        fingerprint: Fingerprint::of(env, &kinematics),
+        fingerprint,
+        scale,
     })
 }
 
@@ -400,6 +410,11 @@ fn lattice_for(
     Ok(lattice)
 }
 
+/// The kernel's threshold τ = h/√2 on V, in kernel units.
+fn unit_threshold(lattice: &Lattice) -> f64 {
+    lattice.h * std::f64::consts::FRAC_1_SQRT_2
+}
+
 /// The clearance's cap (length).
 fn cap_of(settings: &SurveillanceSettings, k: &Kinematics) -> f64 {
     settings.cap * k.lss()
@@ -414,26 +429,27 @@ fn beyond(lattice: &Lattice, settings: &SurveillanceSettings, k: &Kinematics) ->
     }
 }
 
-/// The resolution of `lattice` after `run`.
+/// The resolution of `lattice` (in kernel units) after `run`, in the problem's units.
 fn resolution(
     lattice: &Lattice,
     settings: &SurveillanceSettings,
-    k: &Kinematics,
+    scale: &Scale,
     rules: usize,
     run: &sweep::Iteration,
 ) -> SurveillanceResolution {
+    let origin = scale.point_out(lattice.origin);
     SurveillanceResolution {
         nx: lattice.nx,
         ny: lattice.ny,
         angles: lattice.nphi,
-        cell: lattice.h,
+        cell: scale.length_out(lattice.h),
         angle_cell_deg: lattice.hphi.to_degrees(),
-        time_step: lattice.dt,
-        origin: [lattice.origin.x, lattice.origin.y],
+        time_step: scale.time_out(lattice.dt),
+        origin: [origin.x, origin.y],
         headings: settings.headings,
         rules,
-        cap: cap_of(settings, k),
-        threshold: lattice.h * std::f64::consts::FRAC_1_SQRT_2,
+        cap: scale.length_out(settings.cap),
+        threshold: scale.length_out(unit_threshold(lattice)),
         sweeps: run.sweeps,
         column_updates: run.column_updates,
         converged: run.converged,
@@ -468,7 +484,12 @@ impl Surveillance {
 
     /// The kernel's time step Δt.
     pub fn time_step(&self) -> f64 {
-        self.lattice.dt
+        self.scale.time_out(self.lattice.dt)
+    }
+
+    /// The threshold τ in kernel units, as the values are compared with it.
+    fn tau(&self) -> f32 {
+        unit_threshold(&self.lattice) as f32
     }
 
     /// The threshold τ: a state is kept when V > τ.
@@ -480,12 +501,14 @@ impl Surveillance {
     /// positions; 0 in a cell without one; beyond the lattice the cap in the open plane,
     /// 0 otherwise).
     pub fn value(&self, config: RodConfig) -> f64 {
-        self.read(&self.values, config)
+        let v = self.read(&self.values, self.scale.config_in(config));
+        self.scale.length_out(v)
     }
 
     /// The clearance c at `config`, read as [`Surveillance::value`].
     pub fn clearance(&self, config: RodConfig) -> f64 {
-        self.read(&self.clearance, config)
+        let c = self.read(&self.clearance, self.scale.config_in(config));
+        self.scale.length_out(c)
     }
 
     /// The time to loss at `config`: the time in which the target forces the rod to be
@@ -495,21 +518,29 @@ impl Surveillance {
     /// (0 beyond a room's box). It ranks the lost states, where V is 0 or flat. An estimate
     /// at the lattice's resolution (cell, Δt).
     pub fn time_to_loss(&self, config: RodConfig) -> f64 {
-        self.read_or(&self.loss, config, self.never_lost())
+        let never = self.unit_never_lost() as f64;
+        let t = self.read_or(&self.loss, self.scale.config_in(config), never);
+        self.scale.time_out(t)
     }
 
     /// The time to loss of a node the target does not win within the horizon:
     /// T_max = (⌈H/Δt⌉ + 1) Δt.
     pub fn never_lost(&self) -> f64 {
-        let sweeps = (self.settings.horizon / self.lattice.dt).ceil().max(1.0) as usize;
-        never_lost(sweeps, self.lattice.dt) as f64
+        self.scale.time_out(self.unit_never_lost() as f64)
+    }
+
+    /// [`Surveillance::never_lost`] in kernel units.
+    fn unit_never_lost(&self) -> f32 {
+        let horizon = self.scale.time_in(self.settings.horizon);
+        let sweeps = (horizon / self.lattice.dt).ceil().max(1.0) as usize;
+        never_lost(sweeps, self.lattice.dt)
     }
 
     /// The kernel with its time to loss dropped (T_max everywhere): against it the kernel
     /// adversary ranks by the margin alone, as it did before the time to loss (for the
     /// comparisons that show what the time to loss adds).
     pub fn without_time_to_loss(&self) -> Surveillance {
-        let never = self.never_lost() as f32;
+        let never = self.unit_never_lost();
         Surveillance {
             loss: vec![never; self.loss.len()],
             ..self.clone()
@@ -518,13 +549,13 @@ impl Surveillance {
 
     /// True when the observer keeps the target from `config`: V > τ.
     pub fn keeps(&self, config: RodConfig) -> bool {
-        self.value(config) > self.threshold()
+        self.read(&self.values, self.scale.config_in(config)) > f64::from(self.tau())
     }
 
-    /// Trilinear reading of node values `f` at `config` (beyond the lattice the cap in the
-    /// open plane, 0 otherwise).
+    /// Trilinear reading of node values `f` at `config` (both in kernel units; beyond the
+    /// lattice the cap in the open plane, 0 otherwise).
     fn read(&self, f: &[f32], config: RodConfig) -> f64 {
-        self.read_or(f, config, self.resolution.cap)
+        self.read_or(f, config, self.settings.cap)
     }
 
     /// Trilinear reading of node values `f` at `config`; beyond the lattice `open` in the
@@ -558,7 +589,7 @@ impl Surveillance {
     /// Nodes whose rod is free (c > 0) at a target position, and of those the kept ones.
     fn counts(&self) -> (usize, usize, usize, usize) {
         let n = self.lattice.nphi;
-        let tau = self.threshold() as f32;
+        let tau = self.tau();
         let (mut free, mut kept, mut positions, mut keepable) = (0, 0, 0, 0);
         for c in (0..self.lattice.columns()).filter(|&c| self.allowed[c]) {
             let cs = &self.clearance[c * n..(c + 1) * n];
@@ -592,7 +623,7 @@ impl Surveillance {
     /// Fewer when there are fewer lost nodes.
     pub fn lost_starts(&self, n: usize) -> Vec<KernelStart> {
         let nphi = self.lattice.nphi;
-        let tau = self.threshold() as f32;
+        let tau = self.tau();
         let lost: Vec<usize> = (0..self.lattice.columns())
             .filter(|&c| self.allowed[c])
             .flat_map(|c| c * nphi..(c + 1) * nphi)
@@ -604,12 +635,20 @@ impl Surveillance {
         let stride = lost.len().div_ceil(n);
         lost.iter()
             .step_by(stride)
-            .map(|&i| KernelStart {
-                config: RodConfig::new(self.lattice.point(i / nphi), self.lattice.angle(i % nphi)),
-                margin: self.values[i] as f64,
-                time_to_loss: self.loss[i] as f64,
-            })
+            .map(|&i| self.start_at(i))
             .collect()
+    }
+
+    /// Lattice node `i` as a start in the problem's units: its rod configuration, margin
+    /// and time to loss.
+    fn start_at(&self, i: usize) -> KernelStart {
+        let n = self.lattice.nphi;
+        let config = RodConfig::new(self.lattice.point(i / n), self.lattice.angle(i % n));
+        KernelStart {
+            config: self.scale.config_out(config),
+            margin: self.scale.length_out(self.values[i] as f64),
+            time_to_loss: self.scale.time_out(self.loss[i] as f64),
+        }
     }
 
     /// Per lattice column, row-major in y then x (`out[iy·nx + ix]` at origin + (ix, iy)·cell),
@@ -617,7 +656,7 @@ impl Surveillance {
     /// position or no rod fits.
     pub fn kept_angles(&self) -> Vec<f64> {
         let n = self.lattice.nphi;
-        let tau = self.threshold() as f32;
+        let tau = self.tau();
         (0..self.lattice.columns())
             .map(|c| {
                 let free = self.clearance[c * n..(c + 1) * n].iter().any(|&x| x > 0.0);
@@ -641,7 +680,7 @@ impl Surveillance {
         (0..self.lattice.columns())
             .map(|c| {
                 if self.allowed[c] {
-                    self.values[c * n + j] as f64
+                    self.scale.length_out(self.values[c * n + j] as f64)
                 } else {
                     f64::NAN
                 }
@@ -657,7 +696,7 @@ impl Surveillance {
         (0..self.lattice.columns())
             .map(|c| {
                 if self.allowed[c] {
-                    self.clearance[c * n + j] as f64
+                    self.scale.length_out(self.clearance[c * n + j] as f64)
                 } else {
                     f64::NAN
                 }
@@ -673,7 +712,7 @@ impl Surveillance {
         (0..self.lattice.columns())
             .map(|c| {
                 if self.allowed[c] {
-                    self.loss[c * n + j] as f64
+                    self.scale.time_out(self.loss[c * n + j] as f64)
                 } else {
                     f64::NAN
                 }

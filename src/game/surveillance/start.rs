@@ -24,7 +24,6 @@
 //! lattice).
 
 use super::{KernelStart, Surveillance};
-use crate::geometry::RodConfig;
 
 /// The tolerance on the start's margin, in cells: the start's V is at least the best
 /// kept V less this many cells (module docs).
@@ -36,7 +35,7 @@ impl Surveillance {
     /// `None` when nothing is kept.
     pub fn start(&self) -> Option<KernelStart> {
         let n = self.lattice.nphi;
-        let tau = self.threshold() as f32;
+        let tau = self.tau();
         let best = self.kept_nodes().map(|i| self.values[i]).reduce(f32::max)?;
         let floor = best - (START_TOLERANCE_CELLS * self.lattice.h) as f32;
         let depth = self.depths(tau);
@@ -58,12 +57,7 @@ impl Surveillance {
             .map(|&i| i % n)
             .collect();
         let j = self.middle_of_arc(column, &in_column, tau);
-        let idx = column * n + j;
-        Some(KernelStart {
-            config: RodConfig::new(self.lattice.point(column), self.lattice.angle(j)),
-            margin: self.values[idx] as f64,
-            time_to_loss: self.loss[idx] as f64,
-        })
+        Some(self.start_at(column * n + j))
     }
 
     /// Per node, its distance in lattice steps to the nearest node that is not kept
@@ -105,7 +99,7 @@ impl Surveillance {
     /// The kept nodes (V > τ at a target position), in lattice order.
     fn kept_nodes(&self) -> impl Iterator<Item = usize> + '_ {
         let n = self.lattice.nphi;
-        let tau = self.threshold() as f32;
+        let tau = self.tau();
         (0..self.lattice.columns())
             .filter(|&c| self.allowed[c])
             .flat_map(move |c| c * n..(c + 1) * n)

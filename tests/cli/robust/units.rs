@@ -99,3 +99,119 @@ fn the_game_at_a_speed_ratio_of_1e_minus_38_and_lss_1e41_returns_the_scaled_answ
         "{straight} against {limit}"
     );
 }
+
+/// `problems/pillar.toml` with every length and speed × `s` (times unchanged), its numbers
+/// written as Rust prints the products.
+fn pillar_times(s: f64, tag: &str) -> String {
+    let p = |x: f64| format!("{:?}", x * s);
+    let square = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        format!(
+            "[[{}, {}], [{}, {}], [{}, {}], [{}, {}]]",
+            p(x0),
+            p(y0),
+            p(x1),
+            p(y0),
+            p(x1),
+            p(y1),
+            p(x0),
+            p(y1)
+        )
+    };
+    let text = format!(
+        "name = \"pillar\"\nvt = {}\nvo = {}\nlss = {}\n[boundary]\nvertices = {}\n\
+         [[obstacles]]\nvertices = {}\n",
+        p(1.0),
+        p(2.0),
+        p(1.0),
+        square(0.0, 0.0, 8.0, 6.0),
+        square(3.0, 2.0, 5.0, 4.0)
+    );
+    let path = super::problem_file(&format!("pillar-{tag}.toml"), &text);
+    path.to_str().unwrap().to_string()
+}
+
+/// `vigil synthesize FILE` as JSON, at cell `cell` (file units) and `angles` when given,
+/// else at the default resolution (cell Lss/8, 96 angles).
+fn synthesize(file: &str, resolution: Option<(f64, &str)>) -> Value {
+    let mut args = vec!["synthesize".to_string(), file.to_string()];
+    if let Some((cell, angles)) = resolution {
+        args.extend([
+            "--cell".into(),
+            format!("{cell:?}"),
+            "--angles".into(),
+            angles.into(),
+        ]);
+    }
+    args.extend(["--format".into(), "json".into()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let r = run_within(&args, Duration::from_secs(300));
+    assert_eq!(r.code, Some(0), "vigil {args:?}: {}", r.stderr);
+    serde_json::from_str(&r.stdout).unwrap()
+}
+
+/// The pillar room in metres and × `s` at `resolution` (cell in metres, angles) keeps the
+/// same nodes (equal kept and keepable fractions over the same lattice, so equal counts) and
+/// the same start, scaled, to 1e-12.
+fn same_kernel_in_other_units(s: f64, resolution: Option<(f64, &str)>) {
+    let metres = synthesize("problems/pillar.toml", resolution);
+    let scaled = resolution.map(|(cell, angles)| (cell * s, angles));
+    let other = synthesize(&pillar_times(s, &s.to_string()), scaled);
+    for key in ["kept_fraction", "keepable_fraction"] {
+        assert_eq!(metres[key], other[key], "{key} at × {s}");
+    }
+    let (a, b) = (&metres["start"], &other["start"]);
+    for key in ["x", "y", "margin"] {
+        let (x, y) = (num(a, &[key]) * s, num(b, &[key]));
+        assert!(
+            (x - y).abs() <= 1e-12 * x.abs().max(s),
+            "start {key} × {s}: {x} {y}"
+        );
+    }
+    for key in ["rod_angle_deg", "time_to_loss"] {
+        let (x, y) = (num(a, &[key]), num(b, &[key]));
+        assert!(
+            (x - y).abs() <= 1e-12 * x.abs(),
+            "start {key} × {s}: {x} {y}"
+        );
+    }
+    let (r, q) = (&metres["resolution"], &other["resolution"]);
+    for key in ["cell", "threshold", "cap"] {
+        let (x, y) = (num(r, &[key]) * s, num(q, &[key]));
+        assert!((x - y).abs() <= 1e-12 * x, "{key} × {s}: {x} {y}");
+    }
+    for key in ["nx", "ny", "sweeps"] {
+        assert_eq!(r[key], q[key], "{key} × {s}");
+    }
+}
+
+/// The surveillance kernel in units of Lss: the pillar room in metres, in millimetres
+/// (× 1000) and × 0.3048 (not a power of two) at the default resolution, where in the
+/// file's units the kept fraction was 0.8956331 in metres and 0.8956374 in millimetres.
+/// About 9 s of CPU per run in release.
+#[test]
+fn the_surveillance_kernel_does_not_depend_on_the_units() {
+    for s in [1000.0, 0.3048] {
+        same_kernel_in_other_units(s, None);
+    }
+}
+
+#[test]
+fn probe_cell_quarter_96() {
+    for s in [1000.0, 0.3048] {
+        same_kernel_in_other_units(s, Some((0.25, "96")));
+    }
+}
+
+#[test]
+fn probe_cell_quarter_48() {
+    for s in [1000.0, 0.3048] {
+        same_kernel_in_other_units(s, Some((0.25, "48")));
+    }
+}
+
+#[test]
+fn probe_cell_eighth_48() {
+    for s in [1000.0, 0.3048] {
+        same_kernel_in_other_units(s, Some((0.125, "48")));
+    }
+}
