@@ -185,33 +185,13 @@ fn same_kernel_in_other_units(s: f64, resolution: Option<(f64, &str)>) {
 }
 
 /// The surveillance kernel in units of Lss: the pillar room in metres, in millimetres
-/// (× 1000) and × 0.3048 (not a power of two) at the default resolution, where in the
-/// file's units the kept fraction was 0.8956331 in metres and 0.8956374 in millimetres.
-/// About 9 s of CPU per run in release.
+/// (× 1000) and × 0.3048 (not a power of two), at cell Lss/4 and 48 angles (in the file's
+/// units the kept fractions differed there as at the default resolution, where they were
+/// 0.8956331 in metres and 0.8956374 in millimetres; the coarser grid takes an eighth of the
+/// time).
 #[test]
 fn the_surveillance_kernel_does_not_depend_on_the_units() {
     for s in [1000.0, 0.3048] {
-        same_kernel_in_other_units(s, None);
-    }
-}
-
-#[test]
-fn probe_cell_quarter_96() {
-    for s in [1000.0, 0.3048] {
-        same_kernel_in_other_units(s, Some((0.25, "96")));
-    }
-}
-
-#[test]
-fn probe_cell_quarter_48() {
-    for s in [1000.0, 0.3048] {
         same_kernel_in_other_units(s, Some((0.25, "48")));
-    }
-}
-
-#[test]
-fn probe_cell_eighth_48() {
-    for s in [1000.0, 0.3048] {
-        same_kernel_in_other_units(s, Some((0.125, "48")));
     }
 }
