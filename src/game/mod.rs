@@ -151,9 +151,26 @@ pub struct GameReport {
     pub kernel: KernelDistance,
     /// Vt·Lss·Δ/(Vo − Vt), Δ the positive-sense rotation: safe against every target.
     pub guaranteed_upper: f64,
-    /// True when the paper's distance is below the fixed-sense one: the seed's own strategy
-    /// started at the paper's distance loses to a target that curves its path.
+    /// True when the paper's distance is below the fixed-sense one by more than
+    /// [`UNSAFE_MARGIN`] (relative): the seed's own strategy started at the paper's distance
+    /// loses to a target that curves its path. See [`paper_beaten`].
     pub paper_unsafe: bool,
+}
+
+/// The relative margin by which the paper's distance must fall below the fixed-sense one for
+/// [`GameReport::paper_unsafe`]: 10⁻⁹, ten times the fixed-sense distance's relative error
+/// (its table interpolates to about 10⁻¹⁰).
+pub const UNSAFE_MARGIN: f64 = 1e-9;
+
+/// Whether the paper's distance `paper` is beaten by a distance `fixed` that a curving target
+/// forces on the seed's observer: paper < fixed · (1 − [`UNSAFE_MARGIN`]).
+///
+/// The two are equal in exact arithmetic wherever the straight run is the target's best
+/// against the fixed-sense observer (in the limit Vt → 0, for example), and there a plain
+/// `paper < fixed` would be decided by rounding, differently in other units. With the margin
+/// the flag is a claim beyond the computation's error, the same in every unit.
+pub fn paper_beaten(paper: f64, fixed: f64) -> bool {
+    paper < fixed * (1.0 - UNSAFE_MARGIN)
 }
 
 /// Evaluates the free-space requirement of `vigil bound` as a game: the escape point lies
@@ -198,7 +215,7 @@ pub fn evaluate(
         kernel_distance(k, theta0, delta, &fixed, settings)?
     };
     Ok(GameReport {
-        paper_unsafe: paper.distance < fixed.distance,
+        paper_unsafe: paper_beaten(paper.distance, fixed.distance),
         straight,
         paper,
         fixed_sense: fixed,
@@ -333,7 +350,10 @@ mod tests {
                 g.fixed_sense.distance
             );
             assert!(g.fixed_sense.distance <= g.guaranteed_upper * (1.0 + 1e-9));
-            assert_eq!(g.paper_unsafe, g.paper.distance < g.fixed_sense.distance);
+            assert_eq!(
+                g.paper_unsafe,
+                g.paper.distance < g.fixed_sense.distance * (1.0 - 1e-9)
+            );
             assert!(g.kernel.resolution.as_ref().unwrap().converged);
         }
     }

@@ -48,7 +48,8 @@ fn free_space_game_json_has_the_fields_and_the_ordering() {
         assert!(anta <= kernel + 0.25 * cell, "{ctx}");
         assert!(kernel <= fixed + 0.125 * cell, "{ctx}");
         assert!(fixed <= upper * (1.0 + 1e-9), "{ctx}");
-        assert_eq!(g["paper_unsafe"].as_bool().unwrap(), paper < fixed, "{ctx}");
+        let beaten = paper < fixed * (1.0 - 1e-9);
+        assert_eq!(g["paper_unsafe"].as_bool().unwrap(), beaten, "{ctx}");
         assert!(!g["fixed_sense"]["path"].as_array().unwrap().is_empty());
         assert!(!g["antagonistic"]["path"].as_array().unwrap().is_empty());
 
