@@ -75,7 +75,10 @@ fn same_scaled(a: &Value, b: &Value, s: f64) {
     assert_eq!(a["kernel"]["resolution"]["converged"], true, "{a}");
     // Paper and fixed sense are equal in exact arithmetic here (Vt → 0): the flag must not
     // be decided by rounding, which differs between the units.
-    assert_eq!(a["paper_unsafe"], b["paper_unsafe"], "paper_unsafe: {a} against {b}");
+    assert_eq!(
+        a["paper_unsafe"], b["paper_unsafe"],
+        "paper_unsafe: {a} against {b}"
+    );
 }
 
 /// The long property run's hang: Vt/Vo = 1e-38 at Lss = 1e41, a rotation of more than a
