@@ -326,7 +326,7 @@ impl Search<'_> {
         let length = self.length(&shape);
         let low = expected * (1.0 - 1e-3) / length;
         if length > 0.0 && self.wins(&shape, low) {
-            let distance = self.bisect(&shape, low, expected / length, 20) * length;
+            let distance = last_win(low, expected / length, 20, |s| self.wins(&shape, s)) * length;
             Candidate { shape, distance }
         } else {
             self.candidate(shape, 0.0)
@@ -354,32 +354,11 @@ impl Search<'_> {
         // Beyond the guaranteed rotation time the observer has surely finished.
         let guaranteed = self.k.lss() * self.delta / (self.k.vo() - self.k.vt());
         let total: f64 = shape.iter().map(|s| s.duration).sum();
-        let (mut lo, hi) = (0.0, guaranteed / total);
-        let floor_scale = floor / length;
-        if floor > 0.0 && floor_scale < hi {
-            if !self.wins(&shape, floor_scale) {
-                return Candidate {
-                    shape,
-                    distance: floor,
-                };
-            }
-            lo = floor_scale;
-        }
-        let distance = self.bisect(&shape, lo, hi, self.settings.bisection) * length;
+        let hi = guaranteed / total;
+        let distance = screened(length, hi, floor, self.settings.bisection, |s| {
+            self.wins(&shape, s)
+        });
         Candidate { shape, distance }
-    }
-
-    /// Bisection on the scale between `lo` (a win, or 0) and `hi`: the last win.
-    fn bisect(&self, shape: &[Stage], mut lo: f64, mut hi: f64, steps: usize) -> f64 {
-        for _ in 0..steps {
-            let mid = 0.5 * (lo + hi);
-            if self.wins(shape, mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
     }
 
     /// True when the clairvoyant observer needs more than (1 + margin) times the target's
@@ -542,4 +521,39 @@ fn chord(d: Vec2) -> Stage {
         heading: d.y.atan2(d.x),
         duration: d.norm(),
     }
+}
+
+/// The largest scale in [`lo`, `hi`] at which `wins` holds, by `steps` bisections from
+/// `lo` (a win, or 0): the last win found, so a verified one whenever `lo` is.
+pub(super) fn last_win(mut lo: f64, mut hi: f64, steps: usize, wins: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..steps {
+        let mid = 0.5 * (lo + hi);
+        if wins(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// The verified distance of a shape that covers `length` per unit of scale, searched in
+/// scales [0, `hi`]: with `floor` > 0 screened there first (a shape that does not win from
+/// `floor` cannot improve on it and scores `floor`), then [`last_win`] from the screen.
+pub(super) fn screened(
+    length: f64,
+    hi: f64,
+    floor: f64,
+    steps: usize,
+    wins: impl Fn(f64) -> bool,
+) -> f64 {
+    let floor_scale = floor / length;
+    let mut lo = 0.0;
+    if floor > 0.0 && floor_scale < hi {
+        if !wins(floor_scale) {
+            return floor;
+        }
+        lo = floor_scale;
+    }
+    last_win(lo, hi, steps, wins) * length
 }

@@ -9,7 +9,7 @@ use super::walls::Path;
 use super::Search;
 use crate::bounds::Goal;
 use crate::game::antagonistic::Candidate;
-use crate::game::antagonistic::{refine_headings, stages_of};
+use crate::game::antagonistic::{last_win, refine_headings, screened, stages_of};
 use crate::game::clairvoyant::{self, Stage};
 use crate::game::Seed;
 use crate::plane::{unit, SafeArc, Sense, Vec2};
@@ -68,7 +68,7 @@ impl Search<'_> {
         let length = self.length(&shape);
         let low = expected * (1.0 - 1e-3) / length;
         if length > 0.0 && self.wins(&shape, low) {
-            let distance = self.bisect(&shape, low, expected / length, 20) * length;
+            let distance = last_win(low, expected / length, 20, |s| self.wins(&shape, s)) * length;
             Candidate { shape, distance }
         } else {
             self.candidate(shape, 0.0)
@@ -93,32 +93,11 @@ impl Search<'_> {
         }
         let guaranteed = self.k.lss() * self.delta / (self.k.vo() - self.k.vt());
         let total: f64 = shape.iter().map(|s| s.duration).sum();
-        let (mut lo, hi) = (0.0, (guaranteed / total).min(self.reach / length));
-        let floor_scale = floor / length;
-        if floor > 0.0 && floor_scale < hi {
-            if !self.wins(&shape, floor_scale) {
-                return Candidate {
-                    shape,
-                    distance: floor,
-                };
-            }
-            lo = floor_scale;
-        }
-        let distance = self.bisect(&shape, lo, hi, self.settings.search.bisection) * length;
+        let hi = (guaranteed / total).min(self.reach / length);
+        let distance = screened(length, hi, floor, self.settings.search.bisection, |s| {
+            self.wins(&shape, s)
+        });
         Candidate { shape, distance }
-    }
-
-    /// Bisection on the scale between `lo` (a win, or 0) and `hi`: the last win.
-    fn bisect(&self, shape: &[Stage], mut lo: f64, mut hi: f64, steps: usize) -> f64 {
-        for _ in 0..steps {
-            let mid = 0.5 * (lo + hi);
-            if self.wins(shape, mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
     }
 
     /// The walled win test (module docs): a legal play, and the free-space clairvoyant time
