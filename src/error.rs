@@ -257,6 +257,8 @@ pub enum Parameter {
     Kernel,
     /// The surveillance game's horizon (`horizon`).
     Horizon,
+    /// The radius of the positions a surveillance lattice column stands for (`hug`).
+    Hug,
 
     // Simulation and the observer's policy (`simulation`, `strategy`, `nonholonomic`).
     /// Time step (`dt`).
@@ -382,6 +384,7 @@ impl fmt::Display for Parameter {
             P::Cap => "cap",
             P::Kernel => "kernel",
             P::Horizon => "horizon",
+            P::Hug => "hug",
             P::Dt => "dt",
             P::Duration => "duration",
             P::RecordEvery => "record-every",

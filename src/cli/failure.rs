@@ -196,7 +196,8 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         | P::HeatMapGrid
         | P::TimeStep
         | P::Cap
-        | P::Horizon => None,
+        | P::Horizon
+        | P::Hug => None,
     }
 }
 

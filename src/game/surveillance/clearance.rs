@@ -30,7 +30,8 @@ use rayon::prelude::*;
 
 use super::lattice::Lattice;
 use crate::game::arena::Arena;
-use crate::plane::{wrap_2pi, SafeArc, ANGLE_EPS};
+use crate::geometry::Environment;
+use crate::plane::{wrap_2pi, SafeArc, Vec2, ANGLE_EPS};
 
 /// The clearance field: per column whether it is a target position, per node c (f32).
 pub(super) struct Field {
@@ -42,14 +43,17 @@ pub(super) struct Field {
 
 /// The clearance of every node of `lattice` in `arena` for rod length `lss`, capped at
 /// `cap` (see the module docs).
-pub(super) fn field(arena: &dyn Arena, lattice: &Lattice, lss: f64, cap: f64) -> Field {
+pub(super) fn field(env: &Environment, lattice: &Lattice, lss: f64, cap: f64, hug: f64) -> Field {
     let nphi = lattice.nphi;
     let scale = lss / lattice.h;
     let columns: Vec<(bool, Vec<f64>)> = (0..lattice.columns())
         .into_par_iter()
-        .map(|c| match arena.free_angles(lattice.point(c)) {
-            None => (false, vec![f64::INFINITY; nphi]),
-            Some(arcs) => (true, angular_gaps(&arcs, lattice, scale)),
+        .map(|c| {
+            let p = lattice.point(c);
+            match env.free_angles(p) {
+                None => (false, vec![f64::INFINITY; nphi]),
+                Some(arcs) => (true, robust_gaps(env, p, &arcs, lattice, scale, hug)),
+            }
         })
         .collect();
     let allowed = columns.iter().map(|c| c.0).collect();
@@ -65,6 +69,85 @@ pub(super) fn field(arena: &dyn Arena, lattice: &Lattice, lss: f64, cap: f64) ->
         .map(|d2| (h * d2.sqrt()).min(cap) as f32)
         .collect();
     Field { allowed, clearance }
+}
+
+/// Per φ node of the column at `p` with free arcs `arcs`: the angular gaps of
+/// [`angular_gaps`] at `p` and at every wall point within `hug` of it that the target at `p`
+/// can walk to ([`hug_points`]), the least of them per node (module docs, *Robust freedom*).
+fn robust_gaps(
+    env: &Environment,
+    p: Vec2,
+    arcs: &[SafeArc],
+    lattice: &Lattice,
+    scale: f64,
+    hug: f64,
+) -> Vec<f64> {
+    let mut gaps = angular_gaps(arcs, lattice, scale);
+    for q in hug_points(env, p, hug) {
+        if let Some(there) = env.free_angles(q) {
+            let at_q = angular_gaps(&there, lattice, scale);
+            gaps.iter_mut().zip(at_q).for_each(|(g, h)| *g = g.min(h));
+        }
+    }
+    gaps
+}
+
+/// The wall points a target at `p` reaches by walking at most `r`: per edge of the boundary
+/// and the obstacles, its nearest point q to `p` when within `r`, and the two ends of the
+/// edge's chord in the disc of radius `r` about `p`, q ± √(r² − d²) along the edge (d the
+/// distance to the edge's line, clamped to the edge), each when the straight walk from `p`
+/// to it is free; per vertex v within `r` in a free straight walk, v and the points
+/// r − |v − p| along each of its two edges (round the corner). Empty for `r` ≤ 0; `p`
+/// itself is not listed.
+pub(super) fn hug_points(env: &Environment, p: Vec2, r: f64) -> Vec<Vec2> {
+    let mut out = Vec::new();
+    if r <= 0.0 {
+        return out;
+    }
+    let mut keep = |q: Vec2| {
+        if q != p && env.segment_is_free(p, q) {
+            out.push(q);
+        }
+    };
+    for (_, poly) in env.polygons() {
+        let n = poly.len();
+        for j in 0..n {
+            let (a, b) = poly.edge(j);
+            let len = (b - a).norm();
+            if len == 0.0 {
+                continue;
+            }
+            let t = (b - a) / len;
+            let along = (p - a).dot(&t);
+            let foot = along.clamp(0.0, len);
+            if (a + t * foot - p).norm() > r {
+                continue;
+            }
+            let d = (p - a).perp(&t).abs();
+            let half = (r * r - d * d).max(0.0).sqrt();
+            for s in [foot, (along - half).clamp(0.0, len), (along + half).clamp(0.0, len)] {
+                keep(a + t * s);
+            }
+        }
+    }
+    for (_, poly) in env.polygons() {
+        let n = poly.len();
+        for j in 0..n {
+            let (v, next) = poly.edge(j);
+            let prev = poly.edge(j + n - 1).0;
+            let left = r - (v - p).norm();
+            if left < 0.0 || !env.segment_is_free(p, v) {
+                continue;
+            }
+            for w in [prev, next] {
+                let len = (w - v).norm();
+                if len > 0.0 {
+                    out.push(v + (w - v) * (left.min(len) / len));
+                }
+            }
+        }
+    }
+    out
 }
 
 /// Per φ node of one column with free arcs `arcs`: the angular distance to the nearest

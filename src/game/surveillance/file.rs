@@ -37,7 +37,7 @@ use crate::error::{Error, Parameter, Result};
 use crate::geometry::Environment;
 
 /// The version of the kernel file format this build writes and reads.
-pub const KERNEL_FILE_VERSION: u32 = 3;
+pub const KERNEL_FILE_VERSION: u32 = 4;
 
 /// The first line of a kernel file, before the version.
 const MAGIC: &str = "vigil-kernel";

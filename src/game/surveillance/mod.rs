@@ -130,6 +130,10 @@ pub struct SurveillanceSettings {
     /// The game's horizon H (default 10, in time units): the iteration stops after ⌈H/Δt⌉
     /// sweeps when it has not reached its fixed point before (module docs, *Horizon*).
     pub horizon: f64,
+    /// The radius, in cells, of the target positions each lattice column stands for when
+    /// the rod's freedom is tested (default 1; 0: the column's own position only; module
+    /// docs, *Robust freedom*).
+    pub hug: f64,
 }
 
 impl Default for SurveillanceSettings {
@@ -146,9 +150,13 @@ impl Default for SurveillanceSettings {
             cap: 1.0,
             tolerance: 1e-4,
             horizon: 10.0,
+            hug: HUG_CELLS,
         }
     }
 }
+
+/// The default [`SurveillanceSettings::hug`], in cells.
+pub const HUG_CELLS: f64 = 1.0;
 
 /// Most lattice nodes a kernel may have (2·10⁸, 1.6 GB of values).
 pub const MAX_NODES: usize = 200_000_000;
@@ -171,6 +179,10 @@ impl SurveillanceSettings {
         }
         if let Some(dt) = self.time_step {
             positive(Parameter::TimeStep, dt)?;
+        }
+        require_finite(Parameter::Hug, self.hug)?;
+        if !(0.0..=4.0).contains(&self.hug) {
+            return Err(Error::invalid(Parameter::Hug, "must be between 0 and 4", self.hug));
         }
         for (p, v) in [
             (Parameter::Cfl, self.cfl),
@@ -324,7 +336,8 @@ pub fn surveillance(
     let lattice = lattice_for(env, k, settings_in)?;
     let rules = Rule::all(settings.rates, settings.hold);
     let tables = Tables::new(&lattice, k, settings.headings);
-    let field = clearance::field(env, &lattice, k.lss(), cap_of(settings_in, k));
+    let hug = settings_in.hug * lattice.h;
+    let field = clearance::field(env, &lattice, k.lss(), cap_of(settings_in, k), hug);
     let moves = sweep::allowed_moves(env, &lattice, &tables, &field.allowed);
     let s = sweep::Sweep {
         lattice: &lattice,

@@ -284,11 +284,11 @@ fn box_kernel(side: f64, kinematics: Kinematics, settings: &SurveillanceSettings
     surveillance(&env, kinematics, settings, None).unwrap()
 }
 
-/// A square box a cell smaller than a* (hugged_square_side: a target hugging it forces the
-/// rod round it faster than Vo allows) keeps nothing; one a cell larger keeps most states.
-/// Vt = 1, Vo = 2, Lss = 1: a* = 1.312 (the measured kernel switches between 1.125 and 1.25
-/// at this cell, between 1.1875 and 1.25 at Lss/8: below a*, the unsafe side; docs/synthesis.md,
-/// *A small box*).
+/// A square box just below a* (hugged_square_side: a target hugging it forces the rod round
+/// it faster than Vo allows) keeps nothing; one a cell above a* keeps most states. Vt = 1,
+/// Vo = 2, Lss = 1: a* = 1.312. The side a* − h/4 = 1.249 is the regression: without the
+/// robust freedom (`hug` = 0, the kernel before it) the lattice target cannot hug the box
+/// and that box keeps 0.943 of its states (docs/synthesis.md, *A small box*).
 #[test]
 fn a_box_smaller_than_the_hugged_side_keeps_nothing() {
     let k = Kinematics::new(1.0, 2.0, 1.0).unwrap();
@@ -296,6 +296,6 @@ fn a_box_smaller_than_the_hugged_side_keeps_nothing() {
     let h = settings.cell.unwrap();
     let side = hugged_square_side(k.vt(), k.vo(), k.lss());
     assert!((1.30..1.32).contains(&side), "a* = {side}");
-    assert_eq!(box_kernel(side - h, k, &settings).kept_fraction(), 0.0);
+    assert_eq!(box_kernel(side - 0.25 * h, k, &settings).kept_fraction(), 0.0);
     assert!(box_kernel(side + h, k, &settings).kept_fraction() > 0.5);
 }
