@@ -4,7 +4,8 @@
 # kernel's `start` and from the file's `[initial]`, DURATION simulated seconds each.
 # Run by hand from the crate's root after `cargo build --release`:
 #   SEEDS=20 DURATION=30 bash benches/escapes.sh
-# V=path runs another build of vigil; FILES="a b" other problem files (names in problems/);
+# V=path runs another build of vigil; FILES="a b" other problem files (names in problems/,
+# or paths ending in .toml, e.g. benches/small-box.toml);
 # POLICIES="kernel" only some of the policies (default "seed kernel"); each row's wall
 # seconds go to stderr.
 set -eu
@@ -17,6 +18,7 @@ echo "| problem | start | policy | random escapes | greedy | kernel |"
 echo "|---|---|---|---|---|---|"
 for f in ${FILES:-convex-corner open-room pillar nonconvex-corner corridor}; do
   p=problems/$f.toml
+  case $f in *.toml) p=$f; f=$(basename "$f" .toml) ;; esac
   k=$DIR/$f.kernel
   start=$($V synthesize "$p" --out "$k" --format json | python3 -c "
 import sys,json; s=json.load(sys.stdin)['start']

@@ -86,10 +86,11 @@ fn synthesize_writes_a_kernel_file() {
     // header.
     assert!(path.metadata().unwrap().len() > 25 * 21 * (1 + 48 * 12));
     let bytes = std::fs::read(&path).unwrap();
-    assert!(bytes.starts_with(b"vigil-kernel 3\n"));
-    // A version-2 file (the lattice in the file's units) is refused with one line, exit 2.
-    let mut old = b"vigil-kernel 2\n".to_vec();
-    old.extend_from_slice(&bytes[b"vigil-kernel 3\n".len()..]);
+    assert!(bytes.starts_with(b"vigil-kernel 4\n"));
+    // A version-3 file (the rod's freedom tested at the column only) is refused with one
+    // line, exit 2.
+    let mut old = b"vigil-kernel 3\n".to_vec();
+    old.extend_from_slice(&bytes[b"vigil-kernel 4\n".len()..]);
     std::fs::write(&path, &old).unwrap();
     let out = vigil(&[
         "simulate",

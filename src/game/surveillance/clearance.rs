@@ -25,6 +25,34 @@
 //! (Felzenszwalb and Huttenlocher's lower envelope of parabolas, along x then along y): the
 //! blocked set is taken at the lattice's columns, so c is exact to within half a cell's
 //! diagonal in T.
+//!
+//! # Robust freedom
+//!
+//! The lattice target stands on columns a cell apart, but a real target can walk at a gap
+//! ε → 0 along a wall, where the rod must stay in the wall's outward half-plane, and round a
+//! convex vertex in no time, where it must lie in the quadrant of the two edges' half-planes.
+//! A column up to a cell from a wall sees neither (next to a vertex its free arc is the
+//! vertex's wide one, 270° at a square's corner), so the lattice played a weaker target than
+//! the real one and kept boxes that a hugging target wins (docs/synthesis.md, *A small
+//! box*). Each column p therefore stands for the wall points a target at p reaches by
+//! walking at most r = `hug` cells ([`hug_points`]: the nearest point of every edge within r
+//! and the ends of the edge's chord in the disc, vertices within r and the points r − |v − p|
+//! along their two edges, each only when the walk is free), and the rod at φ counts as free
+//! at p only when it is free at p and at every such point:
+//!
+//! ```text
+//! g(p, φⱼ) = min over q ∈ {p} ∪ hug_points(p, r) of Lss · (angular distance from φⱼ to the blocked angles at q)
+//! ```
+//!
+//! **It errs towards lost.** g only decreases as points are added, c is the distance
+//! transform of g (monotone), and the value iteration is monotone in c (V₀ = c, and the
+//! operator takes minima of c and of V), so every node kept with `hug` > 0 is kept with
+//! `hug` = 0 (tested). It samples the walls, where the free arcs shrink fastest as the target
+//! moves, not the whole disc: a position in the disc's open part whose rod's far end reaches
+//! a wall is covered by the threshold τ on V (c is 1-Lipschitz) as before. The radius is one
+//! cell (not h/√2, the farthest any position lies from a column) because the lattice target
+//! turning a corner passes columns up to about a cell from the vertex: measured with h/√2 and
+//! straight walks only, boxes below the hugged side a* were still kept.
 
 use rayon::prelude::*;
 
@@ -125,7 +153,11 @@ pub(super) fn hug_points(env: &Environment, p: Vec2, r: f64) -> Vec<Vec2> {
             }
             let d = (p - a).perp(&t).abs();
             let half = (r * r - d * d).max(0.0).sqrt();
-            for s in [foot, (along - half).clamp(0.0, len), (along + half).clamp(0.0, len)] {
+            for s in [
+                foot,
+                (along - half).clamp(0.0, len),
+                (along + half).clamp(0.0, len),
+            ] {
                 keep(a + t * s);
             }
         }
@@ -283,6 +315,37 @@ impl Envelope {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bounds::Kinematics;
+
+    /// Next to a square box's corner the robust freedom is the quadrant of the two edges'
+    /// outward half-planes (by hand: box [0, 1]², the column (1.1, 0.95) right of the right
+    /// edge and 0.11 from the vertex (1, 1), r = 0.25 reaches round it onto the top edge),
+    /// while the column's own free arcs also hold the rod pointing north-west over the
+    /// corner (free there: the rod's line x + y = 2.05 passes outside the vertex).
+    #[test]
+    fn a_column_next_to_a_corner_sees_the_quadrant() {
+        let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(|(x, y)| Vec2::new(x, y));
+        let env = Environment::new(1.0, None, vec![square.to_vec()]).unwrap();
+        let k = Kinematics::new(1.0, 2.0, 1.0).unwrap();
+        let lattice = Lattice::new(&env, &k, 0.25, 48, 1.0, 0.25);
+        let p = Vec2::new(1.1, 0.95);
+        let arcs = env.free_angles(p).unwrap();
+        let scale = 1.0 / lattice.h;
+        let plain = robust_gaps(&env, p, &arcs, &lattice, scale, 0.0);
+        let robust = robust_gaps(&env, p, &arcs, &lattice, scale, 0.25);
+        assert_eq!(plain, angular_gaps(&arcs, &lattice, scale));
+        let north_west = 18; // 135°
+        assert!(plain[north_west] > 0.0 && robust[north_west] == 0.0);
+        for j in 0..lattice.nphi {
+            let deg = lattice.angle(j).to_degrees();
+            if deg > 1.0 && deg < 89.0 {
+                assert!(robust[j] > 0.0, "{deg}° blocked");
+            } else if deg > 91.0 && deg < 359.0 {
+                assert_eq!(robust[j], 0.0, "{deg}° free");
+            }
+            assert!(robust[j] <= plain[j]);
+        }
+    }
 
     /// The envelope against brute force on lines with gaps (∞) and zeros.
     #[test]

@@ -1,10 +1,10 @@
 //! Kernel files: a computed [`Surveillance`] on disk, with the problem and the resolution it
 //! was computed for, so that it is never used for another.
 //!
-//! # Format (version 3)
+//! # Format (version 4)
 //!
 //! ```text
-//! vigil-kernel 3\n                 magic and version
+//! vigil-kernel 4\n                 magic and version
 //! {JSON header}\n                  problem name, fingerprint, settings, resolution
 //! allowed                          one byte per lattice column (1: a target position)
 //! clearance                        one little-endian f32 per node, node order
@@ -14,8 +14,11 @@
 //!
 //! The lattice and the payload are in the kernel's units (lengths in Lss from the lower-left
 //! corner of the environment's box, times in Lss/Vo: module `units`); the header's settings
-//! and resolution are in the problem's. Version 2 had them in the problem's units and
-//! version 1 had no time to loss; either is refused (compute the kernel again).
+//! and resolution are in the problem's. Version 3 tested the rod's freedom at each column's
+//! own position only (before the robust freedom of module `clearance`: its kernels keep
+//! states next to small convex obstacles that a hugging target wins), version 2 had the
+//! lattice in the problem's units and version 1 had no time to loss; each is refused
+//! (compute the kernel again).
 //!
 //! Loading checks the version, compares the fingerprint (speeds, rod length, boundary and
 //! obstacles) with the problem at hand and, when asked, the settings with the requested

@@ -53,6 +53,11 @@
 //!   clearance is the cap at every angle: the lattice covers the obstacles' box grown by that
 //!   and a step, and beyond it the value is the cap (a target walking off the grid has not
 //!   won; it can only come back, which the grid resolves).
+//! * **Robust freedom.** The rod at a column counts as free only when it is free at every
+//!   wall point a target there reaches within `hug` cells (default one): the lattice target
+//!   then sees the half-plane of a wall it stands next to and the quadrant at a convex vertex,
+//!   as a real target hugging at a sub-cell gap does (module `clearance`). It only removes
+//!   kept states.
 //! * **Target moves** that would cross a wall are not allowed (standing always is); landings
 //!   interpolate over the cell's corners that are target positions.
 //! * **Units.** The kernel is computed in units of Lss ([`Environment::normalised`]: lengths
@@ -130,9 +135,9 @@ pub struct SurveillanceSettings {
     /// The game's horizon H (default 10, in time units): the iteration stops after ⌈H/Δt⌉
     /// sweeps when it has not reached its fixed point before (module docs, *Horizon*).
     pub horizon: f64,
-    /// The radius, in cells, of the target positions each lattice column stands for when
-    /// the rod's freedom is tested (default 1; 0: the column's own position only; module
-    /// docs, *Robust freedom*).
+    /// The radius, in cells, of the wall points each lattice column stands for when the
+    /// rod's freedom is tested (default 1; 0: the column's own position only, the kernel
+    /// of file version 3; at most 4; module `clearance`, *Robust freedom*).
     pub hug: f64,
 }
 
@@ -182,7 +187,11 @@ impl SurveillanceSettings {
         }
         require_finite(Parameter::Hug, self.hug)?;
         if !(0.0..=4.0).contains(&self.hug) {
-            return Err(Error::invalid(Parameter::Hug, "must be between 0 and 4", self.hug));
+            return Err(Error::invalid(
+                Parameter::Hug,
+                "must be between 0 and 4",
+                self.hug,
+            ));
         }
         for (p, v) in [
             (Parameter::Cfl, self.cfl),

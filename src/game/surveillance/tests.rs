@@ -84,6 +84,29 @@ fn clearance_is_zero_exactly_where_the_rod_is_blocked() {
     assert!(k.kept_fraction() > 0.5 && k.kept_fraction() < 1.0);
 }
 
+/// The robust freedom only removes kept states (module `clearance`, *Robust freedom*): on
+/// the nonconvex corner, V with `hug` = 1 is at most V with `hug` = 0 at every node (up to
+/// the iteration's tolerance, which decides where the sweeps stop), every node it keeps is
+/// kept without it, and it drops some (the comparison sees the change).
+#[test]
+fn the_robust_freedom_only_removes_kept_states() {
+    let robust = kernel_of("nonconvex-corner", &coarse()).1;
+    let plain = SurveillanceSettings {
+        hug: 0.0,
+        ..coarse()
+    };
+    let plain = kernel_of("nonconvex-corner", &plain).1;
+    let tau = robust.tau();
+    let slack = (coarse().tolerance * 0.25) as f32;
+    let mut dropped = 0;
+    for (i, (&r, &p)) in robust.values.iter().zip(&plain.values).enumerate() {
+        assert!(r <= p + slack, "node {i}: {r} with hug, {p} without");
+        assert!(r <= tau || p > tau, "node {i}: kept only with hug");
+        dropped += usize::from(p > tau && r <= tau);
+    }
+    assert!(dropped > 0);
+}
+
 /// No kept node lies in a cell the decomposition eliminated (stronger than "robustly
 /// inside": no node of such a cell at all), and such nodes exist to check. The room's
 /// eliminated cells are the small diagonal-rod cells in its corners.
@@ -296,6 +319,9 @@ fn a_box_smaller_than_the_hugged_side_keeps_nothing() {
     let h = settings.cell.unwrap();
     let side = hugged_square_side(k.vt(), k.vo(), k.lss());
     assert!((1.30..1.32).contains(&side), "a* = {side}");
-    assert_eq!(box_kernel(side - 0.25 * h, k, &settings).kept_fraction(), 0.0);
+    assert_eq!(
+        box_kernel(side - 0.25 * h, k, &settings).kept_fraction(),
+        0.0
+    );
     assert!(box_kernel(side + h, k, &settings).kept_fraction() > 0.5);
 }
