@@ -109,7 +109,7 @@ fn synthesize_writes_a_kernel_file() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert!(err.contains("version 2"), "{err}");
+    assert!(err.contains("version 3"), "{err}");
     std::fs::remove_file(&path).unwrap();
 }
 
