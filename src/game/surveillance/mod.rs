@@ -53,6 +53,11 @@
 //!   clearance is the cap at every angle: the lattice covers the obstacles' box grown by that
 //!   and a step, and beyond it the value is the cap (a target walking off the grid has not
 //!   won; it can only come back, which the grid resolves).
+//! * **Robust freedom.** The rod at a column counts as free only when it is free at every
+//!   wall point a target there reaches within `hug` cells (default one): the lattice target
+//!   then sees the half-plane of a wall it stands next to and the quadrant at a convex vertex,
+//!   as a real target hugging at a sub-cell gap does (module `clearance`). It only removes
+//!   kept states.
 //! * **Target moves** that would cross a wall are not allowed (standing always is); landings
 //!   interpolate over the cell's corners that are target positions.
 //! * **Units.** The kernel is computed in units of Lss ([`Environment::normalised`]: lengths
@@ -130,6 +135,10 @@ pub struct SurveillanceSettings {
     /// The game's horizon H (default 10, in time units): the iteration stops after ⌈H/Δt⌉
     /// sweeps when it has not reached its fixed point before (module docs, *Horizon*).
     pub horizon: f64,
+    /// The radius, in cells, of the wall points each lattice column stands for when the
+    /// rod's freedom is tested (default 1; 0: the column's own position only, the kernel
+    /// of file version 3; at most 4; module `clearance`, *Robust freedom*).
+    pub hug: f64,
 }
 
 impl Default for SurveillanceSettings {
@@ -146,9 +155,13 @@ impl Default for SurveillanceSettings {
             cap: 1.0,
             tolerance: 1e-4,
             horizon: 10.0,
+            hug: HUG_CELLS,
         }
     }
 }
+
+/// The default [`SurveillanceSettings::hug`], in cells.
+pub const HUG_CELLS: f64 = 1.0;
 
 /// Most lattice nodes a kernel may have (2·10⁸, 1.6 GB of values).
 pub const MAX_NODES: usize = 200_000_000;
@@ -171,6 +184,14 @@ impl SurveillanceSettings {
         }
         if let Some(dt) = self.time_step {
             positive(Parameter::TimeStep, dt)?;
+        }
+        require_finite(Parameter::Hug, self.hug)?;
+        if !(0.0..=4.0).contains(&self.hug) {
+            return Err(Error::invalid(
+                Parameter::Hug,
+                "must be between 0 and 4",
+                self.hug,
+            ));
         }
         for (p, v) in [
             (Parameter::Cfl, self.cfl),
@@ -324,7 +345,8 @@ pub fn surveillance(
     let lattice = lattice_for(env, k, settings_in)?;
     let rules = Rule::all(settings.rates, settings.hold);
     let tables = Tables::new(&lattice, k, settings.headings);
-    let field = clearance::field(env, &lattice, k.lss(), cap_of(settings_in, k));
+    let hug = settings_in.hug * lattice.h;
+    let field = clearance::field(env, &lattice, k.lss(), cap_of(settings_in, k), hug);
     let moves = sweep::allowed_moves(env, &lattice, &tables, &field.allowed);
     let s = sweep::Sweep {
         lattice: &lattice,
