@@ -280,10 +280,26 @@ impl<'a> Policy<'a> {
     ///
     /// # Errors
     /// As [`crate::obstacle::Scene::new`].
-    pub fn with_obstacle_trigger(mut self) -> Result<Self> {
-        let t = crate::obstacle::Trigger::new(self.env, &self.kinematics)?;
+    pub fn with_obstacle_trigger(self) -> Result<Self> {
+        self.with_obstacle_trigger_settings(crate::obstacle::TriggerSettings::default())
+    }
+
+    /// [`Policy::with_obstacle_trigger`] with the trigger's `settings` (its budget).
+    ///
+    /// # Errors
+    /// As [`crate::obstacle::Trigger::with_settings`].
+    pub fn with_obstacle_trigger_settings(
+        mut self,
+        settings: crate::obstacle::TriggerSettings,
+    ) -> Result<Self> {
+        let t = crate::obstacle::Trigger::with_settings(self.env, &self.kinematics, settings)?;
         self.obstacle_trigger = Some(std::sync::Arc::new(t));
         Ok(self)
+    }
+
+    /// The obstacle trigger, when the policy has one ([`Policy::with_obstacle_trigger`]).
+    pub fn obstacle_trigger(&self) -> Option<&crate::obstacle::Trigger> {
+        self.obstacle_trigger.as_deref()
     }
 
     /// The decomposition the policy's escape points come from.

@@ -48,6 +48,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         run: &s.run,
         policy: a.run.policy.name(),
         start_kept: s.start_kept,
+        trigger: s.policy.obstacle_trigger().map(|t| t.work()),
     };
     to_stdout(|out| report::write(out, &simulation, a.output.format()))
 }

@@ -35,6 +35,7 @@ mod line;
 pub mod table;
 #[cfg(test)]
 mod tests;
+mod trigger;
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -49,6 +50,7 @@ use crate::plane::{unit, unit_perp, Sense, Vec2};
 use crate::socp::MAX_HEADINGS;
 use crate::socp::{check_headings, Schedule};
 use chain::Set;
+pub use trigger::{Trigger, TriggerSettings, TriggerWork};
 
 /// Settings of the obstacle bracket, with documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -251,6 +253,20 @@ impl Scene {
             out = tighter(b, f)?;
         }
         Ok(out)
+    }
+
+    /// True when L_obs(E, h, φ) = 0 exactly, for every heading: the rod at `phi` is already
+    /// on a safe arc and free at E, so the target arriving finds it there. This is
+    /// [`Scene::bracket`]'s own zero-step schedule (its upper bound is then 0, the
+    /// free-space distance 0 and every lower bound ≤ 0), found without the chains and the
+    /// line bound of the other arcs, which cost a bracket's full price.
+    pub fn on_safe_arc(&self, point: Vec2, phi: f64, safe: &[FreeArc]) -> bool {
+        let e = point / self.kin.lss();
+        e.x.is_finite()
+            && e.y.is_finite()
+            && phi.is_finite()
+            && safe.iter().any(|a| a.as_safe_arc().contains(phi))
+            && self.unit_env.is_free(e, phi)
     }
 
     /// [`Scene::bracket`] at `settings.headings` alone.
@@ -583,86 +599,4 @@ pub fn assess(
         });
     }
     Ok(())
-}
-
-/// The seed policy's obstacle trigger: L_obs's verified upper bound at a target heading
-/// and rod angle, read on a grid of [`Trigger::CELL_DEG`] in both angles (the largest of the
-/// cell's four corners, each computed once at N = [`Trigger::HEADINGS`] and cached). The
-/// free-space exact distance where the windows give no bracket. An estimate at the grid's
-/// resolution, not a certified bound between its nodes.
-#[derive(Debug)]
-pub struct Trigger {
-    scene: Scene,
-    cache: std::sync::Mutex<std::collections::HashMap<(usize, i64, i64), Option<f64>>>,
-}
-
-impl Trigger {
-    /// The grid's cell in heading and rod angle (degrees).
-    pub const CELL_DEG: f64 = 2.0;
-    /// N of each bracket.
-    pub const HEADINGS: usize = 64;
-
-    /// The trigger in `env` at `kin`.
-    ///
-    /// # Errors
-    /// As [`Scene::new`].
-    pub fn new(env: &Environment, kin: &Kinematics) -> Result<Trigger> {
-        Ok(Trigger {
-            scene: Scene::new(env, kin)?,
-            cache: std::sync::Mutex::new(std::collections::HashMap::new()),
-        })
-    }
-
-    /// The trigger distance of escape point `e` (index into the policy's points given by
-    /// its position in `EscapeDistance`'s caller) for a target heading `heading` and rod
-    /// angle `phi`, never below the free-space exact distance of `x`.
-    pub fn distance(
-        &self,
-        e: &crate::decomposition::EscapePoint,
-        heading: f64,
-        phi: f64,
-        x: &crate::decomposition::EscapeDistance,
-    ) -> f64 {
-        let cell = Self::CELL_DEG.to_radians();
-        let (hb, pb) = ((heading / cell).floor(), (phi / cell).floor());
-        let key = (e.position.x.to_bits() as usize) ^ (e.position.y.to_bits() as usize);
-        let mut worst = x.exact.distance;
-        for (dh, dp) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
-            let (h, p) = ((hb + dh) as i64, (pb + dp) as i64);
-            let cached = self
-                .cache
-                .lock()
-                .ok()
-                .and_then(|c| c.get(&(key, h, p)).copied());
-            let v = match cached {
-                Some(v) => v,
-                None => {
-                    let settings = ObstacleSettings {
-                        headings: Self::HEADINGS,
-                        refine_gap: f64::INFINITY,
-                        ..ObstacleSettings::default()
-                    };
-                    let v = self
-                        .scene
-                        .bracket(
-                            e.position,
-                            h as f64 * cell,
-                            p as f64 * cell,
-                            &e.safe_arcs,
-                            &settings,
-                        )
-                        .ok()
-                        .and_then(|o| o.upper());
-                    if let Ok(mut c) = self.cache.lock() {
-                        c.insert((key, h, p), v);
-                    }
-                    v
-                }
-            };
-            if let Some(v) = v {
-                worst = worst.max(v);
-            }
-        }
-        worst
-    }
 }

@@ -7,6 +7,9 @@ use std::io::{self, Write};
 use serde::{Serialize, Serializer};
 
 use super::{human, write_csv, write_json, write_text, Column, Report};
+#[cfg(doc)]
+use crate::obstacle::TriggerSettings;
+use crate::obstacle::TriggerWork;
 use crate::problem::Problem;
 use crate::simulation::{
     EscapeReason, Outcome, PolicyRun, PolicySample, Sample, SimulationSettings,
@@ -78,6 +81,8 @@ pub struct Simulation<'a> {
     pub policy: &'a str,
     /// Whether the start lies in the surveillance kernel, when one was at hand.
     pub start_kept: Option<bool>,
+    /// The obstacle trigger's work, when the policy had one.
+    pub trigger: Option<TriggerWork>,
 }
 
 /// The document of `vigil simulate`.
@@ -105,6 +110,25 @@ struct RunJson<'a> {
     rod_free: bool,
     #[serde(serialize_with = "motion_counts")]
     motions: &'a PolicyRun,
+    /// Present only when the obstacle trigger's budget of brackets was spent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    trigger_budget: Option<BudgetNote>,
+}
+
+/// The obstacle trigger's budget, spent ([`TriggerSettings::max_brackets`]): how many
+/// brackets it computed and how many answers it gave early (threatening) instead.
+#[derive(Serialize)]
+struct BudgetNote {
+    brackets: usize,
+    fired_early: usize,
+}
+
+/// The note of a run whose trigger spent its budget, `None` otherwise.
+fn budget_note(work: Option<TriggerWork>) -> Option<BudgetNote> {
+    work.filter(|w| w.over_budget > 0).map(|w| BudgetNote {
+        brackets: w.brackets,
+        fired_early: w.over_budget,
+    })
 }
 
 /// The steps of each motion, as a map from its name, the names in alphabetical order.
@@ -157,6 +181,13 @@ impl Report for Simulation<'_> {
             human(run.summary.max_distance_error),
             clearance_text(run.min_clearance)
         )?;
+        if let Some(b) = budget_note(self.trigger) {
+            writeln!(
+                out,
+                "obstacle trigger: budget spent after {} brackets, {} answers fired early (the safe side)",
+                b.brackets, b.fired_early
+            )?;
+        }
         let counts: Vec<(MotionKind, usize)> =
             MotionKind::ALL.iter().map(|&k| (k, run.count(k))).collect();
         write_text(out, MOTION_TEXT, &counts)
@@ -185,6 +216,7 @@ impl Report for Simulation<'_> {
             max_distance_error: run.summary.max_distance_error,
             rod_free: run.summary.rod_free,
             motions: run,
+            trigger_budget: budget_note(self.trigger),
         };
         write_json(out, &doc)
     }

@@ -639,3 +639,106 @@ fn the_kernel_adversary_descends_the_time_to_loss() {
     assert!(count(&new) >= 6, "{ctx}");
     assert!(gained >= 3, "{ctx}");
 }
+
+/// The room of the stop-22 property failure (docs/robustness.md), where the seed policy's
+/// obstacle trigger took 6.6 s of CPU for a 72-step run.
+fn stop22_room() -> Problem {
+    Problem::from_toml(
+        r#"name = "room"
+vt = 0.6214473508792966
+vo = 1.0
+lss = 0.851816119007933
+[boundary]
+vertices = [[1.3004208667418107, -0.270560917032035], [0.527687621774054, 1.0023736383462203], [-0.527756643208989, 1.202961883001009], [-1.3937457812286376, -0.14552493479355322], [-0.8681602544437573, -1.0394632141744211], [0.7838387124919112, -1.249869835154356]]
+[[obstacles]]
+vertices = [[-0.14622038424641812, -0.1855469048531604], [-0.1613705821042197, -0.07709597752646344], [-0.2691952118427306, -0.057991492322614746], [-0.3206842999877014, -0.15463519845576376], [-0.2446816767725218, -0.2334687788486552]]
+"#,
+        "room.toml",
+    )
+    .unwrap()
+}
+
+/// The trigger in that room computed 442 L_obs brackets (N = 64) for the run, 290 of them
+/// for cells whose rod angle already lies on the point's safe arc with the rod free at the
+/// point, where L_obs = 0 exactly (`Scene::on_safe_arc`). A count of the brackets, not a
+/// time.
+#[test]
+fn the_obstacle_trigger_skips_rods_already_on_a_safe_arc() {
+    let p = stop22_room();
+    let policy = p.policy().unwrap().with_obstacle_trigger().unwrap();
+    let start = resolve_start(&p.environment, p.initial, None, None, None).unwrap();
+    let run = simulate(
+        &policy,
+        &TargetModel::Straight,
+        start,
+        &SimulationSettings::default(),
+    )
+    .unwrap();
+    let n = policy.obstacle_trigger().unwrap().work().brackets;
+    eprintln!("brackets {n} steps {}", run.steps);
+    assert_eq!(run.steps, 72, "the run of the failure");
+    assert!(n <= 160, "{n} brackets");
+}
+
+/// Over its budget the trigger fires early, never late: with 8 brackets to spend, its
+/// distance is at least the unbudgeted trigger's at every escape point of the stop-22 room
+/// and a spread of states, +∞ where it ran out; and a whole run computes no more than 8.
+#[test]
+fn the_obstacle_trigger_over_its_budget_fires_early() {
+    use crate::obstacle::TriggerSettings;
+    let p = stop22_room();
+    let full = p.policy().unwrap().with_obstacle_trigger().unwrap();
+    let budget = TriggerSettings { max_brackets: 8 };
+    let small = p.policy().unwrap();
+    let small = small.with_obstacle_trigger_settings(budget).unwrap();
+    let (tf, ts) = (
+        full.obstacle_trigger().unwrap(),
+        small.obstacle_trigger().unwrap(),
+    );
+    let conditions = ConditionSettings {
+        bracket: false,
+        ..ConditionSettings::default()
+    };
+    let (mut compared, mut fired) = (0, 0);
+    for (x, y, phi) in [
+        (0.3, 0.2, 0.4),
+        (-0.6, 0.5, 2.0),
+        (0.5, -0.7, 4.0),
+        (-0.9, -0.4, 5.5),
+    ] {
+        let config = RodConfig::new(Vec2::new(x, y), phi);
+        let a = assess_with(&p.kinematics, full.escape_points(), config, &conditions).unwrap();
+        for st in &a.statuses {
+            let Some(esc) = &st.escape else { continue };
+            let e = &full.escape_points()[st.point];
+            let (f, s) = (
+                tf.distance(e, st.heading, phi, esc),
+                ts.distance(e, st.heading, phi, esc),
+            );
+            assert!(s >= f, "point {}: budgeted {s} below {f}", st.point);
+            compared += 1;
+            fired += usize::from(s == f64::INFINITY);
+        }
+    }
+    let work = ts.work();
+    assert!(
+        compared > 20 && fired > 0,
+        "{compared} compared, {fired} fired early"
+    );
+    assert_eq!(work.brackets, 8);
+    assert!(work.over_budget >= fired);
+    let fresh = p
+        .policy()
+        .unwrap()
+        .with_obstacle_trigger_settings(budget)
+        .unwrap();
+    let start = resolve_start(&p.environment, p.initial, None, None, None).unwrap();
+    simulate(
+        &fresh,
+        &TargetModel::Straight,
+        start,
+        &SimulationSettings::default(),
+    )
+    .unwrap();
+    assert!(fresh.obstacle_trigger().unwrap().work().brackets <= 8);
+}
