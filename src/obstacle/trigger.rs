@@ -17,19 +17,24 @@ use crate::geometry::Environment;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TriggerSettings {
     /// The most brackets ([`Scene::bracket`] at N = [`Trigger::HEADINGS`]) one trigger
-    /// computes over its life, one run of `vigil simulate` (default 2,000: a bracket costs
-    /// 2–50 ms in a room with holes, so at most about a minute of CPU; the shipped problems
-    /// need at most a few hundred). Beyond it the trigger *fires early*: a cell not yet
-    /// computed counts as threatening ([`Trigger::distance`] is +∞, the target within),
-    /// the safe side, and [`TriggerWork::over_budget`] counts the answers so given. 0
-    /// computes none: every point with an uncomputed cell threatens.
+    /// computes over its life, one run of `vigil simulate` (default 50,000: a bracket
+    /// costs 2–50 ms in a room with holes, so at most 2–40 minutes of CPU, against hours
+    /// for a held 60 s run without a budget; the shipped problems need at most about
+    /// 10,000, the corridor's 60 s against the random target). Beyond it the trigger
+    /// *fires early*: a cell not yet computed counts as threatening ([`Trigger::distance`]
+    /// is +∞, the target within), the trigger's safe side, and
+    /// [`TriggerWork::over_budget`] counts the answers so given. Firing early is not free:
+    /// a policy that sees many points threaten at once finds no common rotation more
+    /// often (with a budget of 2,000 the corridor's random run escaped at t = 30.2 s
+    /// instead of being held for 60 s). 0 computes none: every point with an uncomputed
+    /// cell threatens.
     pub max_brackets: usize,
 }
 
 impl Default for TriggerSettings {
     fn default() -> Self {
         TriggerSettings {
-            max_brackets: 2_000,
+            max_brackets: 50_000,
         }
     }
 }
