@@ -4,7 +4,8 @@
 //! Δ ∈ (0°, 180°] over every θ₀ covers every requirement (the mirror x ↦ −x maps (θ₀, Δ)
 //! to (180° − θ₀, 360° − Δ)). The bracket is `vigil table`'s (`BracketSettings::default`:
 //! the reactive bound may react a second time where one reaction leaves a width above
-//! 1e-3); `--reactions N` sets `ReactiveSettings::reactions` (default 1).
+//! 1e-3); `--reactions N` sets `ReactiveSettings::reactions` (default 1). `--cell θ₀:Δ`
+//! (degrees, repeatable) prints only those cells: lower and upper end, width and time.
 
 use std::time::Instant;
 
@@ -22,6 +23,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .get(i + 1)
             .ok_or("--reactions needs a value")?
             .parse()?;
+        args.drain(i..i + 2);
+    }
+    let mut cells: Vec<(f64, f64)> = Vec::new();
+    while let Some(i) = args.iter().position(|a| a == "--cell") {
+        let cell = args.get(i + 1).ok_or("--cell needs θ₀:Δ")?;
+        let (t0, d) = cell.split_once(':').ok_or("--cell needs θ₀:Δ")?;
+        cells.push((t0.parse()?, d.parse()?));
         args.drain(i..i + 2);
     }
     let mut ratios = args
@@ -42,6 +50,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..BracketSettings::default()
         };
         let table = BracketTable::new(&k, &settings)?;
+        if !cells.is_empty() {
+            for &(t0, d) in &cells {
+                let at = Instant::now();
+                let b = table.bracket(t0.to_radians(), (t0 + d).to_radians())?;
+                let width = (b.upper.distance - b.lower) / b.upper.distance;
+                println!(
+                    "Vt/Vo = {ratio}, θ₀ = {t0}°, Δ = {d}°: lower {:.6}, upper {:.6}, width {width:.3e}, {:.1} s",
+                    b.lower,
+                    b.upper.distance,
+                    at.elapsed().as_secs_f64()
+                );
+            }
+            continue;
+        }
         let head: Vec<String> = DELTA_DEG.iter().map(|d| format!("Δ = {d}°")).collect();
         println!("\nVt/Vo = {ratio}\n\n| θ₀ | {} |", head.join(" | "));
         println!("|---|{}", "---|".repeat(DELTA_DEG.len()));

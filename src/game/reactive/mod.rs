@@ -57,7 +57,9 @@ pub struct ReactiveSettings {
     pub longest: f64,
     /// Curved phase-1 runs: the fixed-sense optimal path (scaled to end at E) of the sense
     /// with the smaller fixed-sense distance, resampled to n equal legs, and its first i
-    /// legs, i = 1…n − 1, tried besides the straight runs (default 32; 0 or 1: none).
+    /// legs, i = 1…n − 1, tried besides the straight runs (default 32; 0 or 1: none);
+    /// where none wins at a D and the width is still above `again_above`, the prefixes
+    /// ending within one leg of the last winning one, in steps of an eighth of a leg.
     pub prefixes: usize,
     /// Blend weights tried between the straight chord and a fixed-sense path, i/n for
     /// i = 1…n (default 8).
@@ -358,6 +360,14 @@ fn scaled_pieces(pieces: &[Piece], s: f64) -> Vec<Piece> {
         .collect()
 }
 
+/// A curved phase-1 prefix ends at a multiple of 1/(`FINE`·`prefixes`) of the curve's
+/// length: the prefixes tried first at every `FINE`-th, their neighbours in between.
+const FINE: usize = 8;
+
+/// The curved phase-1 candidates are resampled to `SHAPE` times `prefixes` legs (a prefix
+/// ends on one of them or inside it).
+const SHAPE: usize = 4;
+
 /// Relative difference of the two senses' fixed-sense distances below which no curved
 /// phase-1 run is tried.
 const SYMMETRIC: f64 = 1e-3;
@@ -368,7 +378,7 @@ struct Win {
     distance: f64,
     stages: Vec<Stage>,
     phase1: Vec<[f64; 2]>,
-    config: usize,
+    config: Phase1,
     pieces: Vec<Piece>,
 }
 
@@ -379,15 +389,15 @@ struct Game<'a> {
     phi0: f64,
     goal: Goal,
     /// The curved phase-1 candidates: at most one fixed-sense optimal path from the start,
-    /// scaled to end at (0, 1), resampled to `prefixes` legs.
+    /// scaled to end at (0, 1), resampled to `SHAPE`·`prefixes` legs.
     curves: Vec<Vec<Vec2>>,
     /// Further reactions allowed inside phase 2.
     reactions: usize,
 }
 
 /// A phase-1 configuration: a straight run (heading relative to +y, fraction of D/Vt) or
-/// the first `legs` legs of the curve `curve`.
-#[derive(Debug, Clone, Copy)]
+/// the part of the curve `curve` up to `legs`/(`FINE`·`prefixes`) of its length.
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum Phase1 {
     Straight(f64, f64),
     Prefix { curve: usize, legs: usize },
@@ -405,8 +415,12 @@ impl Game<'_> {
     /// Bisection on D in (lo, hi), trying the last winning phase-1 configuration first
     /// (`first` before any win: the previous search's), until `bisection` steps or a
     /// relative `resolution`.
-    fn search(&self, mut lo: f64, mut hi: f64, first: Option<usize>) -> Option<Win> {
+    /// When none wins at a D while the width (top − lo)/top is still above `again_above`
+    /// (top: the first `hi`, the fixed-sense upper end), the prefixes within one leg of
+    /// the last winning one are tried ([`Game::neighbours`]).
+    fn search(&self, mut lo: f64, mut hi: f64, first: Option<Phase1>) -> Option<Win> {
         let configs = self.configs();
+        let top = hi;
         let mut best: Option<Win> = None;
         for _ in 0..self.settings().bisection {
             if hi - lo <= self.settings().resolution * hi {
@@ -414,13 +428,21 @@ impl Game<'_> {
             }
             let mid = 0.5 * (lo + hi);
             let last = best.as_ref().map(|w| w.config).or(first);
-            let first = last.and_then(|c| self.at(mid, c, configs[c]));
-            let found = first.or_else(|| {
-                (0..configs.len())
-                    .into_par_iter()
-                    .filter(|&c| Some(c) != last)
-                    .find_map_first(|c| self.at(mid, c, configs[c]))
-            });
+            let found = last
+                .and_then(|c| self.at(mid, c))
+                .or_else(|| {
+                    configs
+                        .par_iter()
+                        .filter(|&&c| Some(c) != last)
+                        .find_map_first(|&c| self.at(mid, c))
+                })
+                .or_else(|| {
+                    let wide = top - lo > self.settings().again_above * top;
+                    let near = last
+                        .filter(|_| wide)
+                        .map_or_else(Vec::new, |c| self.neighbours(c));
+                    near.par_iter().find_map_first(|&c| self.at(mid, c))
+                });
             match found {
                 Some(w) => {
                     lo = mid;
@@ -461,7 +483,7 @@ impl Game<'_> {
             .sketch(self.phi0, delta)
             .ok()
             .and_then(|path| placed(&path, Vec2::new(0.0, 0.0), e))
-            .map(|path| vec![resample(&path, m)])
+            .map(|path| vec![resample(&path, m * SHAPE)])
             .unwrap_or_default()
     }
 
@@ -493,10 +515,25 @@ impl Game<'_> {
             .collect();
         for curve in 0..self.curves.len() {
             for legs in 1..s.prefixes {
+                let legs = legs * FINE;
                 out.push(Phase1::Prefix { curve, legs });
             }
         }
         out
+    }
+
+    /// The prefixes 1, 2, …, `FINE` − 1 steps either side of `config`'s that are not
+    /// themselves in [`Game::configs`], nearest first (none for a straight run).
+    fn neighbours(&self, config: Phase1) -> Vec<Phase1> {
+        let Phase1::Prefix { curve, legs } = config else {
+            return Vec::new();
+        };
+        let end = self.settings().prefixes * FINE;
+        (1..FINE)
+            .flat_map(|o| [legs.wrapping_sub(o), legs + o])
+            .filter(|&l| l > 0 && l < end && l % FINE != 0)
+            .map(|legs| Phase1::Prefix { curve, legs })
+            .collect()
     }
 
     /// The phase-1 path of `config` from distance `d`, as vertices from the origin.
@@ -506,14 +543,22 @@ impl Game<'_> {
                 vec![Vec2::new(0.0, 0.0), unit(FRAC_PI_2 + h) * (frac * d)]
             }
             Phase1::Prefix { curve, legs } => {
-                self.curves[curve][..=legs].iter().map(|p| p * d).collect()
+                let pts = &self.curves[curve];
+                // The end, in legs of the resampled curve: a vertex, or inside a leg.
+                let at = (legs * SHAPE) as f64 / FINE as f64;
+                let (i, f) = (at.floor() as usize, at.fract());
+                let mut run: Vec<Vec2> = pts[..=i].iter().map(|p| p * d).collect();
+                if f > 0.0 && i + 1 < pts.len() {
+                    run.push((pts[i] * (1.0 - f) + pts[i + 1] * f) * d);
+                }
+                run
             }
         }
     }
 
     /// The two-phase strategy with phase-1 configuration `config` from distance `d`, if
     /// every piece is won.
-    fn at(&self, d: f64, index: usize, config: Phase1) -> Option<Win> {
+    fn at(&self, d: f64, config: Phase1) -> Option<Win> {
         let run = self.phase1(d, config);
         let e = Vec2::new(0.0, d);
         let depth = self.settings().depth;
@@ -524,7 +569,7 @@ impl Game<'_> {
             distance: d,
             stages: stages(&run, self.k().vt()),
             phase1: vertices(&run),
-            config: index,
+            config,
             pieces,
         })
     }
