@@ -58,9 +58,15 @@ pub struct ReactiveSettings {
     /// Curved phase-1 runs: the fixed-sense optimal path (scaled to end at E) of the sense
     /// with the smaller fixed-sense distance, resampled to n equal legs, and its first i
     /// legs, i = 1…n − 1, tried besides the straight runs (default 32; 0 or 1: none);
-    /// where none wins at a D and the width is still above `again_above`, the prefixes
-    /// ending within one leg of the last winning one, in steps of an eighth of a leg.
+    /// where none wins at a D, the width is still above `again_above` and the rotation is
+    /// at most `refine_within`, the prefixes ending within one leg of the last winning
+    /// one, in steps of an eighth of a leg.
     pub prefixes: usize,
+    /// The smaller of the two senses' rotations (radians) up to which the prefixes are
+    /// refined between legs (default 2π/3, 120°: where issue 14 asks for a width under
+    /// 1e-3; beyond it they cost 2–4 times the time for widths that stay above it; 0:
+    /// never).
+    pub refine_within: f64,
     /// Blend weights tried between the straight chord and a fixed-sense path, i/n for
     /// i = 1…n (default 8).
     pub blends: usize,
@@ -109,6 +115,7 @@ impl Default for ReactiveSettings {
             durations: 4,
             longest: 0.5,
             prefixes: 32,
+            refine_within: 2.0 * std::f64::consts::FRAC_PI_3,
             blends: 8,
             bisection: 10,
             resolution: 1e-5,
@@ -130,7 +137,8 @@ impl ReactiveSettings {
     /// # Errors
     /// [`Error::InvalidParameter`] for a depth above 16, more than 4 reactions, stages,
     /// headings, durations, blends or inner runs outside 1…1024, more than 1024 prefixes,
-    /// path steps outside 1…2²⁰, a budget of 0, a negative or NaN `again_above` or
+    /// path steps outside 1…2²⁰, a budget of 0, a negative or NaN `again_above`,
+    /// `refine_within` or
     /// `resolution`, a resolution of 1 or more, or a margin outside [0, 1).
     pub fn validate(&self) -> Result<()> {
         if self.depth > 16 || self.inner_depth > 16 || self.reactions > 4 {
@@ -185,6 +193,13 @@ impl ReactiveSettings {
                 Parameter::Pieces,
                 "the bisection's relative resolution must lie in [0, 1)",
                 self.resolution,
+            ));
+        }
+        if self.refine_within.is_nan() || self.refine_within < 0.0 {
+            return Err(Error::invalid(
+                Parameter::Rotation,
+                "the rotation up to which prefixes are refined must be at least 0",
+                self.refine_within,
             ));
         }
         if self.again_above.is_nan() || self.again_above < 0.0 {
@@ -416,11 +431,17 @@ impl Game<'_> {
     /// (`first` before any win: the previous search's), until `bisection` steps or a
     /// relative `resolution`.
     /// When none wins at a D while the width (top − lo)/top is still above `again_above`
-    /// (top: the first `hi`, the fixed-sense upper end), the prefixes within one leg of
-    /// the last winning one are tried ([`Game::neighbours`]).
+    /// (top: the first `hi`, the fixed-sense upper end) and the smaller rotation is at
+    /// most `refine_within`, the prefixes within one leg of the last winning one are tried
+    /// ([`Game::neighbours`]).
     fn search(&self, mut lo: f64, mut hi: f64, first: Option<Phase1>) -> Option<Win> {
         let configs = self.configs();
         let top = hi;
+        let rotation = [Sense::Positive, Sense::Negative]
+            .map(|sense| self.goal.delta_from(self.phi0, sense))
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        let refine = rotation <= self.settings().refine_within;
         let mut best: Option<Win> = None;
         for _ in 0..self.settings().bisection {
             if hi - lo <= self.settings().resolution * hi {
@@ -437,7 +458,7 @@ impl Game<'_> {
                         .find_map_first(|&c| self.at(mid, c))
                 })
                 .or_else(|| {
-                    let wide = top - lo > self.settings().again_above * top;
+                    let wide = refine && top - lo > self.settings().again_above * top;
                     let near = last
                         .filter(|_| wide)
                         .map_or_else(Vec::new, |c| self.neighbours(c));
