@@ -274,3 +274,38 @@ fn bad_search_budgets_are_rejected() {
         assert!(bad.validate().is_err(), "{bad:?}");
     }
 }
+
+/// The curved phase 1 ending between the legs of the resampled fixed-sense path
+/// ([`ReactiveSettings::refine_within`]), at Vt/Vo = 0.9, θ₀ = 180°, Δ = 120° (the
+/// default table's row θ₁ = 240° by the mirror) in units where Vo = 1.3, Lss = 0.7: the
+/// refinement beats the search on the leg grid alone (`refine_within` = 0) by more than
+/// 1e-4 of the distance, stays below the fixed-sense upper end, and its strategy passes
+/// the brute force of [`every_sampled_observer_is_too_late`].
+#[test]
+fn a_prefix_between_legs_passes_the_brute_force() {
+    let k = Kinematics::new(0.9 * 1.3, 1.3, 0.7).unwrap();
+    let (t0, d) = (180f64.to_radians(), 120f64.to_radians());
+    let open = BracketSettings {
+        reactive_above: f64::INFINITY,
+        ..BracketSettings::default()
+    };
+    let b = BracketTable::new(&k, &open).unwrap().bracket(t0, t0 + d);
+    let (floor, upper) = b.map(|b| (b.lower, b.upper.distance)).unwrap();
+    let bound = |s: &ReactiveSettings| {
+        let solver = ReactiveSolver::new(&k, s).unwrap();
+        let r = solver.lower(t0, d, 0.0, floor, upper).unwrap();
+        r.expect("the reactive target beats the open loop here")
+    };
+    let r = bound(&ReactiveSettings::default());
+    let coarse = bound(&ReactiveSettings {
+        refine_within: 0.0,
+        ..ReactiveSettings::default()
+    });
+    assert!(
+        r.lower > coarse.lower * (1.0 + 1e-4) && r.lower < upper,
+        "{} {} {upper}",
+        coarse.lower,
+        r.lower
+    );
+    brute_force(&k, t0, t0 + d, &r, 40);
+}
