@@ -248,7 +248,8 @@ fn sketched_paths_follow_the_optimal_ones() {
     }
 }
 
-/// The new settings are checked: a budget of 0, path steps of 0, a resolution of 1 or NaN.
+/// The new settings are checked: a budget of 0, path steps of 0, a resolution of 1 or NaN,
+/// a NaN or negative `refine_within`.
 #[test]
 fn bad_search_budgets_are_rejected() {
     let d = ReactiveSettings::default();
@@ -268,6 +269,14 @@ fn bad_search_budgets_are_rejected() {
         },
         ReactiveSettings {
             resolution: f64::NAN,
+            ..d.clone()
+        },
+        ReactiveSettings {
+            refine_within: f64::NAN,
+            ..d.clone()
+        },
+        ReactiveSettings {
+            refine_within: -1.0,
             ..d.clone()
         },
     ] {
