@@ -239,6 +239,8 @@ pub enum Parameter {
     ApproachSamples,
     /// Factor of the comparison's kernel window (`window factor`).
     WindowFactor,
+    /// Largest move of the game kernel's basin edge per φ cell, in cells (`basin cells`).
+    BasinCells,
     /// Least half width of the comparison's kernel window (`min half width`).
     MinHalfWidth,
     /// Free margin of the worst approach (`approach margin`).
@@ -373,6 +375,7 @@ impl fmt::Display for Parameter {
             P::PathPoints => "path-points",
             P::ApproachSamples => "approach samples",
             P::WindowFactor => "window factor",
+            P::BasinCells => "basin cells",
             P::MinHalfWidth => "min half width",
             P::ApproachMargin => "approach margin",
             P::PhiDeg => "phi-deg",

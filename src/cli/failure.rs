@@ -184,6 +184,7 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         | P::PathPoints
         | P::ApproachSamples
         | P::WindowFactor
+        | P::BasinCells
         | P::MinHalfWidth
         | P::ApproachMargin
         | P::RecordEvery

@@ -93,6 +93,15 @@ pub struct GameSettings {
     pub kernel: KernelSettings,
     /// At least this many φ cells across the rotation (default 24, at most 2048 nodes).
     pub min_rotation_cells: usize,
+    /// The φ nodes are also raised (a multiple of 8, at most [`BASIN_ANGLES_MAX`]) until one
+    /// φ cell moves the capture basin's edge by at most this many x, y cells (default 1):
+    /// the edge moves by at most Vt·Lss/(Vo − Vt) per radian of rotation left (the
+    /// guaranteed bound's slope), so the rule is nphi ≥ 2π·Vt·Lss / ((Vo − Vt) ·
+    /// `basin_cells` · h). At Vt/Vo = 0.9 the edge moves up to 9 Lss per radian, and 128 φ
+    /// nodes left the interpolation in φ, not in x, y, as the kernel's largest error
+    /// (−1.13 % at θ₀ = 20°, Δ = 120°, −0.32 % with the rule's 272 nodes; refining x, y
+    /// alone made it worse; docs/game.md "Kernel accuracy"). Positive and finite.
+    pub basin_cells: f64,
     /// The largest rod rotation per time step, as a fraction of a turn, for rotations
     /// Δ ≤ 120° (default 0.49: 176°): the kernel's `max_angle_cells` is raised to this
     /// fraction of its φ nodes there, blending linearly back to `max_angle_cells` as Δ grows
@@ -117,6 +126,7 @@ impl Default for GameSettings {
         GameSettings {
             kernel: KernelSettings::default(),
             min_rotation_cells: 24,
+            basin_cells: 1.0,
             step_turn: 0.49,
             window_factor: 1.3,
             fixed_sense: FixedSenseSettings::default(),
@@ -238,6 +248,8 @@ fn kernel_distance(
     let half = settings.window_factor * reach(fixed).max(k.lss() * 1e-3);
     let mut ks = settings.kernel.clone();
     ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
+    let h = 2.0 * half / (ks.nodes - 1) as f64;
+    ks.angles = angles_for_basin(ks.angles, k, h, settings.basin_cells)?;
     ks.max_angle_cells = step_cells(&ks, delta, settings.step_turn);
     ks.validate()?;
     let problem = KernelProblem {
@@ -264,6 +276,37 @@ fn step_cells(ks: &KernelSettings, delta: f64, turn: f64) -> f64 {
     let raised = turn * ks.angles as f64;
     ks.max_angle_cells + blend * (raised - ks.max_angle_cells).max(0.0)
 }
+
+/// φ nodes: at least `base`, and enough (a multiple of 8, at most [`BASIN_ANGLES_MAX`])
+/// that one φ cell moves the capture basin's edge by at most `basin_cells` cells `h` (see
+/// [`GameSettings::basin_cells`]): 2π·Vt·Lss / ((Vo − Vt)·`basin_cells`·h).
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `basin-cells` unless
+/// `basin_cells` is positive and finite.
+fn angles_for_basin(base: usize, k: &Kinematics, h: f64, basin_cells: f64) -> Result<usize> {
+    if !(basin_cells.is_finite() && basin_cells > 0.0) {
+        return Err(crate::Error::invalid(
+            Parameter::BasinCells,
+            "must be a positive finite number",
+            basin_cells,
+        ));
+    }
+    let slope = k.vt() * k.lss() / (k.vo() - k.vt());
+    let want = TAU * slope / (basin_cells * h);
+    let want = if want.is_finite() {
+        ((want / 8.0).ceil() as usize).saturating_mul(8)
+    } else {
+        BASIN_ANGLES_MAX
+    };
+    Ok(base.max(want.min(BASIN_ANGLES_MAX)))
+}
+
+/// The most φ nodes [`GameSettings::basin_cells`] asks for: 512, four times the default
+/// 128, since the kernel's time and memory grow linearly with them. The cap binds where the
+/// basin is small against the guaranteed bound's slope (Vt/Vo = 0.9, θ₀ = 60° or 90°:
+/// 560–1192 wanted), and there the edge moves less than that slope says.
+pub const BASIN_ANGLES_MAX: usize = 512;
 
 /// The farthest the fixed-sense optimal path gets from the escape point (at least the
 /// start distance D).
@@ -465,7 +508,9 @@ mod tests {
     /// them V is interpolated, measured worst −0.03 cell), and within 1 % of fixed_sense for
     /// rotations up to 120° (measured worst at 41 nodes 0.87 %, at 101 nodes 0.9 %, see
     /// docs/game.md; the true L* lies between the antagonistic lower bound, within 0.5 % of
-    /// fixed_sense there, and fixed_sense).
+    /// fixed_sense there, and fixed_sense). The first case, Vt/Vo = 0.9, θ₀ = 20°,
+    /// Δ = 120°, checks the φ nodes' basin rule ([`GameSettings::basin_cells`]) where it
+    /// alone sets them: measured −0.65 % with it (112 nodes), −2.68 % without (24).
     #[test]
     fn kernel_is_within_one_percent_of_fixed_sense_and_never_below_straight() {
         let coarse = GameSettings {
@@ -476,7 +521,19 @@ mod tests {
             },
             ..GameSettings::default()
         };
+        // φ nodes left to the basin rule alone (`basin_cells`: 112 here; 8 cells across the
+        // rotation would give 24): without it L* reads 2.7 % below fixed sense, and 1.8 %
+        // with 40 nodes, because the φ interpolation's bias, not the cell's, dominates.
+        let thin = GameSettings {
+            kernel: KernelSettings {
+                angles: 8,
+                ..coarse.kernel.clone()
+            },
+            min_rotation_cells: 8,
+            ..coarse.clone()
+        };
         let cases = [
+            (0.9, 20.0, 140.0, &thin),
             (0.25, 0.0, 90.0, &coarse),
             (0.5, -60.0, 30.0, &coarse),
             (0.75, -60.0, 60.0, &coarse),
