@@ -4,7 +4,8 @@
 //! Δ ∈ (0°, 180°] over every θ₀ covers every requirement (the mirror x ↦ −x maps (θ₀, Δ)
 //! to (180° − θ₀, 360° − Δ)). The bracket is `vigil table`'s (`BracketSettings::default`:
 //! the reactive bound may react a second time where one reaction leaves a width above
-//! 1e-3); `--reactions N` sets `ReactiveSettings::reactions` (default 1). `--cell θ₀:Δ`
+//! 1e-3); `--reactions N` sets `ReactiveSettings::reactions` (default 1), `--prefixes N`
+//! `ReactiveSettings::prefixes` (default 32). `--cell θ₀:Δ`
 //! (degrees, repeatable) prints only those cells: lower and upper end, width and time.
 
 use std::time::Instant;
@@ -23,6 +24,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .get(i + 1)
             .ok_or("--reactions needs a value")?
             .parse()?;
+        args.drain(i..i + 2);
+    }
+    let mut prefixes = ReactiveSettings::default().prefixes;
+    if let Some(i) = args.iter().position(|a| a == "--prefixes") {
+        prefixes = args.get(i + 1).ok_or("--prefixes needs a value")?.parse()?;
         args.drain(i..i + 2);
     }
     let mut cells: Vec<(f64, f64)> = Vec::new();
@@ -45,6 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let settings = BracketSettings {
             reactive: ReactiveSettings {
                 reactions,
+                prefixes,
                 ..ReactiveSettings::default()
             },
             ..BracketSettings::default()

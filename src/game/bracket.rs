@@ -24,6 +24,7 @@ use serde::Serialize;
 use super::antagonistic::{antagonistic_seeded, Antagonistic, AntagonisticSettings, Seed};
 use super::fixed_sense::{FixedSenseSettings, FixedSenseSolver};
 use super::reactive::{Reactive, ReactiveSettings, ReactiveSolver};
+use super::switching::{switching, Switching, SwitchingSettings};
 use crate::bounds::{Goal, Kinematics};
 use crate::error::{require_finite, Parameter, Result};
 use crate::plane::{ccw_delta, Sense};
@@ -186,6 +187,37 @@ impl BracketTable {
             Some(solver) => solver.lower(theta0, delta, 0.0, floor, ceiling),
             None => Ok(None),
         }
+    }
+
+    /// The sense-switching observer's guaranteed distance for start θ₀ and positive-sense
+    /// rotation Δ ∈ (0, 2π) (module `switching`): at most the smaller fixed-sense distance
+    /// (times 1 + its slack), safe against every target path.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for bad settings, a
+    /// non-finite θ₀ or Δ outside (0, 2π).
+    pub fn switching(
+        &self,
+        theta0: f64,
+        delta: f64,
+        settings: &SwitchingSettings,
+    ) -> Result<Switching> {
+        settings.validate()?;
+        require_finite(Parameter::Theta0Deg, theta0)?;
+        if !(delta > 0.0 && delta < TAU) {
+            return Err(crate::Error::invalid(
+                Parameter::Rotation,
+                "must lie strictly between 0 and 360 degrees",
+                delta.to_degrees(),
+            ));
+        }
+        Ok(switching(
+            &self.positive,
+            &self.negative,
+            theta0,
+            delta,
+            settings,
+        ))
     }
 
     /// The antagonistic bound for start θ₀ and positive-sense rotation Δ > 0, seeded with

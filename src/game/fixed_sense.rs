@@ -303,6 +303,13 @@ impl FixedSenseSolver {
         Ok(optimal_path(&self.inner, [theta0, phi1], normal, &self.settings, best).0)
     }
 
+    /// The support function h_K(ψ) of the displacements the target can reach while this
+    /// sense's maximal-rate observer turns the rod from φ by `len` ≥ 0 (the same table as
+    /// [`FixedSenseSolver::distance`]; used by the sense-switching observer).
+    pub(crate) fn support(&self, phi: f64, len: f64, psi: f64) -> f64 {
+        self.fine.support(start_of(self.sense, phi, len), len, psi)
+    }
+
     /// The rod angles [lo, lo + len] the rotation sweeps, as (lo, len), after checking the input.
     fn span(&self, theta0: f64, delta: f64) -> Result<(f64, f64)> {
         crate::error::require_finite(Parameter::Theta0Deg, theta0)?;

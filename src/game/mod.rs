@@ -50,6 +50,7 @@ mod fixed_sense;
 mod kernel;
 mod reactive;
 mod surveillance;
+mod switching;
 
 pub use antagonistic::{
     antagonistic, antagonistic_seeded, antagonistic_to_arc, Antagonistic, AntagonisticSettings,
@@ -71,6 +72,7 @@ pub use kernel::{
     Resolution,
 };
 pub use reactive::{Piece, Reactive, ReactiveSettings, ReactiveSolver};
+pub use switching::{Switching, SwitchingSettings};
 pub use surveillance::{
     surveillance, Fingerprint, KernelStart, Rule, Surveillance, SurveillanceResolution,
     SurveillanceSettings, KERNEL_FILE_VERSION, MAX_NODES, START_TOLERANCE_CELLS,
