@@ -72,11 +72,11 @@ pub use kernel::{
     Resolution,
 };
 pub use reactive::{Piece, Reactive, ReactiveSettings, ReactiveSolver};
-pub use switching::{Switching, SwitchingSettings};
 pub use surveillance::{
     surveillance, Fingerprint, KernelStart, Rule, Surveillance, SurveillanceResolution,
     SurveillanceSettings, KERNEL_FILE_VERSION, MAX_NODES, START_TOLERANCE_CELLS,
 };
+pub use switching::{Switching, SwitchingSettings};
 
 use std::f64::consts::{PI, TAU};
 

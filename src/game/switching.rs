@@ -245,7 +245,9 @@ struct Normals {
 
 impl Normals {
     fn new(m: usize) -> Self {
-        let (sin, cos) = (0..m).map(|k| (TAU * k as f64 / m as f64).sin_cos()).unzip();
+        let (sin, cos) = (0..m)
+            .map(|k| (TAU * k as f64 / m as f64).sin_cos())
+            .unzip();
         Normals { m, cos, sin }
     }
 
@@ -335,7 +337,10 @@ mod tests {
             for (t0, d) in [(135.0, 120.0), (180.0, 120.0), (90.0, 180.0), (0.0, 60.0)] {
                 let (a, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
                 let s = switching(&pos, &neg, a, d, &settings);
-                let fixed = pos.distance(a, d).unwrap().min(neg.distance(a, TAU - d).unwrap());
+                let fixed = pos
+                    .distance(a, d)
+                    .unwrap()
+                    .min(neg.distance(a, TAU - d).unwrap());
                 let at = format!("{ratio} {t0} {d}: {s:?} vs fixed {fixed}");
                 assert!(s.sweeps >= 1, "{at}");
                 assert!((s.distance - s.committed).abs() <= 1e-12 * fixed, "{at}");
