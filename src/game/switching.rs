@@ -359,9 +359,9 @@ mod tests {
             .map(|k| if k % 4 == 0 { 1.0 } else { 100.0 })
             .collect();
         let s = normals.hull(&g);
-        for k in 0..16 {
+        for (k, got) in s.iter().enumerate() {
             let want = normals.cos[k].abs() + normals.sin[k].abs();
-            assert!((s[k] - want).abs() < 1e-12, "{k}: {} vs {want}", s[k]);
+            assert!((got - want).abs() < 1e-12, "{k}: {got} vs {want}");
         }
         // A disc's samples are already tight.
         let ones = vec![1.0; 16];
