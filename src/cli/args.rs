@@ -263,14 +263,20 @@ pub struct KernelArgs {
     /// Rod-angle nodes of the surveillance kernel's grid over one turn.
     #[arg(long, default_value_t = SurveillanceSettings::default().angles)]
     pub angles: usize,
+    /// Radius, in cells, of the wall points each lattice column stands for when the rod's
+    /// freedom is tested (the robust freedom; default 1, between 0 and 4; 0: the column's
+    /// own position only, the plain kernel).
+    #[arg(long, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub hug: Option<f64>,
 }
 
 impl Default for KernelArgs {
-    /// The defaults of the command line (the library's: cell Lss/8, 96 angles).
+    /// The defaults of the command line (the library's: cell Lss/8, 96 angles, hug 1).
     fn default() -> Self {
         KernelArgs {
             cell: None,
             angles: SurveillanceSettings::default().angles,
+            hug: None,
         }
     }
 }
@@ -281,13 +287,15 @@ impl KernelArgs {
         SurveillanceSettings {
             cell: self.cell,
             angles: self.angles,
+            hug: self.hug.unwrap_or(SurveillanceSettings::default().hug),
             ..SurveillanceSettings::default()
         }
     }
 
     /// The kernel of `problem`: read from `file` (refused when it was computed for another
-    /// problem, or at another resolution than `--cell`/`--angles` ask for when given), or
-    /// computed at this resolution with a spinner on stderr.
+    /// problem, or at another resolution than `--cell`/`--angles`/`--hug` ask for; a flag
+    /// not given is not checked, the file's own value stands), or computed at this
+    /// resolution with a spinner on stderr.
     ///
     /// # Errors
     /// As [`Surveillance::load`] and [`vigil::game::surveillance`].
@@ -297,11 +305,19 @@ impl KernelArgs {
         file: Option<&std::path::Path>,
     ) -> Result<Surveillance, Failure> {
         let settings = self.settings();
-        let asked = self.cell.is_some() || self.angles != SurveillanceSettings::default().angles;
+        let asked = self.cell.is_some()
+            || self.hug.is_some()
+            || self.angles != SurveillanceSettings::default().angles;
         let env = &problem.environment;
         Ok(match file {
             Some(path) => {
-                Surveillance::load(path, env, problem.kinematics, asked.then_some(&settings))?
+                let kernel = Surveillance::load(path, env, problem.kinematics, None)?;
+                if asked {
+                    // A flag not given is not checked: the file's own value stands.
+                    let hug = self.hug.unwrap_or(kernel.settings().hug);
+                    kernel.check_settings(path, &SurveillanceSettings { hug, ..settings })?;
+                }
+                kernel
             }
             None => {
                 let spinner = super::progress::spinner("computing the surveillance kernel");
@@ -311,6 +327,27 @@ impl KernelArgs {
             }
         })
     }
+}
+
+/// A second kernel file of `problem`, read at whatever resolution it was computed at (any
+/// `hug`, cell and angles) but refused when it was computed for another problem; its errors
+/// name `--flag`.
+///
+/// # Errors
+/// As [`Surveillance::load`], naming `--flag` instead of `--kernel`.
+pub fn other_kernel(
+    problem: &Problem,
+    path: &std::path::Path,
+    flag: &str,
+) -> Result<Surveillance, Failure> {
+    Surveillance::load(path, &problem.environment, problem.kinematics, None).map_err(|e| match e {
+        vigil::Error::InvalidParameter {
+            parameter: vigil::error::Parameter::Kernel,
+            rule,
+            value,
+        } => Failure::bad_flag(flag, rule, value),
+        other => other.into(),
+    })
 }
 
 /// Antagonistic target models of `vigil simulate`.
@@ -370,6 +407,11 @@ pub struct RunArgs {
     /// `--cell`/`--angles` when the kernel policy or the kernel adversary needs it).
     #[arg(long, value_name = "KERNEL")]
     pub kernel: Option<PathBuf>,
+    /// A kernel file (`vigil synthesize --out`) that the kernel adversary descends instead
+    /// of the policy's kernel, at its own resolution (e.g. one computed with `--hug 0`);
+    /// it must be for the same problem. Only with `--adversary kernel`.
+    #[arg(long = "adversary-kernel", value_name = "KERNEL")]
+    pub adversary_kernel: Option<PathBuf>,
     /// The kernel's resolution.
     #[command(flatten)]
     pub grid: KernelArgs,
@@ -420,6 +462,7 @@ impl RunArgs {
             policy: PolicyName::Seed,
             trigger: TriggerName::Obstacle,
             kernel: None,
+            adversary_kernel: None,
             grid: KernelArgs::default(),
         }
     }

@@ -130,6 +130,7 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         P::GammaFDeg => Some("gamma-f-deg"),
         P::Cell => Some("cell"),
         P::Kernel => Some("kernel"),
+        P::Hug => Some("hug"),
         // Parameters the command line does not set.
         P::Theta0
         | P::Delta
@@ -197,8 +198,7 @@ fn flag(parameter: Parameter) -> Option<&'static str> {
         | P::HeatMapGrid
         | P::TimeStep
         | P::Cap
-        | P::Horizon
-        | P::Hug => None,
+        | P::Horizon => None,
     }
 }
 

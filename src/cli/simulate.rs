@@ -1,14 +1,16 @@
 //! `vigil simulate`: the observer's policy against a scripted or antagonistic target; the
 //! run is set up here for `vigil plot trajectory` too.
 
+use vigil::game::Surveillance;
+use vigil::geometry::Environment;
 use vigil::plot;
 use vigil::problem::Problem;
 use vigil::report::{self, simulation::Simulation};
-use vigil::simulation::{self, Driver, SimulationSettings, TargetModel};
+use vigil::simulation::{self, Driver, Kernels, SimulationSettings, TargetModel};
 use vigil::strategy::{KernelPolicy, KernelPolicySettings, Policy};
 use vigil::Error;
 
-use super::args::{Adversary, OutputArgs, PolicyName, RunArgs, SvgArgs, TriggerName};
+use super::args::{other_kernel, Adversary, OutputArgs, PolicyName, RunArgs, SvgArgs, TriggerName};
 use super::{to_stdout, write_file, Failure};
 
 /// Arguments of `vigil simulate`.
@@ -53,6 +55,11 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     to_stdout(|out| report::write(out, &simulation, a.output.format()))
 }
 
+/// The kernel policy in `env` climbing `kernel`, at its default settings.
+fn climb<'a>(env: &'a Environment, kernel: &'a Surveillance) -> Result<KernelPolicy<'a>, Error> {
+    KernelPolicy::new(env, kernel, KernelPolicySettings::default())
+}
+
 /// A finished run with what produced it.
 pub struct Simulated<'p> {
     /// The problem.
@@ -75,7 +82,8 @@ impl<'p> Simulated<'p> {
     ///
     /// # Errors
     /// The library's errors: an unknown target path, a bad start, bad settings, a kernel
-    /// file for another problem or resolution.
+    /// file for another problem or resolution; a usage error for `--adversary-kernel`
+    /// without `--adversary kernel`, and one naming it when its file is for another problem.
     pub fn new(a: &RunArgs, problem: &'p Problem) -> Result<Self, Failure> {
         let policy = match a.trigger {
             TriggerName::Obstacle => problem.policy()?.with_obstacle_trigger()?,
@@ -102,33 +110,36 @@ impl<'p> Simulated<'p> {
             a.rod_angle_deg.map(vigil::plane::radians),
         )?;
         let settings = a.settings();
-        let needs_kernel =
-            a.policy == PolicyName::Kernel || a.kernel.is_some() || model == TargetModel::Kernel;
+        if a.adversary_kernel.is_some() && model != TargetModel::Kernel {
+            return Err(Failure::Usage(
+                "--adversary-kernel is the kernel adversary's: give it with --adversary kernel"
+                    .into(),
+            ));
+        }
+        let other = match &a.adversary_kernel {
+            Some(path) => Some(other_kernel(problem, path, "adversary-kernel")?),
+            None => None,
+        };
+        let needs_kernel = a.policy == PolicyName::Kernel
+            || a.kernel.is_some()
+            || (model == TargetModel::Kernel && other.is_none());
         let kernel = match needs_kernel {
             true => Some(a.grid.kernel(problem, a.kernel.as_deref())?),
             false => None,
         };
         let start_kept = kernel.as_ref().map(|k| k.keeps(start));
-        let kernel_policy = match &kernel {
-            Some(k) => Some(KernelPolicy::new(
-                &problem.environment,
-                k,
-                KernelPolicySettings::default(),
-            )?),
-            None => None,
-        };
+        let env = &problem.environment;
+        let kernel_policy = kernel.as_ref().map(|k| climb(env, k)).transpose()?;
+        let adversary_policy = other.as_ref().map(|k| climb(env, k)).transpose()?;
         let driver = match a.policy {
             PolicyName::Seed => Driver::Seed,
             PolicyName::Kernel => Driver::Kernel,
         };
-        let run = simulation::simulate_with(
-            &policy,
-            kernel_policy.as_ref(),
-            driver,
-            &model,
-            start,
-            &settings,
-        )?;
+        let kernels = Kernels {
+            policy: kernel_policy.as_ref(),
+            adversary: adversary_policy.as_ref().or(kernel_policy.as_ref()),
+        };
+        let run = simulation::simulate_against(&policy, kernels, driver, &model, start, &settings)?;
         let label = a
             .target_path
             .clone()

@@ -7,7 +7,7 @@ use std::time::Instant;
 use vigil::problem::Problem;
 use vigil::report::{self, synthesis::Synthesis, Format};
 
-use super::args::{KernelArgs, OutputArgs};
+use super::args::{other_kernel, KernelArgs, OutputArgs};
 use super::{to_stdout, Failure};
 
 /// Arguments of `vigil synthesize`.
@@ -26,6 +26,11 @@ pub struct Args {
     /// lost nodes, to test the kernel from (JSON `lost_starts`).
     #[arg(long = "lost-starts", value_name = "N", default_value_t = 0)]
     pub lost_starts: usize,
+    /// With --lost-starts: only the lost states that the kernel in this file (for the same
+    /// problem, any resolution) keeps; with a `--hug 0` kernel, the states lost only by the
+    /// robust freedom.
+    #[arg(long = "kept-by", value_name = "KERNEL", requires = "lost_starts")]
+    pub kept_by: Option<PathBuf>,
     /// Output format.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -43,6 +48,10 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         ));
     }
     let problem = Problem::load(&a.file)?;
+    let other = match &a.kept_by {
+        Some(path) => Some(other_kernel(&problem, path, "kept-by")?),
+        None => None,
+    };
     let begin = Instant::now();
     let kernel = a.kernel.kernel(&problem, None)?;
     let seconds = begin.elapsed().as_secs_f64();
@@ -55,7 +64,10 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         kernel: &kernel,
         seconds,
         out: out.as_deref(),
-        lost_starts: &kernel.lost_starts(a.lost_starts),
+        lost_starts: &match &other {
+            Some(o) => kernel.lost_starts_kept_by(a.lost_starts, o),
+            None => kernel.lost_starts(a.lost_starts),
+        },
     };
     to_stdout(|o| report::write(o, &synthesis, format))
 }

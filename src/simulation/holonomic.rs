@@ -214,15 +214,48 @@ pub fn simulate_with(
     start: RodConfig,
     settings: &SimulationSettings,
 ) -> Result<PolicyRun> {
-    let needs = driver == Driver::Kernel || *target == TargetModel::Kernel;
-    if needs && kernel.is_none() {
+    let kernels = Kernels {
+        policy: kernel,
+        adversary: kernel,
+    };
+    simulate_against(policy, kernels, driver, target, start, settings)
+}
+
+/// The kernels of a run: the one the kernel policy climbs and the one the kernel adversary
+/// descends (the same one unless the adversary is given another, e.g. the plain kernel
+/// `hug` = 0 against a policy on the robust one).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Kernels<'a, 'p> {
+    /// The kernel policy's (read by [`Driver::Kernel`]).
+    pub policy: Option<&'a KernelPolicy<'p>>,
+    /// The kernel adversary's (read by [`TargetModel::Kernel`]).
+    pub adversary: Option<&'a KernelPolicy<'p>>,
+}
+
+/// [`simulate_with`] with the kernel adversary descending `kernels.adversary`, which may
+/// differ from the kernel policy's `kernels.policy`.
+///
+/// # Errors
+/// As [`simulate`]; [`Error::InvalidParameter`] (`kernel`) when a kernel's speeds are not
+/// `policy`'s, or the driver needs a kernel policy or the target a kernel and none is given.
+pub fn simulate_against(
+    policy: &Policy,
+    kernels: Kernels,
+    driver: Driver,
+    target: &TargetModel,
+    start: RodConfig,
+    settings: &SimulationSettings,
+) -> Result<PolicyRun> {
+    let missing = (driver == Driver::Kernel && kernels.policy.is_none())
+        || (*target == TargetModel::Kernel && kernels.adversary.is_none());
+    if missing {
         return Err(Error::invalid(
             Parameter::Kernel,
             "must be given for the kernel policy and the kernel adversary",
             "none",
         ));
     }
-    if let Some(k) = kernel {
+    for k in kernels.policy.iter().chain(&kernels.adversary) {
         let (a, b) = (k.kinematics(), policy.kinematics());
         if (a.vt(), a.vo(), a.lss()) != (b.vt(), b.vo(), b.lss()) {
             return Err(Error::invalid(
@@ -259,7 +292,8 @@ pub fn simulate_with(
     let mut target = Target::new(model, env, vt, start.target, search);
     let observer = Holonomic {
         policy,
-        kernel,
+        kernel: kernels.policy,
+        adversary: kernels.adversary,
         driver,
         plans: driver == Driver::Seed || matches!(model, TargetModel::Greedy),
         phi: start.phi,
@@ -290,6 +324,8 @@ struct Holonomic<'a, 'p> {
     policy: &'a Policy<'p>,
     /// The kernel policy, if at hand.
     kernel: Option<&'a KernelPolicy<'p>>,
+    /// The kernel the kernel adversary descends, if at hand.
+    adversary: Option<&'a KernelPolicy<'p>>,
     /// Who decides the steps.
     driver: Driver,
     /// Whether anyone reads `policy`'s plan: its policy, or the greedy target.
@@ -322,7 +358,7 @@ impl Observer for Holonomic<'_, '_> {
             policy: self.policy,
             plan,
             config,
-            kernel: self.kernel,
+            kernel: self.adversary,
         })
     }
 

@@ -97,8 +97,8 @@ use crate::plane::Vec2;
 
 pub use crate::strategy::EscapeReason;
 pub use holonomic::{
-    default_start, resolve_start, simulate, simulate_with, Driver, Initial, PolicyRun,
-    PolicySample, PolicySummary, SimulationSettings, MAX_STEPS,
+    default_start, resolve_start, simulate, simulate_against, simulate_with, Driver, Initial,
+    Kernels, PolicyRun, PolicySample, PolicySummary, SimulationSettings, MAX_STEPS,
 };
 pub(crate) use run::{run, Clock, Observer, Step, StepEnd, StepResult};
 pub use target::TargetModel;

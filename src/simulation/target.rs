@@ -161,7 +161,8 @@ pub(crate) enum Sight<'a> {
         plan: &'a Plan,
         /// The rod: target position and angle.
         config: RodConfig,
-        /// The kernel policy, if at hand (read by the kernel adversary).
+        /// The kernel the kernel adversary descends, if at hand (the policy's unless
+        /// another was given: [`super::Kernels`]).
         kernel: Option<&'a KernelPolicy<'a>>,
     },
     /// A differential drive.

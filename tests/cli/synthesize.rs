@@ -291,3 +291,185 @@ fn lost_starts_are_outside_the_kernel_and_some_are_won() {
     }
     assert!(won[0] > 0 && won[1] > 0, "{won:?}");
 }
+
+/// The coarse grid of the `--hug` and `--adversary-kernel` tests.
+const COARSE: [&str; 4] = ["--cell", "0.25", "--angles", "48"];
+
+/// The nonconvex corner's coarse kernel at `hug` (none: the default) written to `name`;
+/// its JSON with `extra` flags.
+fn coarse_kernel(name: &str, hug: Option<&str>, extra: &[&str]) -> (String, serde_json::Value) {
+    let path = scratch(name).to_str().unwrap().to_string();
+    let mut args = vec![
+        "synthesize",
+        "problems/nonconvex-corner.toml",
+        "--out",
+        &path,
+        "--format",
+        "json",
+    ];
+    args.extend(COARSE);
+    if let Some(h) = hug {
+        args.extend(["--hug", h]);
+    }
+    args.extend(extra);
+    let g = json(&args);
+    (path, g)
+}
+
+/// Exit 2 with one line on stderr that contains `needle`.
+fn refused_with(args: &[&str], needle: &str) {
+    let out = vigil(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    let err = stderr(&out);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+}
+
+/// `--hug` is validated by the library's range (0 to 4) with one line naming the flag, in
+/// `synthesize` and in `simulate`'s kernel flags; `--hug 0` is the plain kernel, which keeps
+/// strictly more than the robust one (the robust freedom only removes kept states:
+/// `the_robust_freedom_only_removes_kept_states`), and the default is `--hug 1`.
+#[test]
+fn hug_is_validated_and_zero_keeps_more() {
+    for bad in ["5", "-1", "nan"] {
+        refused_with(
+            &["synthesize", "problems/rectangle.toml", "--hug", bad],
+            "--hug",
+        );
+    }
+    let sim = ["simulate", "problems/rectangle.toml", "--policy", "kernel"];
+    refused_with(&[&sim[..], &["--hug", "4.5"]].concat(), "--hug");
+    let kept = |hug: &[&str]| {
+        let mut args = vec!["synthesize", "problems/nonconvex-corner.toml"];
+        args.extend(COARSE);
+        args.extend(hug);
+        args.extend(["--format", "json"]);
+        num(&json(&args)["kept_fraction"])
+    };
+    let (plain, robust, default) = (kept(&["--hug", "0"]), kept(&["--hug", "1"]), kept(&[]));
+    assert!(plain > robust, "{plain} {robust}");
+    assert_eq!(robust, default);
+}
+
+/// A kernel file computed with another `hug` is refused when `--hug` asks for a different
+/// one (one line, exit 2: it is another resolution of the same problem), and accepted when
+/// `--hug` is not given (the file's own `hug` stands, as for `--cell` and `--angles`) or
+/// matches.
+#[test]
+fn a_kernel_file_of_another_hug_is_refused_when_hug_is_asked() {
+    let (plain, _) = coarse_kernel("plain-hug.kernel", Some("0"), &[]);
+    let mut sim = vec![
+        "simulate",
+        "problems/nonconvex-corner.toml",
+        "--policy",
+        "kernel",
+        "--kernel",
+        &plain,
+        "--duration",
+        "0.01",
+    ];
+    sim.extend(COARSE);
+    refused_with(&[&sim[..], &["--hug", "1"]].concat(), "hug");
+    assert_eq!(vigil(&sim).status.code(), Some(0));
+    assert_eq!(
+        vigil(&[&sim[..], &["--hug", "0"]].concat()).status.code(),
+        Some(0)
+    );
+    std::fs::remove_file(&plain).unwrap();
+}
+
+/// `--adversary-kernel`: refused (one line, exit 2) for another problem's kernel and without
+/// `--adversary kernel`; equal to the policy's kernel, the run is byte-identical to the run
+/// without it (a second computation), and with the plain kernel the adversary plays
+/// differently (the flag is read).
+#[test]
+fn the_adversary_kernel_is_checked_and_read() {
+    let (robust, _) = coarse_kernel("adv-robust.kernel", None, &[]);
+    let (plain, _) = coarse_kernel("adv-plain.kernel", Some("0"), &[]);
+    let pillar = scratch("adv-pillar.kernel").to_str().unwrap().to_string();
+    ok(&[
+        &["synthesize", "problems/pillar.toml", "--out", &pillar][..],
+        &COARSE,
+    ]
+    .concat());
+    let run = [
+        "simulate",
+        "problems/nonconvex-corner.toml",
+        "--policy",
+        "kernel",
+        "--kernel",
+        &robust,
+        "--adversary",
+        "kernel",
+        "--start",
+        "1,1",
+        "--duration",
+        "2",
+        "--format",
+        "csv",
+    ];
+    let with = |k: &str| ok(&[&run[..], &["--adversary-kernel", k]].concat());
+    refused_with(
+        &[&run[..], &["--adversary-kernel", &pillar]].concat(),
+        "--adversary-kernel",
+    );
+    let mut seed = run.to_vec();
+    seed[7] = "random";
+    refused_with(
+        &[&seed[..], &["--adversary-kernel", &robust]].concat(),
+        "--adversary kernel",
+    );
+    let alone = ok(&run);
+    assert!(
+        alone == with(&robust),
+        "the same kernel twice changed the run"
+    );
+    assert!(
+        alone != with(&plain),
+        "the plain kernel did not change the adversary"
+    );
+    for f in [robust, plain, pillar] {
+        std::fs::remove_file(&f).unwrap();
+    }
+}
+
+/// `--kept-by KERNEL`: the lost starts listed are lost in this kernel (`simulate` reads
+/// them back as not kept) and kept in the other (read back as kept with it): with the plain
+/// kernel, the states lost only by the robust freedom.
+#[test]
+fn lost_starts_kept_by_another_kernel_are_kept_there() {
+    let (plain, _) = coarse_kernel("kept-plain.kernel", Some("0"), &[]);
+    let (robust, g) = coarse_kernel(
+        "kept-robust.kernel",
+        None,
+        &["--lost-starts", "4", "--kept-by", &plain],
+    );
+    let starts = g["lost_starts"].as_array().expect("lost_starts");
+    assert!(!starts.is_empty());
+    for s in starts {
+        let at = format!("{},{}", num(&s["x"]), num(&s["y"]));
+        let deg = num(&s["rod_angle_deg"]).to_string();
+        let kept = |k: &str| {
+            json(&[
+                "simulate",
+                "problems/nonconvex-corner.toml",
+                "--start",
+                &at,
+                "--rod-angle-deg",
+                &deg,
+                "--kernel",
+                k,
+                "--duration",
+                "0.01",
+                "--format",
+                "json",
+            ])["start_kept"]
+                .clone()
+        };
+        assert_eq!(kept(&robust), false, "{at} {deg}°");
+        assert_eq!(kept(&plain), true, "{at} {deg}°");
+    }
+    for f in [robust, plain] {
+        std::fs::remove_file(&f).unwrap();
+    }
+}

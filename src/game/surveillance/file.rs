@@ -205,7 +205,7 @@ impl Surveillance {
     }
 
     /// Reads the kernel at `path` for `env` at `kinematics`; with `settings`, also checks
-    /// that it was computed with them (cell, angles and every other setting).
+    /// that it was computed with them (cell, angles, `hug` and every other setting).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming `kernel` when the file cannot be read, is not a
@@ -254,6 +254,20 @@ impl Surveillance {
             fingerprint: here,
             scale,
         })
+    }
+}
+
+impl Surveillance {
+    /// Checks that the kernel read from `path` was computed with `settings` (cell, angles,
+    /// `hug` and every other setting), as [`Surveillance::load`] does when given them.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `kernel` when it was computed with other settings.
+    pub fn check_settings(&self, path: &Path, settings: &SurveillanceSettings) -> Result<()> {
+        match settings_mismatch(&self.settings, settings, self.kinematics.lss()) {
+            Some(why) => Err(refused(path, why)),
+            None => Ok(()),
+        }
     }
 }
 
@@ -327,6 +341,12 @@ fn settings_mismatch(
         return Some(format!(
             "was computed at cell {a} with {} angles, not cell {b} with {} angles",
             have.angles, want.angles
+        ));
+    }
+    if !same(have.hug, want.hug) {
+        return Some(format!(
+            "was computed with hug {} cells, not {} (the robust freedom's radius)",
+            have.hug, want.hug
         ));
     }
     let opt = |x: Option<f64>, y: Option<f64>| match (x, y) {

@@ -644,12 +644,24 @@ impl Surveillance {
     /// lattice order (deterministic, spread over the room and the angles), each with its V.
     /// Fewer when there are fewer lost nodes.
     pub fn lost_starts(&self, n: usize) -> Vec<KernelStart> {
+        self.lost_starts_where(n, |_| true)
+    }
+
+    /// [`Surveillance::lost_starts`] among the lost nodes that `other` keeps
+    /// ([`Surveillance::keeps`] at the node's rod configuration): with `other` the plain
+    /// kernel (`hug` = 0) of the same problem, the states lost only by the robust freedom.
+    pub fn lost_starts_kept_by(&self, n: usize, other: &Surveillance) -> Vec<KernelStart> {
+        self.lost_starts_where(n, |i| other.keeps(self.start_at(i).config))
+    }
+
+    /// [`Surveillance::lost_starts`] among the lost nodes `i` with `also(i)`.
+    fn lost_starts_where(&self, n: usize, also: impl Fn(usize) -> bool) -> Vec<KernelStart> {
         let nphi = self.lattice.nphi;
         let tau = self.tau();
         let lost: Vec<usize> = (0..self.lattice.columns())
             .filter(|&c| self.allowed[c])
             .flat_map(|c| c * nphi..(c + 1) * nphi)
-            .filter(|&i| self.clearance[i] > 0.0 && self.values[i] <= tau)
+            .filter(|&i| self.clearance[i] > 0.0 && self.values[i] <= tau && also(i))
             .collect();
         if n == 0 || lost.is_empty() {
             return Vec::new();
