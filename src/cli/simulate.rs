@@ -60,6 +60,37 @@ fn climb<'a>(env: &'a Environment, kernel: &'a Surveillance) -> Result<KernelPol
     KernelPolicy::new(env, kernel, KernelPolicySettings::default())
 }
 
+/// The kernels of the run: the policy's (`--kernel`, or computed when the kernel policy
+/// or the kernel adversary needs it and no `--adversary-kernel` is given) and the kernel
+/// adversary's own (`--adversary-kernel`).
+///
+/// # Errors
+/// As [`super::args::KernelArgs::kernel`] and [`other_kernel`]; a usage error for
+/// `--adversary-kernel` without `--adversary kernel`.
+fn kernels(
+    a: &RunArgs,
+    problem: &Problem,
+    model: &TargetModel,
+) -> Result<(Option<Surveillance>, Option<Surveillance>), Failure> {
+    let adversary = *model == TargetModel::Kernel;
+    if a.adversary_kernel.is_some() && !adversary {
+        return Err(Failure::Usage(
+            "--adversary-kernel is the kernel adversary's: give it with --adversary kernel".into(),
+        ));
+    }
+    let other = match &a.adversary_kernel {
+        Some(path) => Some(other_kernel(problem, path, "adversary-kernel")?),
+        None => None,
+    };
+    let needs =
+        a.policy == PolicyName::Kernel || a.kernel.is_some() || (adversary && other.is_none());
+    let kernel = match needs {
+        true => Some(a.grid.kernel(problem, a.kernel.as_deref())?),
+        false => None,
+    };
+    Ok((kernel, other))
+}
+
 /// A finished run with what produced it.
 pub struct Simulated<'p> {
     /// The problem.
@@ -110,23 +141,7 @@ impl<'p> Simulated<'p> {
             a.rod_angle_deg.map(vigil::plane::radians),
         )?;
         let settings = a.settings();
-        if a.adversary_kernel.is_some() && model != TargetModel::Kernel {
-            return Err(Failure::Usage(
-                "--adversary-kernel is the kernel adversary's: give it with --adversary kernel"
-                    .into(),
-            ));
-        }
-        let other = match &a.adversary_kernel {
-            Some(path) => Some(other_kernel(problem, path, "adversary-kernel")?),
-            None => None,
-        };
-        let needs_kernel = a.policy == PolicyName::Kernel
-            || a.kernel.is_some()
-            || (model == TargetModel::Kernel && other.is_none());
-        let kernel = match needs_kernel {
-            true => Some(a.grid.kernel(problem, a.kernel.as_deref())?),
-            false => None,
-        };
+        let (kernel, other) = kernels(a, problem, &model)?;
         let start_kept = kernel.as_ref().map(|k| k.keeps(start));
         let env = &problem.environment;
         let kernel_policy = kernel.as_ref().map(|k| climb(env, k)).transpose()?;
