@@ -381,11 +381,16 @@ fn a_kernel_file_of_another_hug_is_refused_when_hug_is_asked() {
 /// `--adversary-kernel`: refused (one line, exit 2) for another problem's kernel and without
 /// `--adversary kernel`; equal to the policy's kernel, the run is byte-identical to the run
 /// without it (a second computation), and with the plain kernel the adversary plays
-/// differently (the flag is read).
+/// differently (the flag is read) from a state lost only by the robust freedom (where the
+/// two kernels disagree on whether the state is kept).
 #[test]
 fn the_adversary_kernel_is_checked_and_read() {
-    let (robust, _) = coarse_kernel("adv-robust.kernel", None, &[]);
     let (plain, _) = coarse_kernel("adv-plain.kernel", Some("0"), &[]);
+    let only = ["--lost-starts", "1", "--kept-by", &plain];
+    let (robust, g) = coarse_kernel("adv-robust.kernel", None, &only);
+    let s = &g["lost_starts"][0];
+    let at = format!("{},{}", num(&s["x"]), num(&s["y"]));
+    let deg = num(&s["rod_angle_deg"]).to_string();
     let pillar = scratch("adv-pillar.kernel").to_str().unwrap().to_string();
     ok(&[
         &["synthesize", "problems/pillar.toml", "--out", &pillar][..],
@@ -402,7 +407,9 @@ fn the_adversary_kernel_is_checked_and_read() {
         "--adversary",
         "kernel",
         "--start",
-        "1,1",
+        &at,
+        "--rod-angle-deg",
+        &deg,
         "--duration",
         "2",
         "--format",
