@@ -245,13 +245,7 @@ fn kernel_distance(
     fixed: &FixedSense,
     settings: &GameSettings,
 ) -> Result<KernelDistance> {
-    let half = settings.window_factor * reach(fixed).max(k.lss() * 1e-3);
-    let mut ks = settings.kernel.clone();
-    ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
-    let h = 2.0 * half / (ks.nodes - 1) as f64;
-    ks.angles = angles_for_basin(ks.angles, k, h, settings.basin_cells)?;
-    ks.max_angle_cells = step_cells(&ks, delta, settings.step_turn);
-    ks.validate()?;
+    let (ks, half) = game_grid(k, delta, fixed, settings)?;
     let problem = KernelProblem {
         kinematics: *k,
         arena: &FreeSpace,
@@ -266,6 +260,29 @@ fn kernel_distance(
         distance: grid.escape_distance(Vec2::new(0.0, 1.0), theta0),
         resolution: Some(grid.resolution().clone()),
     })
+}
+
+/// The kernel settings and the window's half width [`kernel_distance`] uses for a rotation
+/// `delta`: the window `window_factor` × the fixed-sense reach, the φ nodes raised for the
+/// rotation ([`angles_for`]) and the basin ([`angles_for_basin`]), the step cap of
+/// [`step_cells`].
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for bad settings.
+fn game_grid(
+    k: &Kinematics,
+    delta: f64,
+    fixed: &FixedSense,
+    settings: &GameSettings,
+) -> Result<(KernelSettings, f64)> {
+    let half = settings.window_factor * reach(fixed).max(k.lss() * 1e-3);
+    let mut ks = settings.kernel.clone();
+    ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
+    let h = 2.0 * half / (ks.nodes - 1) as f64;
+    ks.angles = angles_for_basin(ks.angles, k, h, settings.basin_cells)?;
+    ks.max_angle_cells = step_cells(&ks, delta, settings.step_turn);
+    ks.validate()?;
+    Ok((ks, half))
 }
 
 /// The largest rod rotation per step in φ cells for a rotation `delta`: `turn` of the φ
@@ -302,11 +319,13 @@ fn angles_for_basin(base: usize, k: &Kinematics, h: f64, basin_cells: f64) -> Re
     Ok(base.max(want.min(BASIN_ANGLES_MAX)))
 }
 
-/// The most φ nodes [`GameSettings::basin_cells`] asks for: 512, four times the default
-/// 128, since the kernel's time and memory grow linearly with them. The cap binds where the
-/// basin is small against the guaranteed bound's slope (Vt/Vo = 0.9, θ₀ = 60° or 90°:
-/// 560–1192 wanted), and there the edge moves less than that slope says.
-pub const BASIN_ANGLES_MAX: usize = 512;
+/// The most φ nodes [`GameSettings::basin_cells`] asks for: 1024, eight times the default
+/// 128 (the kernel's time and memory grow linearly with them). The cap binds where the
+/// basin is small against the guaranteed bound's slope (Vt/Vo = 0.9, θ₀ ≥ 60°: 560–3032
+/// wanted), and there the edge moves less than that slope says. At 0.9, θ₀ = 90°, Δ = 90°
+/// (1192 wanted) L* read −1.05 % from fixed sense at 512 nodes, −0.92 % at 1024
+/// (docs/game.md "Kernel accuracy").
+pub const BASIN_ANGLES_MAX: usize = 1024;
 
 /// The farthest the fixed-sense optimal path gets from the escape point (at least the
 /// start distance D).
@@ -511,6 +530,25 @@ mod tests {
     /// fixed_sense there, and fixed_sense). The first case, Vt/Vo = 0.9, θ₀ = 20°,
     /// Δ = 120°, checks the φ nodes' basin rule ([`GameSettings::basin_cells`]) where it
     /// alone sets them: measured −0.65 % with it (112 nodes), −2.68 % without (24).
+    /// The φ nodes the default grid gets at Vt/Vo = 0.9, θ₀ = 90°, Δ = 90°, where the basin
+    /// rule wants 1192: at least 1024, the count measured to bring L* within 1 % of fixed
+    /// sense there (512: −1.05 %, 1024: −0.92 %; docs/game.md "Kernel accuracy", too slow
+    /// for a test: 6–17 min). With the cap at 512 this fails; it runs no kernel.
+    #[test]
+    fn steep_rows_get_the_phi_nodes_their_accuracy_needs() {
+        let k = Kinematics::new(0.9, 1.0, 1.0).unwrap();
+        let (t0, delta) = (f64::to_radians(90.0), f64::to_radians(90.0));
+        let settings = GameSettings::default();
+        let fixed = fixed_sense_with(&k, t0, delta, &settings.fixed_sense).unwrap();
+        let (ks, half) = game_grid(&k, delta, &fixed, &settings).unwrap();
+        assert_eq!(ks.nodes, 101);
+        let h = 2.0 * half / 100.0;
+        let want = TAU * 9.0 / h;
+        assert!(want > 1100.0, "the rule wants {want}");
+        assert!(ks.angles >= 1024, "{} φ nodes", ks.angles);
+        assert!(ks.angles as f64 <= want + 8.0, "{} φ nodes", ks.angles);
+    }
+
     #[test]
     fn kernel_is_within_one_percent_of_fixed_sense_and_never_below_straight() {
         let coarse = GameSettings {
