@@ -1,13 +1,21 @@
 //! Helpers shared by the integration tests: run the real binary from the crate's root (so
 //! `problems/…` paths resolve) and read its JSON.
 
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use serde_json::Value;
 
+/// The binary under test: `VIGIL_BIN` when set (to run these tests against another build,
+/// e.g. an older commit's, to show that a regression test fails there), else the one cargo
+/// built.
+pub fn binary() -> PathBuf {
+    std::env::var_os("VIGIL_BIN").map_or_else(|| env!("CARGO_BIN_EXE_vigil").into(), PathBuf::from)
+}
+
 /// Runs `vigil` with `args` in the crate's root.
 pub fn vigil(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vigil"))
+    Command::new(binary())
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()

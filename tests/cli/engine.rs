@@ -311,7 +311,7 @@ fn a_ratio_next_to_one_is_a_result_not_a_solver_failure() {
 fn closed_stdout_exits_0() {
     use std::io::Read;
     use std::process::{Command, Stdio};
-    let mut child = Command::new(env!("CARGO_BIN_EXE_vigil"))
+    let mut child = Command::new(crate::common::binary())
         .args([
             "table",
             "--format",
@@ -405,7 +405,7 @@ fn failed_write_exits_1() {
         &["bound"][..],
         &["table", "--no-game", "--format", "csv"][..],
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_vigil"))
+        let o = Command::new(crate::common::binary())
             .args(cmd)
             .args(common)
             .stdout(Stdio::from(full.try_clone().unwrap()))

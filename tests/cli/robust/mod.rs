@@ -32,7 +32,7 @@ fn run(args: &[&str]) -> Run {
 /// Runs `vigil args` from the crate's root; fails the test if it takes longer than
 /// `patience` (the binary is then killed).
 fn run_within(args: &[&str], patience: Duration) -> Run {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_vigil"))
+    let mut child = Command::new(crate::common::binary())
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdout(Stdio::piped())
