@@ -116,7 +116,7 @@ impl Shells {
         }
         let b = shell_top(k / 2);
         let split = 0.75 * b;
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             (split, b)
         } else {
             (0.5 * b, split)
@@ -268,7 +268,10 @@ impl Kinematics {
         let (u0, u1) = (from_zero(u, n0), -from_zero(u, n1));
         let (v0, v1) = (from_zero(v, n0), -from_zero(v, n1));
         let mut total = 0.0;
-        for span in [(u0.max(0.0), v0.min(FRAC_PI_2)), (v1.max(0.0), u1.min(FRAC_PI_2))] {
+        for span in [
+            (u0.max(0.0), v0.min(FRAC_PI_2)),
+            (v1.max(0.0), u1.min(FRAC_PI_2)),
+        ] {
             if span.0 < span.1 {
                 total += self.within(shells, span, form, work);
             }
@@ -397,7 +400,17 @@ mod tests {
     /// Rotations that start and end anywhere (at zeros of cos, next to them, far from
     /// them), of less and more than a turn, in both senses.
     fn rotations() -> Vec<(f64, f64, Sense)> {
-        let starts = [-3.0, -FRAC_PI_2, -FRAC_PI_2 + 1e-9, -0.4, 0.0, 1.0, FRAC_PI_2 - 1e-7, 2.5, PI];
+        let starts = [
+            -3.0,
+            -FRAC_PI_2,
+            -FRAC_PI_2 + 1e-9,
+            -0.4,
+            0.0,
+            1.0,
+            FRAC_PI_2 - 1e-7,
+            2.5,
+            PI,
+        ];
         let deltas = [0.07, 0.5, 1.3, FRAC_PI_2, PI, 3.0, 4.7, TAU, 6.5, 20.0];
         let mut all = Vec::new();
         for &a in &starts {
@@ -437,18 +450,90 @@ mod tests {
     #[test]
     fn shells_match_an_mpmath_quadrature() {
         let cases = [
-            (ONE_ULP_BELOW, PI, FRAC_PI_2, Sense::Positive, 9.954_060_515_511_537),
-            (ONE_ULP_BELOW, FRAC_PI_2 - 1e-7, 0.07, Sense::Positive, 54.863_876_068_905_28),
-            (ONE_ULP_BELOW, FRAC_PI_2 - 1e-7, PI, Sense::Negative, 64.944_117_326_211_32),
-            (ONE_ULP_BELOW, 0.0, FRAC_PI_2, Sense::Negative, 9.954_060_523_730_002),
-            (ONE_ULP_BELOW, -FRAC_PI_2 + 1e-9, 0.07, Sense::Negative, 22_058_628_063_540.19),
-            (ONE_ULP_BELOW, -0.4, 4.7, Sense::Positive, 12_514_767_857_365_961.6),
-            (ONE_ULP_BELOW, 2.5, 6.5, Sense::Negative, 19_440_511_530_849_316.8),
-            (0.999999, PI, FRAC_PI_2, Sense::Positive, 4.223_740_973_959_353),
-            (0.999999, FRAC_PI_2 - 1e-7, 0.07, Sense::Positive, 2.547_835_818_430_263),
-            (0.999999, FRAC_PI_2 - 1e-7, PI, Sense::Negative, 8.447_481_952_918_877),
-            (0.999999, 0.0, FRAC_PI_2, Sense::Negative, 4.223_740_973_959_44),
-            (0.999999, -FRAC_PI_2 + 1e-9, 0.07, Sense::Negative, 2_451.546_218_726_686),
+            (
+                ONE_ULP_BELOW,
+                PI,
+                FRAC_PI_2,
+                Sense::Positive,
+                9.954_060_515_511_537,
+            ),
+            (
+                ONE_ULP_BELOW,
+                FRAC_PI_2 - 1e-7,
+                0.07,
+                Sense::Positive,
+                54.863_876_068_905_28,
+            ),
+            (
+                ONE_ULP_BELOW,
+                FRAC_PI_2 - 1e-7,
+                PI,
+                Sense::Negative,
+                64.944_117_326_211_32,
+            ),
+            (
+                ONE_ULP_BELOW,
+                0.0,
+                FRAC_PI_2,
+                Sense::Negative,
+                9.954_060_523_730_002,
+            ),
+            (
+                ONE_ULP_BELOW,
+                -FRAC_PI_2 + 1e-9,
+                0.07,
+                Sense::Negative,
+                22_058_628_063_540.19,
+            ),
+            (
+                ONE_ULP_BELOW,
+                -0.4,
+                4.7,
+                Sense::Positive,
+                12_514_767_857_365_961.6,
+            ),
+            (
+                ONE_ULP_BELOW,
+                2.5,
+                6.5,
+                Sense::Negative,
+                19_440_511_530_849_316.8,
+            ),
+            (
+                0.999999,
+                PI,
+                FRAC_PI_2,
+                Sense::Positive,
+                4.223_740_973_959_353,
+            ),
+            (
+                0.999999,
+                FRAC_PI_2 - 1e-7,
+                0.07,
+                Sense::Positive,
+                2.547_835_818_430_263,
+            ),
+            (
+                0.999999,
+                FRAC_PI_2 - 1e-7,
+                PI,
+                Sense::Negative,
+                8.447_481_952_918_877,
+            ),
+            (
+                0.999999,
+                0.0,
+                FRAC_PI_2,
+                Sense::Negative,
+                4.223_740_973_959_44,
+            ),
+            (
+                0.999999,
+                -FRAC_PI_2 + 1e-9,
+                0.07,
+                Sense::Negative,
+                2_451.546_218_726_686,
+            ),
             (0.999999, -0.4, 4.7, Sense::Positive, 1_389_427.082_908_745),
             (0.999999, 2.5, 6.5, Sense::Negative, 2_158_346.315_902_633),
         ];
