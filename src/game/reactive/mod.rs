@@ -23,8 +23,10 @@
 //! bounded number of pieces ([`ReactiveSettings::budget`]), so the cost is bounded and the
 //! bound stays certified (a budget only makes it less tight).
 //! Phase-2 paths are blends of the straight chord with the fixed-sense optimal path of the
-//! sense that threatens more (sketched from the tabulated maximiser, each candidate
-//! verified exactly; the fixed-sense distances only screen pieces that no path can win).
+//! sense that threatens more, then of the other (sketched from the tabulated maximiser,
+//! each candidate verified exactly; the fixed-sense distances only screen pieces that no
+//! path can win), and last the two optimal paths themselves at a finer resampling
+//! ([`ReactiveSettings::fine_stages`]).
 //!
 //! Everything runs in unit scale (lengths in Lss, times in Lss/Vo) and is scaled back.
 
@@ -48,6 +50,13 @@ pub struct ReactiveSettings {
     pub depth: usize,
     /// Equal-length stages of a phase-2 polyline (default 16).
     pub stages: usize,
+    /// Equal-length stages of the last phase-2 candidates: where no `stages`-leg blend
+    /// wins a piece, the two senses' fixed-sense optimal paths themselves (blend weight 1)
+    /// resampled to this many legs (default 128; 0: none). Where one sense alone
+    /// threatens, the 16-leg polyline of its optimal path loses up to about 2.5e-3 of the
+    /// time to the curve it follows, more than the distance the piece has in hand (issue
+    /// 14, sixth round: docs/game.md).
+    pub fine_stages: usize,
     /// Phase-1 headings searched, spread evenly over ±90° about the direction to E
     /// (default 9: every 22.5°).
     pub headings: usize,
@@ -111,6 +120,7 @@ impl Default for ReactiveSettings {
         ReactiveSettings {
             depth: 4,
             stages: 16,
+            fine_stages: 128,
             headings: 9,
             durations: 4,
             longest: 0.5,
@@ -137,7 +147,8 @@ impl ReactiveSettings {
     /// # Errors
     /// [`Error::InvalidParameter`] for a depth above 16, more than 4 reactions, stages,
     /// headings, durations, blends or inner runs outside 1…1024, more than 1024 prefixes,
-    /// path steps outside 1…2²⁰, a budget of 0, a negative or NaN `again_above`,
+    /// path steps outside 1…2²⁰, fine stages above 4096, a budget of 0, a negative or NaN
+    /// `again_above`,
     /// `refine_within` or
     /// `resolution`, a resolution of 1 or more, or a margin outside [0, 1).
     pub fn validate(&self) -> Result<()> {
@@ -172,6 +183,13 @@ impl ReactiveSettings {
                 Parameter::Pieces,
                 "at most 1024 prefixes",
                 self.prefixes.max(self.inner_prefixes),
+            ));
+        }
+        if self.fine_stages > 4096 {
+            return Err(Error::invalid(
+                Parameter::Stages,
+                "fine stages must be at most 4096",
+                self.fine_stages,
             ));
         }
         if self.path_steps == 0 || self.path_steps > 1 << 20 {
@@ -749,7 +767,9 @@ impl Game<'_> {
     }
 
     /// A phase-2 polyline from `x1` to `e` that beats the clairvoyant observer from every
-    /// rod angle in [a, b], as its vertices.
+    /// rod angle in [a, b], as its vertices: the chord, the `stages`-leg blends of the
+    /// chord with each sense's fixed-sense optimal path (the more threatening sense
+    /// first), then those two paths resampled to `fine_stages` legs.
     fn piece(&self, x1: Vec2, e: Vec2, a: f64, b: f64) -> Option<Vec<[f64; 2]>> {
         let chord = e - x1;
         let d2 = chord.norm();
@@ -779,25 +799,34 @@ impl Game<'_> {
                 (Sense::Positive, b - rot, up),
             ]
         };
-        let m = self.settings().stages;
-        let line = resample(&straight, m);
+        let mut curves = Vec::with_capacity(2);
         for (sense, theta, rotation) in senses {
             let solver = match sense {
                 Sense::Positive => &self.solver.positive,
                 Sense::Negative => &self.solver.negative,
             };
-            let fs = solver.sketch(theta, rotation).ok()?;
-            let curve = resample(&placed(&fs, x1, e)?, m);
-            let n = self.settings().blends;
-            for i in 1..=n {
-                let w = i as f64 / n as f64;
-                let blend: Vec<Vec2> = line
-                    .iter()
-                    .zip(&curve)
-                    .map(|(p, q)| p * (1.0 - w) + q * w)
-                    .collect();
-                if self.wins(&blend, a, b) {
-                    return Some(vertices(&blend));
+            curves.push(placed(&solver.sketch(theta, rotation).ok()?, x1, e)?);
+        }
+        let s = self.settings();
+        let n = s.blends;
+        // Every blend at `stages` legs, then (weight 1 only) the curves at `fine_stages`.
+        for (m, first) in [(s.stages, 1), (s.fine_stages, n)] {
+            if m == 0 {
+                continue;
+            }
+            let line = resample(&straight, m);
+            for curve in &curves {
+                let curve = resample(curve, m);
+                for i in first..=n {
+                    let w = i as f64 / n as f64;
+                    let blend: Vec<Vec2> = line
+                        .iter()
+                        .zip(&curve)
+                        .map(|(p, q)| p * (1.0 - w) + q * w)
+                        .collect();
+                    if self.wins(&blend, a, b) {
+                        return Some(vertices(&blend));
+                    }
                 }
             }
         }

@@ -169,6 +169,7 @@ fn a_second_reaction_passes_the_brute_force() {
     brute_force(&k, t0, t0 + d, &r, 40);
     let once = ReactiveSettings {
         bisection: 1,
+        resolution: 0.0,
         reactions: 0,
         ..ReactiveSettings::default()
     };
@@ -286,8 +287,10 @@ fn bad_search_budgets_are_rejected() {
 
 /// The curved phase 1 ending between the legs of the resampled fixed-sense path
 /// ([`ReactiveSettings::refine_within`]), at Vt/Vo = 0.9, θ₀ = 180°, Δ = 120° (the
-/// default table's row θ₁ = 240° by the mirror) in units where Vo = 1.3, Lss = 0.7: the
-/// refinement beats the search on the leg grid alone (`refine_within` = 0) by more than
+/// default table's row θ₁ = 240° by the mirror) in units where Vo = 1.3, Lss = 0.7,
+/// without the fine phase-2 candidates (`fine_stages` = 0, which close the cell on the
+/// leg grid as well): the refinement beats the search on the leg grid alone
+/// (`refine_within` = 0) by more than
 /// 1e-4 of the distance, stays below the fixed-sense upper end, and its strategy passes
 /// the brute force of [`every_sampled_observer_is_too_late`].
 #[test]
@@ -305,10 +308,15 @@ fn a_prefix_between_legs_passes_the_brute_force() {
         let r = solver.lower(t0, d, 0.0, floor, upper).unwrap();
         r.expect("the reactive target beats the open loop here")
     };
-    let r = bound(&ReactiveSettings::default());
+    // Without the fine phase-2 candidates, which close this cell on the leg grid too.
+    let coarse_paths = ReactiveSettings {
+        fine_stages: 0,
+        ..ReactiveSettings::default()
+    };
+    let r = bound(&coarse_paths);
     let coarse = bound(&ReactiveSettings {
         refine_within: 0.0,
-        ..ReactiveSettings::default()
+        ..coarse_paths.clone()
     });
     assert!(
         r.lower > coarse.lower * (1.0 + 1e-4) && r.lower < upper,
@@ -316,5 +324,49 @@ fn a_prefix_between_legs_passes_the_brute_force() {
         coarse.lower,
         r.lower
     );
+    brute_force(&k, t0, t0 + d, &r, 40);
+}
+
+/// The deepest-nested longest path of a strategy's pieces, in vertices.
+fn longest_path(pieces: &[Piece]) -> usize {
+    pieces
+        .iter()
+        .map(|p| p.path.len().max(longest_path(&p.then)))
+        .max()
+        .unwrap_or(0)
+}
+
+/// [`ReactiveSettings::fine_stages`], at Vt/Vo = 0.9, θ₀ = 165°, Δ = 120° (the widest
+/// cell of issue 14's fifth-round map) in units where Vo = 1.3, Lss = 0.7: at D 1.5e-3
+/// below the fixed-sense upper end (the coarse candidates' bound is 2.6e-3 below it)
+/// the search without the fine candidates wins nothing, the default one wins with a
+/// piece whose path has `fine_stages` legs, and that strategy passes the brute force of
+/// [`every_sampled_observer_is_too_late`].
+#[test]
+fn a_fine_path_passes_the_brute_force() {
+    let k = Kinematics::new(0.9 * 1.3, 1.3, 0.7).unwrap();
+    let (t0, d) = (165f64.to_radians(), 120f64.to_radians());
+    let open = BracketSettings {
+        reactive_above: f64::INFINITY,
+        ..BracketSettings::default()
+    };
+    let b = BracketTable::new(&k, &open).unwrap().bracket(t0, t0 + d);
+    let upper = b.unwrap().upper.distance;
+    let at = upper * (1.0 - 1.5e-3);
+    let bound = |fine_stages: usize| {
+        let s = ReactiveSettings {
+            fine_stages,
+            bisection: 1,
+            resolution: 0.0,
+            ..ReactiveSettings::default()
+        };
+        let solver = ReactiveSolver::new(&k, &s).unwrap();
+        let (lo, hi) = (at * (1.0 - 1e-9), at * (1.0 + 1e-9));
+        solver.lower(t0, d, 0.0, lo, hi).unwrap()
+    };
+    assert!(bound(0).is_none(), "the coarse candidates win at {at}");
+    let r = bound(ReactiveSettings::default().fine_stages).expect("a fine path wins");
+    let fine = ReactiveSettings::default().fine_stages;
+    assert_eq!(longest_path(&r.pieces), fine + 1, "{r:?}");
     brute_force(&k, t0, t0 + d, &r, 40);
 }
