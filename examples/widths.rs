@@ -5,7 +5,8 @@
 //! to (180° − θ₀, 360° − Δ)). The bracket is `vigil table`'s (`BracketSettings::default`:
 //! the reactive bound may react a second time where one reaction leaves a width above
 //! 1e-3); `--reactions N` sets `ReactiveSettings::reactions` (default 1), `--prefixes N`
-//! `ReactiveSettings::prefixes` (default 32). `--cell θ₀:Δ`
+//! `ReactiveSettings::prefixes` (default 32), `--fine-stages N`
+//! `ReactiveSettings::fine_stages` (default 128; 0: the fifth round's candidates). `--cell θ₀:Δ`
 //! (degrees, repeatable) prints only those cells: lower and upper end, width and time.
 
 use std::time::Instant;
@@ -31,6 +32,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         prefixes = args.get(i + 1).ok_or("--prefixes needs a value")?.parse()?;
         args.drain(i..i + 2);
     }
+    let mut fine_stages = ReactiveSettings::default().fine_stages;
+    if let Some(i) = args.iter().position(|a| a == "--fine-stages") {
+        fine_stages = args
+            .get(i + 1)
+            .ok_or("--fine-stages needs a value")?
+            .parse()?;
+        args.drain(i..i + 2);
+    }
     let mut cells: Vec<(f64, f64)> = Vec::new();
     while let Some(i) = args.iter().position(|a| a == "--cell") {
         let cell = args.get(i + 1).ok_or("--cell needs θ₀:Δ")?;
@@ -52,6 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             reactive: ReactiveSettings {
                 reactions,
                 prefixes,
+                fine_stages,
                 ..ReactiveSettings::default()
             },
             ..BracketSettings::default()
