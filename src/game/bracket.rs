@@ -40,7 +40,9 @@ pub struct BracketSettings {
     /// The reactive (two-phase) search (default [`ReactiveSettings::default`]).
     pub reactive: ReactiveSettings,
     /// The reactive search runs only where the open-loop bracket's relative width
-    /// (upper − lower)/upper exceeds this (default 1e-3; `f64::INFINITY`: never).
+    /// (upper − lower)/upper exceeds this (default 9e-4: a tenth below issue 14's goal of
+    /// 1e-3, so that a width just under the goal is not read as one above it from the
+    /// table's six printed digits; `f64::INFINITY`: never).
     pub reactive_above: f64,
 }
 
@@ -50,7 +52,7 @@ impl Default for BracketSettings {
             fixed_sense: FixedSenseSettings::default(),
             antagonistic: AntagonisticSettings::default(),
             reactive: ReactiveSettings::default(),
-            reactive_above: 1e-3,
+            reactive_above: 9e-4,
         }
     }
 }

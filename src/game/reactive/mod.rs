@@ -101,7 +101,8 @@ pub struct ReactiveSettings {
     /// search with r + 1 reactions runs only where the one with r leaves a relative width
     /// (ceiling − bound)/ceiling above `again_above`, from that bound up.
     pub reactions: usize,
-    /// See `reactions` (default 1e-3, the goal of issue 14).
+    /// See `reactions` (default 9e-4, a tenth below the goal of issue 14, as
+    /// [`BracketSettings::reactive_above`](crate::game::BracketSettings::reactive_above)).
     pub again_above: f64,
     /// Halvings of the interval after an inner reaction (default 3).
     pub inner_depth: usize,
@@ -132,7 +133,7 @@ impl Default for ReactiveSettings {
             budget: 400,
             path_steps: 64,
             reactions: 1,
-            again_above: 1e-3,
+            again_above: 9e-4,
             inner_depth: 3,
             inner_runs: [5, 2],
             inner_prefixes: 16,
