@@ -737,7 +737,7 @@ mod tests {
     }
 
     /// The four cells that `tests/cli/engine.rs::unsafe_figure_peaks_where_the_readme_says`
-    /// computes through the binary (the README's peak 1.36 at θ₀ = 90°, θ₁ = −120°, and the
+    /// computes through the binary (the README's peak 1.37 at θ₀ = 90°, θ₁ = −120°, and the
     /// largest of them).
     fn peak_cells(t0: f64, t1: f64) -> bool {
         [90.0, 120.0].contains(&t0) && [-120.0, -90.0].contains(&t1)
@@ -746,7 +746,7 @@ mod tests {
     /// The README's figures for `plots/unsafe.svg` (Vt/Vo = 0.75), the cheap half: the value
     /// drawn, L* lower / paper, is at most L* upper / paper (the bracket's order, checked in
     /// `game::bracket`), and the upper end is a fixed-sense distance, a table look-up. Outside
-    /// the four peak cells it stays below 1.355, under the quoted maximum 1.36, so the maximum
+    /// the four peak cells it stays below 1.355, under the quoted maximum 1.37, so the maximum
     /// over the grid is the peak cells' (asserted through the binary); where the positive
     /// rotation exceeds 180° (70 cells) it is below the paper's number, and where there is no
     /// rotation (15 cells) the value is 1: at most the README's 84 of 169 cells are above 1.
@@ -781,7 +781,7 @@ mod tests {
     }
 
     /// The README's figures for `plots/unsafe.svg` on the whole grid, through the function
-    /// that builds the figure's data ([`heat_map`], [`Quantity::Unsafe`]): "up to 1.36, at
+    /// that builds the figure's data ([`heat_map`], [`Quantity::Unsafe`]): "up to 1.37, at
     /// θ₀ = 90°, θ₁ = −120°" (the maximum of the 169 cells, at the value quoted to its two
     /// decimals) and "84 of the 169 cells … are above 1", each cell with a positive rotation of
     /// at most 180° (where the paper's number is the straight-line minimum) among them, and
@@ -813,7 +813,7 @@ mod tests {
         }
         assert_eq!(above, 84);
         assert_eq!((top.1, top.2), (90.0, -120.0), "{top:?}");
-        assert!((1.355..1.365).contains(&top.0), "{top:?}");
+        assert!((1.365..1.375).contains(&top.0), "{top:?}");
     }
 
     #[test]

@@ -338,10 +338,10 @@ fn closed_stdout_exits_0() {
 }
 
 /// The README's figure for `plots/unsafe.svg` (Vt/Vo = 0.75, the 30° grid): lstar_lower /
-/// paper "up to 1.36, at θ₀ = 90°, θ₁ = −120°", asserted at the value it quotes (to its two
-/// decimals) and as the largest of θ₀ ∈ {90°, 120°}, θ₁ ∈ {−120°, −90°} (measured 1.3646
-/// with a second reaction; the runner-up of the whole grid, 1.3642 at θ₀ = 120°,
-/// θ₁ = −90°, the peak with one reaction, is among them), with `paper_unsafe` set exactly
+/// paper "up to 1.37, at θ₀ = 90°, θ₁ = −120°", asserted at the value it quotes (to its two
+/// decimals) and as the largest of θ₀ ∈ {90°, 120°}, θ₁ ∈ {−120°, −90°} (measured 1.3651
+/// with the fine phase-2 candidates, 1.3646 before them; the runner-up of the whole grid,
+/// 1.3649 at θ₀ = 120°, θ₁ = −90°, the peak with one reaction, is among them), with `paper_unsafe` set exactly
 /// where the ratio exceeds 1. That these four hold the maximum over the grid, and that at
 /// most 84 of the 169 cells are above 1, is
 /// `table::tests::unsafe_figure_maximum_and_count_bounded_by_the_upper_end` (every other
@@ -369,7 +369,7 @@ fn unsafe_figure_peaks_where_the_readme_says() {
         .find(|r| f(r, "theta0_deg") == 90.0 && f(r, "theta1_deg") == -120.0)
         .unwrap();
     let top = ratio(peak);
-    assert!((1.355..1.365).contains(&top), "{top}");
+    assert!((1.365..1.375).contains(&top), "{top}");
     for r in &rows {
         assert!(ratio(r) <= top, "{r:?} above the peak {top}");
         assert_eq!(r["paper_unsafe"] == "true", ratio(r) > 1.0, "{r:?}");
