@@ -322,8 +322,11 @@ fn brute_force(
     let (j0, jg) = (idx(phi0), idx(goal));
     let heads: Vec<f64> = (0..m).map(|j| j as f64 * dphi).collect();
     let wins: Vec<TimeWindow> = heads.iter().map(|&p| window(p)).collect();
+    // The unit vectors once per heading (the arcs below test each about 2·Vo·dt/(Lss·dφ)
+    // times): the same numbers as calling `unit` in the test, without its sine and cosine.
+    let units: Vec<Vec2> = heads.iter().map(|&p| unit(p)).collect();
     let ok = |from: usize, to: usize| {
-        ((v * dt) + (unit(heads[to]) - unit(heads[from])) * k.lss()).norm() <= k.vo() * dt
+        ((v * dt) + (units[to] - units[from]) * k.lss()).norm() <= k.vo() * dt
     };
     // For each target heading, how far back (a) and forward (b) the sources reach.
     let arcs: Vec<(usize, usize)> = (0..m)
@@ -341,14 +344,17 @@ fn brute_force(
         .collect();
     let mut cur = vec![false; m];
     cur[j0] = true;
-    let mut prefix = vec![0u32; 3 * m + 1];
+    // prefix[i] counts the reachable headings below i; `count(x)` is the same over the
+    // circle unrolled three times (x in [0, 3M]), as a prefix sum over 3M entries would.
+    let mut prefix = vec![0u32; m + 1];
+    let count = |prefix: &[u32], x: usize| (x / m) as u32 * prefix[m] + prefix[x % m];
     let mut t = 0.0;
     for _ in 0..10_000_000 {
         if cur[jg] {
             return t;
         }
-        for i in 0..3 * m {
-            prefix[i + 1] = prefix[i] + cur[i % m] as u32;
+        for i in 0..m {
+            prefix[i + 1] = prefix[i] + cur[i] as u32;
         }
         let tn = t + dt;
         let next: Vec<bool> = (0..m)
@@ -358,7 +364,7 @@ fn brute_force(
                     return false;
                 }
                 let (a, b) = arcs[to];
-                prefix[m + to + b + 1] - prefix[m + to - a] > 0
+                count(&prefix, m + to + b + 1) - count(&prefix, m + to - a) > 0
             })
             .collect();
         if !next.iter().any(|&c| c) {

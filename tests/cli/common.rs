@@ -68,3 +68,21 @@ pub fn num_at(v: &Value, path: &str) -> f64 {
 pub fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
+
+/// The coarse surveillance kernel of `problems/nonconvex-corner.toml` (`--cell 0.25
+/// --angles 48`, every other flag at its default), computed once for the tests that read it:
+/// `vigil synthesize … --format json --out FILE`'s JSON and the kernel file it wrote. Tests
+/// must not change the file (copy it first).
+pub fn nonconvex_coarse_kernel() -> &'static (PathBuf, Value) {
+    static KERNEL: std::sync::OnceLock<(PathBuf, Value)> = std::sync::OnceLock::new();
+    KERNEL.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("shared-kernels");
+        std::fs::create_dir_all(&dir).expect("a directory for the shared kernel");
+        let file = dir.join("nonconvex-corner-coarse.kernel");
+        let out = file.to_str().expect("a UTF-8 path");
+        let problem = "problems/nonconvex-corner.toml";
+        let args = ["synthesize", problem, "--format", "json", "--out", out];
+        let s = json(&[&args[..], &["--cell", "0.25", "--angles", "48"]].concat());
+        (file, s)
+    })
+}

@@ -512,13 +512,25 @@ fn table_lstar_columns() {
         let fixed = parsed(&game)["fixed_sense"]["distance"].as_f64().unwrap();
         assert!((fixed - upper).abs() <= 1e-9, "{r:?}: game {fixed}");
     }
-    // The JSON rows carry the same keys; --no-game drops them.
+    // The JSON rows carry the same keys, with the CSV's values; --no-game drops them. The
+    // sweep's first row alone (θ₁ varies fastest, then θ₀, then the ratio: the first row
+    // is 0.5, -85°, 85°) is the same row as `v[0]` of the whole sweep, without seven more
+    // L* searches.
     let mut json_args = args.to_vec();
+    json_args[2] = "0.5";
+    json_args[4] = "-85";
+    json_args[6] = "85";
     let last = json_args.len() - 1;
     json_args[last] = "json";
     let v = parsed(&vigil(&json_args));
-    for key in lstar.split(',').skip(1) {
-        assert!(v[0].get(key).is_some(), "{key}");
+    assert_eq!(v.as_array().map(Vec::len), Some(1), "{v}");
+    for (i, key) in lstar.split(',').skip(1).enumerate() {
+        let (got, csv) = (&v[0][key], &rows[0][11 + i]);
+        match (got.as_f64(), got.as_str()) {
+            (Some(x), _) => assert_eq!(x, csv.parse::<f64>().unwrap(), "{key}"),
+            (None, Some(t)) => assert_eq!(t, csv, "{key}"),
+            (None, None) => assert_eq!(&got.to_string(), csv, "{key}: {got}"),
+        }
     }
     json_args.push("--no-game");
     let v = parsed(&vigil(&json_args));

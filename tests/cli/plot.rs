@@ -749,10 +749,19 @@ fn kernel_figure_shows_the_kernels_fractions_slice_and_eliminated_regions() {
     for (name, phi) in [("nonconvex-corner", "90"), ("rectangle", "0")] {
         let file = problem(&format!("{name}.toml"));
         let k = dir.join(format!("{name}.kernel"));
-        let (k, svg) = (k.to_str().unwrap(), dir.join(format!("{name}.svg")));
-        let mut args = vec!["synthesize", &file, "--format", "json", "--out", k];
-        args.extend(grid);
-        let s = json(&args);
+        let svg = dir.join(format!("{name}.svg"));
+        let (k, s) = if name == "nonconvex-corner" {
+            // The same synthesis as `kernel_figure_draws_the_time_to_loss_on_request`'s,
+            // computed once (tests/cli/common.rs).
+            let (k, s) = crate::common::nonconvex_coarse_kernel();
+            (k.to_str().unwrap().to_string(), s.clone())
+        } else {
+            let k = k.to_str().unwrap();
+            let mut args = vec!["synthesize", &file, "--format", "json", "--out", k];
+            args.extend(grid);
+            (k.to_string(), json(&args))
+        };
+        let k = k.as_str();
         let (nx, ny) = (
             s["resolution"]["nx"].as_u64().unwrap() as usize,
             s["resolution"]["ny"].as_u64().unwrap() as usize,
@@ -850,12 +859,10 @@ fn kernel_figure_shows_the_kernels_fractions_slice_and_eliminated_regions() {
 fn kernel_figure_draws_the_time_to_loss_on_request() {
     let dir = tmp("plot-kernel-time");
     let file = problem("nonconvex-corner.toml");
-    let k = dir.join("k.kernel");
+    // `synthesize FILE --format json --out K --cell 0.25 --angles 48`, shared with
+    // `kernel_figure_shows_the_kernels_fractions_slice_and_eliminated_regions`.
+    let (k, s) = crate::common::nonconvex_coarse_kernel();
     let k = k.to_str().unwrap();
-    let grid = ["--cell", "0.25", "--angles", "48"];
-    let mut args = vec!["synthesize", &file, "--format", "json", "--out", k];
-    args.extend(grid);
-    let s = json(&args);
     let nx = s["resolution"]["nx"].as_u64().unwrap() as usize;
     let dt = s["resolution"]["time_step"].as_f64().unwrap();
     let mut panels = Vec::new();

@@ -17,16 +17,9 @@ fn scratch(name: &str) -> PathBuf {
 /// margin above the threshold; the fractions lie in [0, 1].
 #[test]
 fn synthesize_json_has_the_fields() {
-    let g = json(&[
-        "synthesize",
-        "problems/nonconvex-corner.toml",
-        "--cell",
-        "0.25",
-        "--angles",
-        "48",
-        "--format",
-        "json",
-    ]);
+    // `synthesize problems/nonconvex-corner.toml --cell 0.25 --angles 48 --format json`
+    // (with `--out`, which the plot tests read), computed once in tests/cli/common.rs.
+    let g = &nonconvex_coarse_kernel().1;
     let kept = num(&g["kept_fraction"]);
     let keepable = num(&g["keepable_fraction"]);
     assert!(kept > 0.0 && kept < 1.0, "{kept}");
