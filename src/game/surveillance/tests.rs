@@ -30,6 +30,22 @@ fn kernel_of(name: &str, settings: &SurveillanceSettings) -> (Problem, Surveilla
     (p, k)
 }
 
+/// The nonconvex corner's kernel on [`coarse`], computed once for the four tests that read
+/// it (the same as `kernel_of("nonconvex-corner", &coarse())`).
+fn nonconvex_coarse() -> &'static (Problem, Surveillance) {
+    static KERNEL: std::sync::OnceLock<(Problem, Surveillance)> = std::sync::OnceLock::new();
+    KERNEL.get_or_init(|| kernel_of("nonconvex-corner", &coarse()))
+}
+
+/// The kernel of problem file `name` on [`coarse`]: the shared one for the nonconvex corner.
+fn coarse_of(name: &str) -> std::borrow::Cow<'static, Surveillance> {
+    if name == "nonconvex-corner" {
+        std::borrow::Cow::Borrowed(&nonconvex_coarse().1)
+    } else {
+        std::borrow::Cow::Owned(kernel_of(name, &coarse()).1)
+    }
+}
+
 /// Every lattice node as a rod configuration with its value.
 fn nodes(k: &Surveillance) -> impl Iterator<Item = (RodConfig, f32)> + '_ {
     let n = k.lattice.nphi;
@@ -60,7 +76,7 @@ fn rectangle_keeps_nothing() {
 /// kept state always has a free rod.
 #[test]
 fn clearance_is_zero_exactly_where_the_rod_is_blocked() {
-    let (p, k) = kernel_of("nonconvex-corner", &coarse());
+    let (p, k) = nonconvex_coarse();
     let n = k.lattice.nphi;
     let mut blocked = 0;
     for c in (0..k.lattice.columns()).filter(|&c| k.allowed[c]) {
@@ -90,7 +106,7 @@ fn clearance_is_zero_exactly_where_the_rod_is_blocked() {
 /// kept without it, and it drops some (the comparison sees the change).
 #[test]
 fn the_robust_freedom_only_removes_kept_states() {
-    let robust = kernel_of("nonconvex-corner", &coarse()).1;
+    let robust = &nonconvex_coarse().1;
     let plain = SurveillanceSettings {
         hug: 0.0,
         ..coarse()
@@ -189,7 +205,7 @@ fn kernel_files_round_trip_and_refuse_other_problems() {
 /// as many as asked for, and every lost node is counted: brute force over the lattice.
 #[test]
 fn lost_starts_are_free_unkept_nodes_spread_over_all_of_them() {
-    let (p, k) = kernel_of("nonconvex-corner", &coarse());
+    let (p, k) = nonconvex_coarse();
     let tau = k.threshold() as f32;
     let n = k.lattice.nphi;
     let lost = (0..k.lattice.columns())
@@ -243,7 +259,7 @@ fn brute_depth(k: &Surveillance, i: usize) -> u32 {
 #[test]
 fn the_start_is_kept_near_best_and_deep() {
     for name in ["nonconvex-corner", "pillar"] {
-        let (_, k) = kernel_of(name, &coarse());
+        let k = coarse_of(name);
         let s = k.start().unwrap();
         let n = k.lattice.nphi;
         let (best_v, best_i) = nodes(&k)
