@@ -637,10 +637,12 @@ impl SupportTable {
         self.sense
     }
 
-    /// The distance from `y` (escape point minus target position) to the displacements the
-    /// target can reach while the maximal-rate observer turns from φ by `delta` ≥ 0 in the
-    /// table's sense: the value that observer guarantees, max(0, max_u ⟨u, y⟩ − h_K(u)).
-    pub(crate) fn distance(&self, y: Vec2, phi: f64, delta: f64) -> f64 {
+    /// The signed distance sd(y, K) = max over unit u of ⟨u, y⟩ − h_K(u) from `y` to the
+    /// displacements K the target can reach while the maximal-rate observer turns from φ by
+    /// `delta` ≥ 0 in the table's sense: the distance to K outside it, minus the distance to
+    /// its boundary inside (K is convex and holds 0, standing still). The maximum over u is
+    /// scanned at 64 normals and refined by golden section around the best (to 1e-7 rad).
+    pub(crate) fn signed_distance(&self, y: Vec2, phi: f64, delta: f64) -> f64 {
         if delta <= 0.0 {
             return y.norm();
         }
@@ -676,7 +678,7 @@ impl SupportTable {
                 fd = f(d);
             }
         }
-        best.max(f(0.5 * (a + b))).max(0.0)
+        best.max(f(0.5 * (a + b)))
     }
 }
 

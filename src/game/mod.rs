@@ -117,6 +117,10 @@ pub struct GameSettings {
     /// from the escape point (default 1.3; beyond it the maximal-rate observers' value is a
     /// sound lower bound).
     pub window_factor: f64,
+    /// A signed value for the kernel (default true): sets [`KernelSettings::signed`], so
+    /// that V has no kink at the capture basin's edge and L* is V's zero crossing
+    /// (docs/game.md "A signed value").
+    pub signed: bool,
     /// The exact fixed-sense computation.
     pub fixed_sense: FixedSenseSettings,
     /// The antagonistic search.
@@ -131,6 +135,7 @@ impl Default for GameSettings {
             basin_cells: 1.0,
             step_turn: 0.49,
             window_factor: 1.3,
+            signed: true,
             fixed_sense: FixedSenseSettings::default(),
             antagonistic: AntagonisticSettings::default(),
         }
@@ -283,6 +288,7 @@ fn game_grid(
     let h = 2.0 * half / (ks.nodes - 1) as f64;
     ks.angles = angles_for_basin(ks.angles, k, h, settings.basin_cells)?;
     ks.max_angle_cells = step_cells(&ks, delta, settings.step_turn);
+    ks.signed = settings.signed;
     ks.validate()?;
     Ok((ks, half))
 }

@@ -12,7 +12,43 @@
 //! bound for the optimal one in free space. The value used is the best of the senses the
 //! observer may use, |E − q| on a safe arc and 0 without safe arcs. For viability it is 1:
 //! beyond the window the plane is taken as empty.
-
+//!
+//! # The signed value
+//!
+//! With `signed` (a requirement with safe arcs, free space) V is not floored at 0 in the
+//! capture basin: a target that reaches E on a step on which the observer turns the rod at
+//! rate ω, with the rod at φ off the safe arcs, scores the terminal payoff
+//!
+//! ```text
+//! P = max(−Vt · Δ_σ(φ) / |ω|, −B),   B = `BAND_CELLS` cells,
+//! ```
+//!
+//! Δ_σ(φ) the turn left to the goal in ω's sense σ: −Vt × the time the rod still needs at
+//! that rate, the distance the target would have had to start farther back to arrive with
+//! the rod. P is 0 on the goal, negative off it, and continuous; it continues the positive
+//! side's "distance the target falls short by" with the same slope to first order, so V
+//! has no kink at the basin's edge for the interpolation to bias (the terminal payoff
+//! sd(0, K_σ) of the maximal-rate observer's reachable set was tried first: its slope is
+//! 1/3 to 1/19 of the positive side's, and L\* read 0.8–2.9 % low, docs/game.md). The
+//! positive part of V is the unsigned value (the payoffs agree on every play the observer
+//! wins), so the kernel {V > 0} is the same set. The floor −B (a narrow band) is a
+//! monotone transform of the payoff, g(x) = max(x, −B), so the game's value is g of the
+//! unfloored one and the zero level is unchanged; it keeps the sweeps from raising the
+//! deep basin from its loose initial bound (a value constant along optimal plays, so the
+//! zero level never reads values near −B).
+//!
+//! **The lower bound** beyond the window and as the initial guess is
+//! g(c · max_σ sd(E − q, K_σ(φ, Δ_σ))) where negative (else as unsigned), c = (Vo + Vt)/(Vo −
+//! Vt), sd the signed distance and K_σ(φ, Δ_σ) the maximal-rate observer's reachable
+//! displacements over the turn left ([`SupportTable::signed_distance`]). Sound: under the
+//! maximal-rate observer in sense σ the target's displacement y₁ until it reaches E lies in
+//! K[φ, φ₁], K[φ → G] = K[φ, φ₁] ⊕ K[φ₁ → G] (Aumann additivity: support functions add), and
+//! for y₁ ∈ A, sd(y₁, A ⊕ B) = max_u ⟨u, y₁⟩ − h_A(u) − h_B(u) ≤ max_u −h_B(u) = sd(0, B); so
+//! sd(0, K[φ₁ → G]) ≥ sd(E − q, K[φ → G]). Then |ω| ≥ (Vo − Vt)/Lss and h_{K[φ₁ → G]}(u) ≥
+//! Δ·Vt·Lss/(Vo + Vt) for every u (the target runs along u at Vt, the rod turns at most at
+//! (Vo + Vt)/Lss), so P ≥ −Vt·Lss·Δ/(Vo − Vt) ≥ c·sd(0, K[φ₁ → G]) ≥ c·sd(E − q, K[φ → G]); a
+//! play the observer wins scores ≥ 0, and more than the distance to K when that is positive.
+//!
 use super::arcs::ArcCells;
 use super::grid::Grid;
 use super::Observer;
@@ -46,11 +82,37 @@ pub(super) struct Goal {
     outer: Vec<SupportTable>,
     /// The senses the observer may turn in.
     senses: &'static [Sense],
+    /// V is signed (see the module docs); `None` when it is floored at 0.
+    signed: Option<Signed>,
 }
 
+/// The constants of a signed V (see the module docs).
+struct Signed {
+    /// The lower bound at E at every φ node, the payoff of an arrival without a turn.
+    payoff: Vec<f64>,
+    /// c = (Vo + Vt)/(Vo − Vt).
+    scale: f64,
+    /// −B, the narrow band's floor.
+    floor: f64,
+    /// Vt.
+    vt: f64,
+}
+
+/// The narrow band of a signed V: its floor −B, in cells (8: well beyond the interpolation
+/// stencils at the zero level).
+const BAND_CELLS: f64 = 8.0;
+
 impl Goal {
-    /// The goal of escaping at `e` with the rod off `arcs` (`Mode::Reach`) or of viability.
-    pub fn new(mode: Mode, e: Vec2, arcs: ArcCells, k: &Kinematics, observer: Observer) -> Self {
+    /// The goal of escaping at `e` with the rod off `arcs` (`Mode::Reach`) or of viability;
+    /// with `signed` (and safe arcs) V is signed on `grid` (see the module docs).
+    pub fn new(
+        mode: Mode,
+        e: Vec2,
+        arcs: ArcCells,
+        k: &Kinematics,
+        observer: Observer,
+        signed: Option<&Grid>,
+    ) -> Self {
         let senses: &'static [Sense] = match observer {
             Observer::Optimal => &[Sense::Positive, Sense::Negative],
             Observer::MaximalRate(Sense::Positive) => &[Sense::Positive],
@@ -64,18 +126,75 @@ impl Goal {
         } else {
             Vec::new()
         };
-        Goal {
+        let mut goal = Goal {
             mode,
             e,
             arcs,
             outer,
             senses,
+            signed: None,
+        };
+        if let Some(grid) = signed.filter(|_| !goal.outer.is_empty()) {
+            let mut constants = Signed {
+                payoff: Vec::new(),
+                scale: (k.vo() + k.vt()) / (k.vo() - k.vt()),
+                floor: -BAND_CELLS * grid.h,
+                vt: k.vt(),
+            };
+            constants.payoff = (0..grid.nphi)
+                .map(|j| constants.lower(goal.signed_bound(grid, goal.e, j as f64)))
+                .collect();
+            goal.signed = Some(constants);
         }
+        goal
     }
 
     /// The senses the observer may turn in.
     pub fn senses(&self) -> &'static [Sense] {
         self.senses
+    }
+
+    /// True when V is signed (see the module docs).
+    pub fn is_signed(&self) -> bool {
+        self.signed.is_some()
+    }
+
+    /// The terminal payoff of a signed V (module docs) when the target reaches E with the
+    /// rod at φ-cell coordinate `u` (any real) on a step of `grid` that turns it by `turn`
+    /// φ cells; without a turn, the lower bound at E (linear between the φ nodes, periodic).
+    /// 0 when V is not signed.
+    pub fn arrival(&self, grid: &Grid, u: f64, turn: f64) -> f64 {
+        let Some(sg) = &self.signed else {
+            return 0.0;
+        };
+        if turn != 0.0 {
+            let sense = if turn > 0.0 {
+                Sense::Positive
+            } else {
+                Sense::Negative
+            };
+            let cells = self.arcs.cells_to(u, sense);
+            return (-sg.vt * cells * grid.dt / turn.abs()).max(sg.floor);
+        }
+        let n = sg.payoff.len();
+        let u = u.rem_euclid(n as f64);
+        let lo = (u.floor() as usize).min(n - 1);
+        let w = u - lo as f64;
+        let (a, b) = (sg.payoff[lo], sg.payoff[(lo + 1) % n]);
+        a + w * (b - a)
+    }
+
+    /// max over the senses of sd(E − q, K_σ(φ, Δ_σ)) at φ-cell coordinate `u` (a
+    /// requirement with safe arcs).
+    fn signed_bound(&self, grid: &Grid, q: Vec2, u: f64) -> f64 {
+        let (y, phi) = (self.e - q, grid.angle(u));
+        self.outer
+            .iter()
+            .map(|t| {
+                let cells = self.arcs.cells_to(u, t.sense());
+                t.signed_distance(y, phi, cells * grid.hphi)
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// The value used beyond the window at position `q` and φ-cell coordinate `u` of
@@ -87,26 +206,36 @@ impl Goal {
         if self.arcs.is_empty() {
             return 0.0;
         }
-        let y = self.e - q;
         if self.arcs.contains(u) {
-            return y.norm();
+            return (self.e - q).norm();
         }
-        let phi = grid.angle(u);
-        self.outer
-            .iter()
-            .map(|t| {
-                let cells = self.arcs.cells_to(u, t.sense());
-                t.distance(y, phi, cells * grid.hphi)
-            })
-            .fold(0.0, f64::max)
+        let bound = self.signed_bound(grid, q, u);
+        match &self.signed {
+            Some(sg) => sg.lower(bound),
+            None => bound.max(0.0),
+        }
     }
 
     /// The level of V above which a state is kept: half a cell `h` for a requirement (the
-    /// scheme smears V's kink at the capture basin over about a cell), ½ for viability.
+    /// scheme smears V's kink at the capture basin over about a cell), 0 for a signed V (no
+    /// kink), ½ for viability.
     pub fn threshold(&self, h: f64) -> f64 {
         match self.mode {
+            Mode::Reach if self.is_signed() => 0.0,
             Mode::Reach => 0.5 * h,
             Mode::Viability => 0.5,
+        }
+    }
+}
+
+impl Signed {
+    /// The signed lower bound from the signed distance `sd` (module docs): `sd` where it is
+    /// positive, else max(c·sd, −B).
+    fn lower(&self, sd: f64) -> f64 {
+        if sd >= 0.0 {
+            sd
+        } else {
+            (self.scale * sd).max(self.floor)
         }
     }
 }

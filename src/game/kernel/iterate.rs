@@ -2,8 +2,8 @@
 //!
 //! # Initial values
 //!
-//! For a requirement a lower bound: |p − E| on the safe arcs, 0 off them inside the window,
-//! the outer value on the ring; for viability 1 (every free node kept). Blocked nodes are 0.
+//! For a requirement a lower bound: |p − E| on the safe arcs, 0 off them inside the window
+//! (the signed lower bound of `goal` for a signed V), the outer value on the ring; for viability 1 (every free node kept). Blocked nodes are 0.
 //! The ring keeps its values.
 //!
 //! # Sweeps
@@ -113,7 +113,7 @@ fn initial_values(game: &Game) -> Vec<f32> {
             match goal.mode {
                 Mode::Viability => 1.0,
                 Mode::Reach if goal.arcs.on_arc[j] => (p - goal.e).norm() as f32,
-                Mode::Reach if grid.inner(c) => 0.0,
+                Mode::Reach if grid.inner(c) && !goal.is_signed() => 0.0,
                 Mode::Reach => goal.outer(grid, p, j as f64) as f32,
             }
         })

@@ -181,6 +181,12 @@ pub struct KernelSettings {
     pub tolerance: f64,
     /// Sweep limit (default 100 000); the result says whether the iteration converged.
     pub max_sweeps: usize,
+    /// A signed value (default false; used only for a requirement with safe arcs in free
+    /// space, ignored otherwise): a target reaching E with the rod off the goal scores the
+    /// terminal payoff P(φ) ≤ 0 instead of 0, so V has no kink at the capture basin's edge
+    /// for the interpolation to bias, and L* is V's zero crossing (module `goal`;
+    /// docs/game.md "A signed value").
+    pub signed: bool,
 }
 
 impl Default for KernelSettings {
@@ -196,6 +202,7 @@ impl Default for KernelSettings {
             observer: Observer::Optimal,
             tolerance: 1e-5,
             max_sweeps: 100_000,
+            signed: false,
         }
     }
 }
@@ -316,6 +323,10 @@ pub struct Resolution {
     pub column_updates: u64,
     /// False when `max_sweeps` stopped the iteration first.
     pub converged: bool,
+    /// Whether V was signed ([`KernelSettings::signed`] in effect); not serialised when
+    /// false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub signed: bool,
 }
 
 /// The computed value function and kernel, computed in units of Lss (`units`) and read in
@@ -350,7 +361,8 @@ impl Game {
         let arcs = problem.safe_arcs();
         let grid = Grid::new(&problem.window, settings, k, arcs);
         let arcs = ArcCells::new(arcs, &grid);
-        let goal = Goal::new(mode, e, arcs, k, settings.observer);
+        let signed = (settings.signed && problem.arena.is_free_space()).then_some(&grid);
+        let goal = Goal::new(mode, e, arcs, k, settings.observer, signed);
         let mask = Mask::new(problem.arena, &grid);
         let envelope = Envelope::new(&grid, &goal, k, problem.arena);
         Game {
@@ -504,6 +516,7 @@ impl Resolution {
             sweeps: run.sweeps,
             column_updates: run.column_updates,
             converged: run.converged,
+            signed: game.goal.is_signed(),
         }
     }
 }
@@ -642,6 +655,9 @@ impl Kernel {
         let at = |d: f64| self.unit_value(e - dir * d, phi);
         let extent =
             (g.h * (g.n - 1) as f64 / 2.0 / dir.x.abs().max(dir.y.abs())).min(reach.max(0.0));
+        if self.game.goal.is_signed() {
+            return zero_crossing(at, g.h / 8.0, extent);
+        }
         let level = 3.0 * g.h;
         let step = g.h / 8.0;
         let samples: Vec<(f64, f64)> = (1..)
@@ -691,6 +707,30 @@ impl Kernel {
         };
         Some(estimate.max(floor).max(0.0))
     }
+}
+
+/// The last upward zero crossing of `at` on [0, `extent`]: the samples every `step` find
+/// the last one with a value ≤ 0, and bisection (60 halvings) the crossing between it and
+/// the next; 0 when none is, `None` when the last sample is ≤ 0 (the target wins all along
+/// the ray).
+fn zero_crossing(at: impl Fn(f64) -> f64, step: f64, extent: f64) -> Option<f64> {
+    let n = (extent / step).floor() as usize;
+    let Some(last) = (0..=n).rev().find(|&i| at(i as f64 * step) <= 0.0) else {
+        return Some(0.0);
+    };
+    if last == n {
+        return None;
+    }
+    let (mut a, mut b) = (last as f64 * step, (last + 1) as f64 * step);
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if at(m) <= 0.0 {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    Some(0.5 * (a + b))
 }
 
 #[cfg(test)]

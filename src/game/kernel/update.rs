@@ -15,6 +15,10 @@
 //! of its landing cell with weight is blocked at the φ nodes used, when the rod sweeps a
 //! blocked node of the starting column, or when no corner of the cell is allowed.
 //!
+//! For a signed V (module `goal`) a step on which the target reaches E at λ scores the
+//! terminal payoff P at the rod's angle then, φ + λ (φ' − φ), and the step's rate, unless the
+//! rod reached a safe arc first.
+//!
 //! The new value is V ← min(S, max(V, T V)) for a requirement (S the straight-run envelope
 //! of `envelope`, +∞ where that run is not open to the target) and V ← [V > 0 and T V ≥ ½] for viability;
 //! blocked nodes stay 0.
@@ -78,8 +82,15 @@ struct Step {
     q: Vec2,
     d: [f32; 2],
     seg: f32,
+    /// For a signed V: the fraction of the step at which the target reaches E (its closest
+    /// approach within [`ARRIVAL`] cells of E), if it does.
+    arrive: Option<f32>,
     landing: Landing,
 }
+
+/// A step whose closest approach to E is within this many cells has reached E (the move
+/// onto E lands on it exactly; a full-speed heading passes E only by accident).
+const ARRIVAL: f32 = 1e-4;
 
 /// Where a step lands.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -191,15 +202,17 @@ impl Sweep<'_> {
         let d = v * g.grid.dt;
         let q = start.p + d;
         let d = [d.x as f32, d.y as f32];
-        let seg = if g.goal.mode == Mode::Viability {
-            f32::INFINITY
+        let (seg, at) = if g.goal.mode == Mode::Viability {
+            (f32::INFINITY, 1.0)
         } else {
-            seg_dist(start.r, d)
+            closest(start.r, d)
         };
+        let near = ARRIVAL * g.grid.h as f32;
         Step {
             q,
             d,
             seg,
+            arrive: (g.goal.is_signed() && seg <= near).then_some(at),
             landing: self.land(old, q, s),
         }
     }
@@ -277,10 +290,17 @@ impl Sweep<'_> {
                 }
             }
         }
+        if let Some(at) = step.arrive {
+            self.arrival(at, rule, s);
+        }
         // The rod reaches a safe arc at λ of the step: the target got as close as it did
-        // by then (0 when the rod sweeps a blocked node on the way).
+        // by then (0 when the rod sweeps a blocked node on the way); for a signed V, unless
+        // the target reached E first.
         let d = step.d;
         for &(j, lam, edge) in &rule.hits {
+            if step.arrive.is_some_and(|at| at < lam) {
+                continue;
+            }
             let j = j as usize;
             let swept = !g.mask.is_masked() || g.mask.swept_free(&g.grid, c, j, edge as f64);
             s.option[j] = if swept {
@@ -292,9 +312,28 @@ impl Sweep<'_> {
     }
 }
 
-/// Distance from the origin to the segment a → a + d.
+impl Sweep<'_> {
+    /// A signed V's terminal payoff when the target reaches E at fraction `at` of the step
+    /// (`Goal::arrival`): at the rod's angle then, taken on the line from the node to where
+    /// `rule` lands it (a step turns less than half a turn), and its rate over the step,
+    /// into `s.option`.
+    fn arrival(&self, at: f32, rule: &Answers, s: &mut Scratch) {
+        let g = self.game;
+        let n = g.grid.nphi as f64;
+        for &(from, to) in &g.goal.arcs.off {
+            for j in from..to {
+                let turn = (rule.land[j] as f64 - j as f64 + 0.5 * n).rem_euclid(n) - 0.5 * n;
+                let u = j as f64 + at as f64 * turn;
+                s.option[j] = g.goal.arrival(&g.grid, u, turn) as f32;
+            }
+        }
+    }
+}
+
+/// Distance from the origin to the segment a → a + d, and the fraction of the segment at
+/// which it is closest.
 #[inline]
-fn seg_dist(a: [f32; 2], d: [f32; 2]) -> f32 {
+fn closest(a: [f32; 2], d: [f32; 2]) -> (f32, f32) {
     let dd = d[0] * d[0] + d[1] * d[1];
     let s = if dd > 0.0 {
         (-(a[0] * d[0] + a[1] * d[1]) / dd).clamp(0.0, 1.0)
@@ -303,5 +342,11 @@ fn seg_dist(a: [f32; 2], d: [f32; 2]) -> f32 {
     };
     let x = a[0] + s * d[0];
     let y = a[1] + s * d[1];
-    (x * x + y * y).sqrt()
+    ((x * x + y * y).sqrt(), s)
+}
+
+/// Distance from the origin to the segment a → a + d.
+#[inline]
+fn seg_dist(a: [f32; 2], d: [f32; 2]) -> f32 {
+    closest(a, d).0
 }
