@@ -875,40 +875,7 @@ mod tests {
             let k = kin(ratio);
             let (t0, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
             let fs = fixed_sense(&k, t0, d).unwrap();
-            let (steps, headings) = (600, 720);
-            let dphi = d / steps as f64;
-            // Edge vectors of every step's hull, sorted by angle, make the sum's boundary.
-            let mut edges: Vec<Vec2> = Vec::new();
-            let mut start = Vec2::zeros();
-            for s in 0..steps {
-                let phi = t0 + (s as f64 + 0.5) * dphi;
-                let mut pts: Vec<Vec2> = (0..headings)
-                    .map(|a| {
-                        let h = TAU * a as f64 / headings as f64;
-                        let rate = k.max_rate(phi + FRAC_PI_2 - h, Sense::Positive);
-                        unit(h) * (k.vt() * dphi / rate)
-                    })
-                    .collect();
-                pts.push(Vec2::zeros());
-                let hull = convex_hull(&pts);
-                let low = hull
-                    .iter()
-                    .copied()
-                    .min_by(|a, b| a.y.total_cmp(&b.y).then(a.x.total_cmp(&b.x)))
-                    .unwrap();
-                start += low;
-                let n = hull.len();
-                for i in 0..n {
-                    edges.push(hull[(i + 1) % n] - hull[i]);
-                }
-            }
-            let angle = |v: &Vec2| wrap(v.y.atan2(v.x));
-            edges.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
-            let mut poly = vec![start];
-            for e in &edges {
-                let last = *poly.last().unwrap();
-                poly.push(last + e);
-            }
+            let poly = minkowski_polygon(&k, t0, d);
             // Ray from 0 along +y: the farthest crossing of the boundary.
             let mut reach: f64 = 0.0;
             for w in poly.windows(2) {
@@ -924,6 +891,106 @@ mod tests {
                 "{ratio}: brute {reach} vs {}",
                 fs.distance
             );
+        }
+    }
+
+    /// The reachable set K of the maximal-rate observer turning positively from `t0` by `d`,
+    /// as a polygon (counter-clockwise, closed): the Minkowski sum of the convex hulls of
+    /// 600 steps' displacements (720 headings at full speed, and standing still), summed
+    /// exactly by sorting their edges by angle.
+    fn minkowski_polygon(k: &Kinematics, t0: f64, d: f64) -> Vec<Vec2> {
+        let (steps, headings) = (600, 720);
+        let dphi = d / steps as f64;
+        // Edge vectors of every step's hull, sorted by angle, make the sum's boundary.
+        let mut edges: Vec<Vec2> = Vec::new();
+        let mut start = Vec2::zeros();
+        for s in 0..steps {
+            let phi = t0 + (s as f64 + 0.5) * dphi;
+            let mut pts: Vec<Vec2> = (0..headings)
+                .map(|a| {
+                    let h = TAU * a as f64 / headings as f64;
+                    let rate = k.max_rate(phi + FRAC_PI_2 - h, Sense::Positive);
+                    unit(h) * (k.vt() * dphi / rate)
+                })
+                .collect();
+            pts.push(Vec2::zeros());
+            let hull = convex_hull(&pts);
+            let low = hull
+                .iter()
+                .copied()
+                .min_by(|a, b| a.y.total_cmp(&b.y).then(a.x.total_cmp(&b.x)))
+                .unwrap();
+            start += low;
+            let n = hull.len();
+            for i in 0..n {
+                edges.push(hull[(i + 1) % n] - hull[i]);
+            }
+        }
+        let angle = |v: &Vec2| wrap(v.y.atan2(v.x));
+        edges.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
+        let mut poly = vec![start];
+        for e in &edges {
+            let last = *poly.last().unwrap();
+            poly.push(last + e);
+        }
+        poly
+    }
+
+    /// The signed distance from `y` to the convex polygon `poly` (closed, counter-clockwise):
+    /// the distance to its boundary, negative inside.
+    fn polygon_signed_distance(poly: &[Vec2], y: Vec2) -> f64 {
+        let mut inside = true;
+        let mut best = f64::INFINITY;
+        for w in poly.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let e = b - a;
+            if e.norm() == 0.0 {
+                continue;
+            }
+            inside &= e.x * (y.y - a.y) - e.y * (y.x - a.x) >= 0.0;
+            let t = ((y - a).dot(&e) / e.dot(&e)).clamp(0.0, 1.0);
+            best = best.min((a + e * t - y).norm());
+        }
+        if inside {
+            -best
+        } else {
+            best
+        }
+    }
+
+    /// The kernel's signed lower bound (`SupportTable::signed_distance`) against the exact
+    /// polygon of the reachable set (the Minkowski sum above): at the origin (deep inside,
+    /// sd(0, K) < 0, the terminal payoff's scale), halfway out along the approach, and
+    /// beyond the escape point; within 2e-3 of the escape distance. With the positive part
+    /// taken (`.max(0.0)`, the unsigned bound) the inside points fail. Also the closed-form
+    /// bound the kernel's soundness argument uses, sd(0, K) ≤ −Δ·Vt·Lss/(Vo + Vt).
+    #[test]
+    fn signed_distance_matches_the_minkowski_polygon_inside_and_out() {
+        for (ratio, t0, d) in [(0.5, -45.0, 90.0), (0.9, 60.0, 120.0)] {
+            let k = kin(ratio);
+            let (t0, d): (f64, f64) = (f64::to_radians(t0), f64::to_radians(d));
+            let fs = fixed_sense(&k, t0, d).unwrap();
+            let poly = minkowski_polygon(&k, t0, d);
+            let table = SupportTable::new(&k, Sense::Positive, 2048);
+            let l = fs.distance;
+            let points = [
+                Vec2::zeros(),
+                Vec2::new(0.0, 0.5 * l),
+                Vec2::new(0.3 * l, 0.2 * l),
+                Vec2::new(0.0, 1.3 * l),
+                Vec2::new(-1.5 * l, 0.0),
+            ];
+            for y in points {
+                let sd = table.signed_distance(y, t0, d);
+                let brute = polygon_signed_distance(&poly, y);
+                assert!(
+                    (sd - brute).abs() < 2e-3 * l,
+                    "{ratio}, {y:?}: table {sd} vs polygon {brute}"
+                );
+            }
+            let sd0 = table.signed_distance(Vec2::zeros(), t0, d);
+            let bound = -d * k.vt() * k.lss() / (k.vo() + k.vt());
+            assert!(sd0 <= bound, "{ratio}: sd(0, K) = {sd0} > {bound}");
         }
     }
 

@@ -117,9 +117,12 @@ pub struct GameSettings {
     /// from the escape point (default 1.3; beyond it the maximal-rate observers' value is a
     /// sound lower bound).
     pub window_factor: f64,
-    /// A signed value for the kernel (default true): sets [`KernelSettings::signed`], so
-    /// that V has no kink at the capture basin's edge and L* is V's zero crossing
-    /// (docs/game.md "A signed value").
+    /// A signed value for the kernel (default false): sets [`KernelSettings::signed`], so
+    /// that V has no kink at the capture basin's edge and L* is V's zero crossing. At the
+    /// default grid it moved the three rows at Vt/Vo = 0.9, Δ = 120° that read 1.0–1.3 %
+    /// below fixed sense to +0.3 … +0.9 % above it (the safe side), but at 41 nodes it
+    /// reads 0.8–3.4 % above fixed sense where the unsigned kernel is within 1 %, so it is
+    /// not the default (docs/game.md "A signed value").
     pub signed: bool,
     /// The exact fixed-sense computation.
     pub fixed_sense: FixedSenseSettings,
@@ -135,7 +138,7 @@ impl Default for GameSettings {
             basin_cells: 1.0,
             step_turn: 0.49,
             window_factor: 1.3,
-            signed: true,
+            signed: false,
             fixed_sense: FixedSenseSettings::default(),
             antagonistic: AntagonisticSettings::default(),
         }
@@ -555,6 +558,36 @@ mod tests {
         assert!(want > 1100.0, "the rule wants {want}");
         assert!(ks.angles >= 1024, "{} φ nodes", ks.angles);
         assert!(ks.angles as f64 <= want + 8.0, "{} φ nodes", ks.angles);
+    }
+
+    /// The signed value (`GameSettings::signed`) errs on the safe side where the unsigned
+    /// one does not: at 41 nodes (32 headings), Vt/Vo = 0.5, θ₀ = 0°, Δ = 90°, the unsigned
+    /// kernel reads below the antagonistic lower bound (by 0.07 cell, `ordering_of_every_bound`'s
+    /// tolerance), the signed one at or above it, and at most half a cell above fixed sense
+    /// (its measured error at 41 nodes, docs/game.md "A signed value"). Fails with
+    /// `signed: false`.
+    #[test]
+    fn signed_kernel_reads_inside_the_bracket_or_above_it_by_under_half_a_cell() {
+        let g = &reports()[0];
+        let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+        let settings = GameSettings {
+            kernel: KernelSettings {
+                nodes: 41,
+                headings: 32,
+                ..KernelSettings::default()
+            },
+            signed: true,
+            ..GameSettings::default()
+        };
+        let kd = kernel_distance(&k, 0.0, 0.5 * PI, &g.fixed_sense, &settings).unwrap();
+        let res = kd.resolution.unwrap();
+        assert!(res.signed && res.converged);
+        let (l, h) = (kd.distance.unwrap(), res.cell);
+        let (lo, hi) = (g.antagonistic.lower, g.fixed_sense.distance);
+        assert!(
+            l >= lo && l <= hi + 0.5 * h,
+            "L* {l} vs [{lo}, {hi}], h {h}"
+        );
     }
 
     #[test]
