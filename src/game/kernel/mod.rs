@@ -548,7 +548,8 @@ impl Kernel {
     }
 
     /// The value V(p, φ): for a requirement the distance to E the target can still force
-    /// (0: the target wins), for viability the indicator of the kept nodes; trilinear
+    /// (0: the target wins; negative inside the capture basin for a signed V,
+    /// [`KernelSettings::signed`]), for viability the indicator of the kept nodes; trilinear
     /// between nodes over the corners whose target position is allowed (0 when none is),
     /// the outer bound beyond the grid.
     pub fn value(&self, p: Vec2, phi: f64) -> f64 {
@@ -584,8 +585,8 @@ impl Kernel {
 
     /// True when the observer keeps the target from (p, φ). For a requirement the scheme
     /// smears V's kink at the capture basin over about a cell, and V at the exact boundary
-    /// is about half a cell, so the kernel is taken as {V > cell/2}; for viability it is
-    /// {V > ½}.
+    /// is about half a cell, so the kernel is taken as {V > cell/2} ({V > 0} for a signed
+    /// V, [`KernelSettings::signed`], which has no kink); for viability it is {V > ½}.
     pub fn keeps(&self, p: Vec2, phi: f64) -> bool {
         self.unit_value(self.units.point_in(p), phi) > self.unit_threshold()
     }
@@ -639,6 +640,9 @@ impl Kernel {
     /// for a requirement with safe arcs, the last state with V = 0, which in free space is
     /// at least the straight-line distance to within the interpolation between nodes). When the ray ends before V
     /// reaches 3 cells but some state on it is kept, L* is that last lost state (to a cell).
+    ///
+    /// For a signed V ([`KernelSettings::signed`]) L* is instead V's last upward zero
+    /// crossing on the ray (samples every cell/8, then bisection on the interpolant).
     ///
     /// `None` for a viability kernel, or when the last sample of the ray is lost (the
     /// target wins from every start on it).
