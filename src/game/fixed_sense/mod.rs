@@ -407,29 +407,36 @@ impl Inner {
     }
 
     /// Golden-section search for the maximum of f(·) on [a, b], to rounding.
-    fn golden(&self, chi: f64, mut a: f64, mut b: f64) -> (f64, f64) {
-        const R: f64 = 0.618_033_988_749_894_8;
-        let mut c = b - R * (b - a);
-        let mut d = a + R * (b - a);
-        let (mut fc, mut fd) = (self.f(chi, c), self.f(chi, d));
-        while b - a > 1e-11 {
-            if fc >= fd {
-                b = d;
-                d = c;
-                fd = fc;
-                c = b - R * (b - a);
-                fc = self.f(chi, c);
-            } else {
-                a = c;
-                c = d;
-                fc = fd;
-                d = a + R * (b - a);
-                fd = self.f(chi, d);
-            }
-        }
-        let m = 0.5 * (a + b);
-        (m, self.f(chi, m))
+    fn golden(&self, chi: f64, a: f64, b: f64) -> (f64, f64) {
+        golden_max(|x| self.f(chi, x), a, b, 1e-11)
     }
+}
+
+/// Golden-section search for the maximum of a unimodal `f` on [a, b], until the bracket is
+/// at most `tol` wide; returns the bracket's midpoint and f there. (A minimum is the
+/// maximum of −f: the comparisons, and so the iterates, are the same.)
+fn golden_max(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> (f64, f64) {
+    const R: f64 = 0.618_033_988_749_894_8;
+    let mut c = b - R * (b - a);
+    let mut d = a + R * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    while b - a > tol {
+        if fc >= fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - R * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + R * (b - a);
+            fd = f(d);
+        }
+    }
+    let m = 0.5 * (a + b);
+    (m, f(m))
 }
 
 /// Normals scanned by [`FixedSenseSolver::solve`] (and `vigil game`) before the
@@ -585,28 +592,8 @@ impl Table {
             }
         }
         // Quasi-convex: refine inside the neighbouring samples.
-        const R: f64 = 0.618_033_988_749_894_8;
-        let (mut a, mut b) = (at(best_i - 1), at(best_i + 1));
-        let mut c = b - R * (b - a);
-        let mut d = a + R * (b - a);
-        let (mut fc, mut fd) = (ratio(c), ratio(d));
-        while b - a > 1e-12 {
-            if fc <= fd {
-                b = d;
-                d = c;
-                fd = fc;
-                c = b - R * (b - a);
-                fc = ratio(c);
-            } else {
-                a = c;
-                c = d;
-                fc = fd;
-                d = a + R * (b - a);
-                fd = ratio(d);
-            }
-        }
-        let psi = 0.5 * (a + b);
-        let r = ratio(psi);
+        let (psi, neg) = golden_max(|x| -ratio(x), at(best_i - 1), at(best_i + 1), 1e-12);
+        let r = -neg;
         if r < best {
             (r, psi)
         } else {
@@ -658,27 +645,8 @@ impl SupportTable {
                 best_i = i;
             }
         }
-        const R: f64 = 0.618_033_988_749_894_8;
-        let (mut a, mut b) = (step * (best_i as f64 - 1.0), step * (best_i as f64 + 1.0));
-        let mut c = b - R * (b - a);
-        let mut d = a + R * (b - a);
-        let (mut fc, mut fd) = (f(c), f(d));
-        while b - a > 1e-7 {
-            if fc >= fd {
-                b = d;
-                d = c;
-                fd = fc;
-                c = b - R * (b - a);
-                fc = f(c);
-            } else {
-                a = c;
-                c = d;
-                fc = fd;
-                d = a + R * (b - a);
-                fd = f(d);
-            }
-        }
-        best.max(f(0.5 * (a + b)))
+        let (a, b) = (step * (best_i as f64 - 1.0), step * (best_i as f64 + 1.0));
+        best.max(golden_max(f, a, b, 1e-7).1)
     }
 }
 
