@@ -117,9 +117,12 @@ pub struct SurveillanceSettings {
     /// Target headings at full speed (default 16, at least 4), plus standing still.
     pub headings: usize,
     /// Observer rate fractions per sense, k/`rates` of the maximal rate (default 2, at most
-    /// 16).
+    /// 16). They name the kernel's [`Rule`]s (in its file and `resolution.rules`) but do not
+    /// change V: the sweep lets the observer land on every φ node between its two full
+    /// rates' landings (module `rules`, *Tables*), which every fraction's landing lies in.
     pub rates: usize,
-    /// Let the observer hold the rod (default true: needed to follow a wall).
+    /// Let the observer hold the rod (default true: needed to follow a wall). Like `rates`,
+    /// it names a rule; the sweep always offers the start φ node, where holding lands.
     pub hold: bool,
     /// Target displacement per time step, in cells (default 1).
     pub cfl: f64,
