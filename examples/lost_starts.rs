@@ -8,7 +8,8 @@
 //! plain kernel's `N` lost starts (`Surveillance::lost_starts`, default 20) the ones with
 //! V = 0 to 3 decimals (all `N` with `--every`). A variant is
 //! `NAME` or `NAME:KEY=VALUE,KEY=VALUE` with keys `rates`, `cfl`, `dt` (the kernel's time
-//! step), `cell`, `angles` and `horizon` (the rest the defaults, `hug` = 0). Per variant:
+//! step), `cell`, `angles`, `horizon` and `hug` (the rest the defaults, `hug` = 0), and
+//! `out=PATH` to write the kernel file (for `--duel`). Per variant:
 //! the resolution (cell, angles, Δt, sweeps), seconds, kept fraction, how many starts it
 //! keeps (V > τ) and has V > 0, and per start its V, time to loss T and whether it is kept;
 //! with the default lattice also the largest |ΔV| over the lattice's nodes against the
@@ -103,6 +104,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let k = solve(&parse(v)?)?;
         let seconds = begin.elapsed().as_secs_f64();
         println!("{}", row(v, &k, seconds, &starts, &reference));
+        let out = v.split([':', ',']).find_map(|kv| kv.strip_prefix("out="));
+        if let Some(path) = out {
+            k.save(std::path::Path::new(path), &problem.name)?;
+        }
     }
     Ok(())
 }
@@ -277,6 +282,8 @@ fn parse(v: &str) -> Result<SurveillanceSettings, Box<dyn std::error::Error>> {
             "cell" => s.cell = Some(value.parse()?),
             "angles" => s.angles = value.parse()?,
             "horizon" => s.horizon = value.parse()?,
+            "hug" => s.hug = value.parse()?,
+            "out" => {}
             _ => return Err(format!("unknown setting `{key}`").into()),
         }
     }
