@@ -35,71 +35,95 @@ use vigil::plane::Sense;
 use vigil::plane::Vec2;
 use vigil::problem::Problem;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// The command line: the problem file, the variants, and the flags (module docs).
+struct Options {
+    /// The problem file.
+    file: String,
+    /// The variants, in order.
+    variants: Vec<String>,
+    /// `--lost N`.
+    lost: usize,
+    /// `--start X,Y,DEG`, in order.
+    starts: Vec<RodConfig>,
+    /// `--duel …`.
+    duel: Option<String>,
+    /// `--every`.
+    every: bool,
+    /// `--plan`.
+    plan: bool,
+}
+
+/// Reads the command line into [`Options`].
+fn options() -> Result<Options, Box<dyn std::error::Error>> {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
-    let mut n = 20;
-    if let Some(i) = args.iter().position(|a| a == "--lost") {
-        n = args.get(i + 1).ok_or("--lost needs a value")?.parse()?;
-        args.drain(i..i + 2);
-    }
-    let mut given = Vec::new();
-    while let Some(i) = args.iter().position(|a| a == "--start") {
-        let s = args.get(i + 1).ok_or("--start needs X,Y,DEG")?;
+    let mut value = |flag: &str| -> Option<String> {
+        let i = args.iter().position(|a| a == flag)?;
+        let v = args.get(i + 1).cloned();
+        args.drain(i..(i + 2).min(args.len()));
+        v
+    };
+    let lost = value("--lost").map_or(Ok(20), |n| n.parse())?;
+    let duel = value("--duel");
+    let mut starts = Vec::new();
+    while let Some(s) = value("--start") {
         let v: Vec<f64> = s.split(',').map(str::parse).collect::<Result<_, _>>()?;
         let [x, y, a] = v[..] else {
             return Err("--start needs X,Y,DEG".into());
         };
-        given.push(RodConfig::new(Vec2::new(x, y), a.to_radians()));
-        args.drain(i..i + 2);
+        starts.push(RodConfig::new(Vec2::new(x, y), a.to_radians()));
     }
+    let mut switch = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .map(|i| args.remove(i))
+            .is_some()
+    };
+    let (every, plan) = (switch("--every"), switch("--plan"));
     let file = args.first().ok_or("give a problem file")?.clone();
-    let problem = Problem::load(&file)?;
+    Ok(Options {
+        file,
+        variants: args[1..].to_vec(),
+        lost,
+        starts,
+        duel,
+        every,
+        plan,
+    })
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let o = options()?;
+    let problem = Problem::load(&o.file)?;
     let solve = |settings: &SurveillanceSettings| {
         surveillance(&problem.environment, problem.kinematics, settings, None)
     };
-    let duel = match args.iter().position(|a| a == "--duel") {
-        Some(i) => {
-            let d = args.get(i + 1).ok_or("--duel needs K,K,L")?.clone();
-            args.drain(i..i + 2);
-            Some(d)
-        }
-        None => None,
-    };
-    let every = args
-        .iter()
-        .position(|a| a == "--every")
-        .map(|i| args.remove(i));
-    let plan = args
-        .iter()
-        .position(|a| a == "--plan")
-        .map(|i| args.remove(i));
     let reference = solve(&parse("default")?)?;
-    let starts: Vec<RodConfig> = if given.is_empty() {
+    let starts: Vec<RodConfig> = if o.starts.is_empty() {
         reference
-            .lost_starts(n)
+            .lost_starts(o.lost)
             .into_iter()
-            .filter(|s| every.is_some() || (s.margin * 1e3).round() == 0.0)
+            .filter(|s| o.every || (s.margin * 1e3).round() == 0.0)
             .map(|s| s.config)
             .collect()
     } else {
-        given
+        o.starts
     };
-    println!("{file}: {} starts", starts.len());
+    println!("{}: {} starts", o.file, starts.len());
     for s in &starts {
         let (p, a) = (s.target, s.phi.to_degrees());
         println!("  ({}, {}) {a}°", p.x, p.y);
     }
-    if let Some(d) = duel {
+    if let Some(d) = o.duel {
         return fight(&problem, &d, &starts);
     }
-    if plan.is_some() {
+    if o.plan {
         for &s in &starts {
             play(&problem, &reference, s);
         }
         return Ok(());
     }
     println!("variant  cell  angles  dt  sweeps  seconds  kept  starts kept / V > 0 | V T kept per start | max|dV|");
-    for v in &args[1..] {
+    for v in &o.variants {
         let begin = Instant::now();
         let k = solve(&parse(v)?)?;
         let seconds = begin.elapsed().as_secs_f64();
@@ -228,21 +252,7 @@ fn play(problem: &Problem, k: &Surveillance, start: RodConfig) {
             if v.norm() > 0.0 && !env.target_can_move(s.target, q) {
                 continue;
             }
-            let (lo, hi) = [Sense::Negative, Sense::Positive]
-                .map(|sense| {
-                    Rule::Turn {
-                        sense,
-                        fraction: 1.0,
-                    }
-                    .turn(kin, v, s.phi, dt)
-                    .0
-                })
-                .into();
-            let answer = (0..=32)
-                .map(|i| lo + (hi - lo) * f64::from(i) / 32.0)
-                .filter(|&phi| env.is_free(q, phi))
-                .map(|phi| (k.time_to_loss(RodConfig::new(q, phi)), phi))
-                .fold((0.0, s.phi), |a, b| if b.0 > a.0 { b } else { a });
+            let answer = observer(problem, k, s, v, dt);
             if best.is_none_or(|b| answer.0 < b.0) {
                 best = Some((answer.0, v, answer.1));
             }
@@ -262,6 +272,30 @@ fn play(problem: &Problem, k: &Surveillance, start: RodConfig) {
         );
         s = RodConfig::new(s.target + v * dt, phi);
     }
+}
+
+/// The lattice observer's best answer to the target's `v` from `s` for a step `dt`: the
+/// largest time to loss on `k` after the step over 33 rod angles between the full rates'
+/// landings with the rod free there, and that angle (T = 0 at the rod's own angle when
+/// none is free).
+fn observer(problem: &Problem, k: &Surveillance, s: RodConfig, v: Vec2, dt: f64) -> (f64, f64) {
+    let (env, kin) = (&problem.environment, &problem.kinematics);
+    let q = s.target + v * dt;
+    let (lo, hi) = [Sense::Negative, Sense::Positive]
+        .map(|sense| {
+            Rule::Turn {
+                sense,
+                fraction: 1.0,
+            }
+            .turn(kin, v, s.phi, dt)
+            .0
+        })
+        .into();
+    (0..=32)
+        .map(|i| lo + (hi - lo) * f64::from(i) / 32.0)
+        .filter(|&phi| env.is_free(q, phi))
+        .map(|phi| (k.time_to_loss(RodConfig::new(q, phi)), phi))
+        .fold((0.0, s.phi), |a, b| if b.0 > a.0 { b } else { a })
 }
 
 /// The plain kernel's settings of variant `v` (`NAME[:KEY=VALUE,...]`).
