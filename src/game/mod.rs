@@ -117,12 +117,13 @@ pub struct GameSettings {
     /// from the escape point (default 1.3; beyond it the maximal-rate observers' value is a
     /// sound lower bound).
     pub window_factor: f64,
-    /// A signed value for the kernel (default false): sets [`KernelSettings::signed`], so
-    /// that V has no kink at the capture basin's edge and L* is V's zero crossing. At the
-    /// default grid it moved the three rows at Vt/Vo = 0.9, Δ = 120° that read 1.0–1.3 %
-    /// below fixed sense to +0.3 … +0.9 % above it (the safe side), but at 41 nodes it
-    /// reads 0.8–3.4 % above fixed sense where the unsigned kernel is within 1 %, so it is
-    /// not the default (docs/game.md "A signed value").
+    /// A signed value for the kernel (default true): sets [`KernelSettings::signed`], so
+    /// that V has no kink at the capture basin's edge and L* is V's zero crossing, with the
+    /// terminal payoff's rate taken at the fixed-sense optimal path's arrival heading
+    /// ([`KernelSettings::arrival_heading`]). At the default grid it moves the rows at
+    /// Vt/Vo = 0.9, Δ = 120° that the unsigned kernel reads 1.0–1.3 % below fixed sense to
+    /// within 1 %, mostly above it (the safe side); on coarse grids it reads above fixed
+    /// sense (docs/game.md "A signed value"). False: the unsigned value, floored at 0.
     pub signed: bool,
     /// The exact fixed-sense computation.
     pub fixed_sense: FixedSenseSettings,
@@ -138,7 +139,7 @@ impl Default for GameSettings {
             basin_cells: 1.0,
             step_turn: 0.49,
             window_factor: 1.3,
-            signed: false,
+            signed: true,
             fixed_sense: FixedSenseSettings::default(),
             antagonistic: AntagonisticSettings::default(),
         }
@@ -255,7 +256,10 @@ fn kernel_distance(
     fixed: &FixedSense,
     settings: &GameSettings,
 ) -> Result<KernelDistance> {
-    let (ks, half) = game_grid(k, delta, fixed, settings)?;
+    let (mut ks, half) = game_grid(k, delta, fixed, settings)?;
+    if ks.signed {
+        ks.arrival_heading = arrival_heading(k, theta0, delta, fixed, &settings.fixed_sense)?;
+    }
     let problem = KernelProblem {
         kinematics: *k,
         arena: &FreeSpace,
@@ -270,6 +274,28 @@ fn kernel_distance(
         distance: grid.escape_distance(Vec2::new(0.0, 1.0), theta0),
         resolution: Some(grid.resolution().clone()),
     })
+}
+
+/// The target's heading on reaching E on the fixed-sense optimal play of the sense that
+/// turns the rod less than half a turn, for a signed kernel's terminal payoff
+/// ([`KernelSettings::arrival_heading`]): `fixed`'s last heading when Δ ≤ π; else the
+/// mirror image (x → −x, ψ → π − ψ) of the positive-sense play of (−θ₀, 2π − Δ), which is
+/// the negative-sense play of (θ₀, Δ). `None` for an empty path.
+///
+/// # Errors
+/// Those of [`fixed_sense_with`].
+fn arrival_heading(
+    k: &Kinematics,
+    theta0: f64,
+    delta: f64,
+    fixed: &FixedSense,
+    settings: &FixedSenseSettings,
+) -> Result<Option<f64>> {
+    if delta <= PI {
+        return Ok(fixed.path.last().map(|p| p.heading));
+    }
+    let mirror = fixed_sense_with(k, -theta0, TAU - delta, settings)?;
+    Ok(mirror.path.last().map(|p| PI - p.heading))
 }
 
 /// The kernel settings and the window's half width [`kernel_distance`] uses for a rotation
@@ -367,8 +393,8 @@ mod tests {
     use super::*;
 
     /// The test cases (Vt/Vo, θ₀, θ₁ in degrees), each evaluated once and shared by the
-    /// tests below: a 41-node grid with 32 headings (its read-out error, `BELOW` and `ABOVE`
-    /// cells, is checked in `ordering_of_every_bound`).
+    /// tests below: a 41-node grid with 32 headings and the unsigned value (its read-out
+    /// error, `BELOW` and `ABOVE` cells, is checked in `ordering_of_every_bound`).
     const CASES: [(f64, f64, f64); 3] =
         [(0.5, 0.0, 90.0), (0.75, 90.0, 270.0), (0.25, -15.0, 15.0)];
 
@@ -381,6 +407,7 @@ mod tests {
                     headings: 32,
                     ..KernelSettings::default()
                 },
+                signed: false,
                 ..GameSettings::default()
             };
             CASES
@@ -454,6 +481,7 @@ mod tests {
                         headings: 32,
                         ..KernelSettings::default()
                     },
+                    signed: false,
                     ..GameSettings::default()
                 };
                 let kd = kernel_distance(&k, t0, delta, &g.fixed_sense, &settings).unwrap();
@@ -560,34 +588,37 @@ mod tests {
         assert!(ks.angles as f64 <= want + 8.0, "{} φ nodes", ks.angles);
     }
 
-    /// The signed value (`GameSettings::signed`) errs on the safe side where the unsigned
-    /// one does not: at 41 nodes (32 headings), Vt/Vo = 0.5, θ₀ = 0°, Δ = 90°, the unsigned
-    /// kernel reads below the antagonistic lower bound (by 0.07 cell, `ordering_of_every_bound`'s
-    /// tolerance), the signed one at or above it, and at most half a cell above fixed sense
-    /// (its measured error at 41 nodes, docs/game.md "A signed value"). Fails with
-    /// `signed: false`.
+    /// The signed value (`GameSettings::signed`, the default) errs on the safe side where
+    /// the unsigned one does not, and its terminal payoff's rate at the arrival heading
+    /// keeps the overshoot small: at 41 nodes (32 headings), Vt/Vo = 0.5, θ₀ = 0°, Δ = 90°
+    /// and Vt/Vo = 0.75, θ₀ = −60°, Δ = 120°, L* lies at or above the antagonistic lower
+    /// bound (the unsigned kernel reads 0.07 cell below it on the first, 0.79 % below fixed
+    /// sense on the second) and within 1 % and half a cell above fixed sense (the arriving
+    /// step's own rate, `arrival_heading: None`, reads +1.35 % on the second). Fails with
+    /// `signed: false` or without the arrival heading.
     #[test]
-    fn signed_kernel_reads_inside_the_bracket_or_above_it_by_under_half_a_cell() {
-        let g = &reports()[0];
-        let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    fn signed_kernel_reads_inside_the_bracket_or_above_it_by_under_one_percent() {
         let settings = GameSettings {
             kernel: KernelSettings {
                 nodes: 41,
                 headings: 32,
                 ..KernelSettings::default()
             },
-            signed: true,
             ..GameSettings::default()
         };
-        let kd = kernel_distance(&k, 0.0, 0.5 * PI, &g.fixed_sense, &settings).unwrap();
-        let res = kd.resolution.unwrap();
-        assert!(res.signed && res.converged);
-        let (l, h) = (kd.distance.unwrap(), res.cell);
-        let (lo, hi) = (g.antagonistic.lower, g.fixed_sense.distance);
-        assert!(
-            l >= lo && l <= hi + 0.5 * h,
-            "L* {l} vs [{lo}, {hi}], h {h}"
-        );
+        for (ratio, t0, t1) in [(0.5, 0.0, 90.0), (0.75, -60.0, 60.0)] {
+            let k = Kinematics::new(ratio, 1.0, 1.0).unwrap();
+            let (t0, t1) = (f64::to_radians(t0), f64::to_radians(t1));
+            let g = evaluate(&k, t0, t1, &settings).unwrap();
+            let res = g.kernel.resolution.unwrap();
+            assert!(res.signed && res.converged);
+            let (l, h) = (g.kernel.distance.unwrap(), res.cell);
+            let (lo, hi) = (g.antagonistic.lower, g.fixed_sense.distance);
+            assert!(
+                l >= lo && l <= hi + 0.5 * h && l <= 1.01 * hi,
+                "{ratio}: L* {l} vs [{lo}, {hi}], h {h}"
+            );
+        }
     }
 
     #[test]
@@ -598,6 +629,7 @@ mod tests {
                 headings: 32,
                 ..KernelSettings::default()
             },
+            signed: false,
             ..GameSettings::default()
         };
         // φ nodes left to the basin rule alone (`basin_cells`: 112 here; 8 cells across the

@@ -86,7 +86,7 @@ impl Answers {
 }
 
 /// The rod's rate f·ω±(v, φ) in φ cells per unit time, for one velocity and rate rule.
-struct Rate {
+pub(super) struct Rate {
     vo: f64,
     lss: f64,
     /// |v| and its heading ψ.
@@ -101,7 +101,8 @@ struct Rate {
 }
 
 impl Rate {
-    fn new(grid: &Grid, k: &Kinematics, v: Vec2, mult: f64) -> Self {
+    /// The rule `mult` (its sign the sense, its size the fraction) against velocity `v`.
+    pub(super) fn new(grid: &Grid, k: &Kinematics, v: Vec2, mult: f64) -> Self {
         let speed = v.norm();
         Rate {
             vo: k.vo(),
@@ -115,8 +116,8 @@ impl Rate {
         }
     }
 
-    /// The rate at φ-cell coordinate `u`.
-    fn at(&self, u: f64) -> f64 {
+    /// The rate at φ-cell coordinate `u`, in φ cells per unit time.
+    pub(super) fn at(&self, u: f64) -> f64 {
         let (vo, speed) = (self.vo, self.speed);
         let phi = self.phi0 + u * self.hphi;
         let (s, c) = (phi + FRAC_PI_2 - self.heading).sin_cos();

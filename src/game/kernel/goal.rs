@@ -27,7 +27,19 @@
 //! that rate, the distance the target would have had to start farther back to arrive with
 //! the rod. P is 0 on the goal, negative off it, and continuous; it continues the positive
 //! side's "distance the target falls short by" with the same slope to first order, so V
-//! has no kink at the basin's edge for the interpolation to bias (the terminal payoff
+//! has no kink at the basin's edge for the interpolation to bias.
+//!
+//! **The rate at the arrival heading.** With the arriving step's own rate ω the target
+//! chooses |ω| by the heading of its last step: close to E a detour costs it next to
+//! nothing, so it arrives along the heading that slows the rod most, |ω| → (Vo − Vt)/Lss,
+//! and the slope of P against the start distance becomes ω_play/ω_min > 1 (up to
+//! (Vo + Vt)/(Vo − Vt)): a concave kink at V = 0 again, which the interpolation biases
+//! towards the target (L\* read 0.8–3.4 % high on 41-node grids, docs/game.md). With an
+//! arrival heading ψ\* (`KernelSettings::arrival_heading`; `vigil game` takes the
+//! fixed-sense optimal play's) the rate is ω_σ(Vt·(cos ψ\*, sin ψ\*), φ), a function of
+//! the state alone that the target cannot choose; the slope is 1 on plays that arrive along
+//! ψ\* and near it to first order in the heading's error. The zero level is the same for
+//! every choice (P < 0 exactly off the goal). (The terminal payoff
 //! sd(0, K_σ) of the maximal-rate observer's reachable set was tried first: its slope is
 //! 1/3 to 1/19 of the positive side's, and L\* read 0.8–2.9 % low, docs/game.md). The
 //! positive part of V is the unsigned value (the payoffs agree on every play the observer
@@ -49,6 +61,7 @@
 //! (Vo + Vt)/Lss), so P ≥ −Vt·Lss·Δ/(Vo − Vt) ≥ c·sd(0, K[φ₁ → G]) ≥ c·sd(E − q, K[φ → G]); a
 //! play the observer wins scores ≥ 0, and more than the distance to K when that is positive.
 //!
+use super::answers::Rate;
 use super::arcs::ArcCells;
 use super::grid::Grid;
 use super::Observer;
@@ -88,6 +101,9 @@ pub(super) struct Goal {
 
 /// The constants of a signed V (see the module docs).
 struct Signed {
+    /// The maximal rates in each sense (positive, negative) against the target arriving at
+    /// the arrival heading ψ*, when one is given.
+    rates: Option<[Rate; 2]>,
     /// The lower bound at E at every φ node, the payoff of an arrival without a turn.
     payoff: Vec<f64>,
     /// c = (Vo + Vt)/(Vo − Vt).
@@ -111,7 +127,7 @@ impl Goal {
         arcs: ArcCells,
         k: &Kinematics,
         observer: Observer,
-        signed: Option<&Grid>,
+        signed: Option<(&Grid, Option<f64>)>,
     ) -> Self {
         let senses: &'static [Sense] = match observer {
             Observer::Optimal => &[Sense::Positive, Sense::Negative],
@@ -134,8 +150,13 @@ impl Goal {
             senses,
             signed: None,
         };
-        if let Some(grid) = signed.filter(|_| !goal.outer.is_empty()) {
+        if let Some((grid, heading)) = signed.filter(|_| !goal.outer.is_empty()) {
+            let rates = heading.filter(|h| h.is_finite()).map(|psi| {
+                let v = Vec2::new(psi.cos(), psi.sin()) * k.vt();
+                [1.0, -1.0].map(|m| Rate::new(grid, k, v, m))
+            });
             let mut constants = Signed {
+                rates,
                 payoff: Vec::new(),
                 scale: (k.vo() + k.vt()) / (k.vo() - k.vt()),
                 floor: -BAND_CELLS * grid.h,
@@ -174,7 +195,14 @@ impl Goal {
                 Sense::Negative
             };
             let cells = self.arcs.cells_to(u, sense);
-            return (-sg.vt * cells * grid.dt / turn.abs()).max(sg.floor);
+            let time = match &sg.rates {
+                Some([pos, neg]) => {
+                    let rate = if turn > 0.0 { pos } else { neg };
+                    cells / rate.at(u).abs()
+                }
+                None => cells * grid.dt / turn.abs(),
+            };
+            return (-sg.vt * time).max(sg.floor);
         }
         let n = sg.payoff.len();
         let u = u.rem_euclid(n as f64);
@@ -213,6 +241,19 @@ impl Goal {
         match &self.signed {
             Some(sg) => sg.lower(bound),
             None => bound.max(0.0),
+        }
+    }
+
+    /// The level below which a change of V does not keep the sweeps going: −B/2, half the
+    /// narrow band's floor, for a signed V (module docs), −∞ otherwise. Deep in the capture
+    /// basin V creeps up from its loose lower bound over thousands of sweeps (0.9 / 0° /
+    /// 90° at the default grid: 2,402 sweeps, against 23 with this level and the same L\*
+    /// to 6 digits); the values there are still updated whenever their column is, and the
+    /// zero level reads values within a few cells of 0 only.
+    pub fn settled_below(&self) -> f32 {
+        match &self.signed {
+            Some(sg) => (0.5 * sg.floor) as f32,
+            None => f32::NEG_INFINITY,
         }
     }
 

@@ -12,10 +12,11 @@
 //! so the result does not depend on the threads. A column can only change when a column it
 //! reads changed, so a sweep updates only the columns within one step (`pad` columns,
 //! Chebyshev) of a column that changed in the sweep before; the iteration has converged when
-//! none changed by more than `tolerance`·cell. The values live in two buffers swapped after
-//! every sweep: the new sweep writes the updated columns, and copies from the previous sweep
-//! only the columns that the sweep before it updated and this one does not (elsewhere the
-//! two buffers agree already).
+//! none changed by more than `tolerance`·cell (for a signed V, changes below
+//! `Goal::settled_below`, deep in the capture basin, do not count). The values live in two
+//! buffers swapped after every sweep: the new sweep writes the updated columns, and copies
+//! from the previous sweep only the columns that the sweep before it updated and this one
+//! does not (elsewhere the two buffers agree already).
 
 use rayon::prelude::*;
 

@@ -187,6 +187,11 @@ pub struct KernelSettings {
     /// for the interpolation to bias, and L* is V's zero crossing (module `goal`;
     /// docs/game.md "A signed value").
     pub signed: bool,
+    /// For a signed V, the target's heading ψ* at arrival (radians, absolute) whose maximal
+    /// rates set the terminal payoff's time left, P = −Vt·Δ_σ/|ω_σ(Vt·(cos ψ*, sin ψ*), φ)|
+    /// (default `None`: the arriving step's own rate, which the target games by choosing
+    /// its last step's heading; module `goal`, docs/game.md "A signed value").
+    pub arrival_heading: Option<f64>,
 }
 
 impl Default for KernelSettings {
@@ -203,6 +208,7 @@ impl Default for KernelSettings {
             tolerance: 1e-5,
             max_sweeps: 100_000,
             signed: false,
+            arrival_heading: None,
         }
     }
 }
@@ -361,7 +367,8 @@ impl Game {
         let arcs = problem.safe_arcs();
         let grid = Grid::new(&problem.window, settings, k, arcs);
         let arcs = ArcCells::new(arcs, &grid);
-        let signed = (settings.signed && problem.arena.is_free_space()).then_some(&grid);
+        let signed = (settings.signed && problem.arena.is_free_space())
+            .then_some((&grid, settings.arrival_heading));
         let goal = Goal::new(mode, e, arcs, k, settings.observer, signed);
         let mask = Mask::new(problem.arena, &grid);
         let envelope = Envelope::new(&grid, &goal, k, problem.arena);

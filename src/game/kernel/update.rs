@@ -150,6 +150,7 @@ impl Sweep<'_> {
         let g = self.game;
         let base = c * g.grid.nphi;
         let mut changed = false;
+        let settled = g.goal.settled_below();
         for &(from, to) in &g.goal.arcs.off {
             for j in from..to {
                 let was = old[base + j];
@@ -164,7 +165,7 @@ impl Sweep<'_> {
                 } else {
                     g.envelope.cap(base + j, was.max(s.target[j]))
                 };
-                if (now - was).abs() > tol {
+                if (now - was).abs() > tol && now.max(was) > settled {
                     changed = true;
                 }
                 out[j] = now;
