@@ -117,13 +117,15 @@ pub struct GameSettings {
     /// from the escape point (default 1.3; beyond it the maximal-rate observers' value is a
     /// sound lower bound).
     pub window_factor: f64,
-    /// A signed value for the kernel (default true): sets [`KernelSettings::signed`], so
+    /// A signed value for the kernel (default false): sets [`KernelSettings::signed`], so
     /// that V has no kink at the capture basin's edge and L* is V's zero crossing, with the
     /// terminal payoff's rate taken at the fixed-sense optimal path's arrival heading
-    /// ([`KernelSettings::arrival_heading`]). At the default grid it moves the rows at
-    /// Vt/Vo = 0.9, Δ = 120° that the unsigned kernel reads 1.0–1.3 % below fixed sense to
-    /// within 1 %, mostly above it (the safe side); on coarse grids it reads above fixed
-    /// sense (docs/game.md "A signed value"). False: the unsigned value, floored at 0.
+    /// ([`KernelSettings::arrival_heading`]; the arriving step's own rate let the target
+    /// choose it, which made L* read 0.8–3.4 % high at 41 nodes). Not the default: at the
+    /// default grid it reads −0.47 … +0.23 % of fixed sense on the four rows measured, but
+    /// on the rows at Vt/Vo = 0.9, Δ = 120° where the unsigned kernel misses 1 % it had not
+    /// converged after 11 min of CPU (the unsigned kernel: 2–7 min), so the rule is not
+    /// shown there (docs/game.md "The arrival heading").
     pub signed: bool,
     /// The exact fixed-sense computation.
     pub fixed_sense: FixedSenseSettings,
@@ -139,7 +141,7 @@ impl Default for GameSettings {
             basin_cells: 1.0,
             step_turn: 0.49,
             window_factor: 1.3,
-            signed: true,
+            signed: false,
             fixed_sense: FixedSenseSettings::default(),
             antagonistic: AntagonisticSettings::default(),
         }
@@ -588,7 +590,7 @@ mod tests {
         assert!(ks.angles as f64 <= want + 8.0, "{} φ nodes", ks.angles);
     }
 
-    /// The signed value (`GameSettings::signed`, the default) has a smaller read-out error
+    /// The signed value (`GameSettings::signed`) has a smaller read-out error
     /// than the unsigned one, and its terminal payoff's rate at the arrival heading keeps
     /// its overshoot small: at 41 nodes (32 headings), Vt/Vo = 0.5, θ₀ = 0°, Δ = 90° and
     /// Vt/Vo = 0.75, θ₀ = −60°, Δ = 120°, L* lies within h/16 below the antagonistic lower
@@ -604,6 +606,7 @@ mod tests {
                 headings: 32,
                 ..KernelSettings::default()
             },
+            signed: true,
             ..GameSettings::default()
         };
         for (ratio, t0, t1) in [(0.5, 0.0, 90.0), (0.75, -60.0, 60.0)] {
