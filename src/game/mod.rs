@@ -122,9 +122,10 @@ pub struct GameSettings {
     /// terminal payoff's rate taken at the fixed-sense optimal path's arrival heading
     /// ([`KernelSettings::arrival_heading`]; the arriving step's own rate let the target
     /// choose it, which made L* read 0.8–3.4 % high at 41 nodes). Not the default: at the
-    /// default grid it reads −0.47 … +0.23 % of fixed sense on the four rows measured, but
-    /// on the rows at Vt/Vo = 0.9, Δ = 120° where the unsigned kernel misses 1 % it had not
-    /// converged after 11 min of CPU (the unsigned kernel: 2–7 min), so the rule is not
+    /// default grid it reads −0.47 … +0.73 % of fixed sense on the five rows measured, but
+    /// on the rows at Vt/Vo = 0.9, Δ = 120° where the unsigned kernel misses 1 % it needs
+    /// thousands of sweeps (60° / 120°: +0.73 %, 1,973 sweeps, 51 min on a loaded machine,
+    /// the unsigned kernel 2–7 min; 180° / 120° unfinished after 41 min), so the rule is not
     /// shown there (docs/game.md "The arrival heading").
     pub signed: bool,
     /// The exact fixed-sense computation.
