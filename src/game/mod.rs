@@ -361,6 +361,9 @@ fn angles_for(base: usize, delta: f64, min_cells: usize) -> usize {
 }
 
 #[cfg(test)]
+mod limit_tests;
+
+#[cfg(test)]
 mod tests {
     use std::sync::OnceLock;
 

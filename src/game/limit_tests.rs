@@ -1,0 +1,115 @@
+//! The kernel's L* extrapolated to a zero cell (issue 16, item 1; docs/game.md "An
+//! extrapolated limit"), on grids locked to the answer's phase.
+//!
+//! The read-out saw-tooths with the grid because its error depends on where L* falls in
+//! the cell (L*/h mod 1) and in the time step (L*/(Vt·Δt) mod 1), and, with fixed φ nodes,
+//! on the rotation per step in φ cells. Shifting the grid against E does not change
+//! L*/h (E and the crossing move together), so averaging over offsets does not remove it.
+//! These grids lock every phase: h = D/(m + ½) with D the fixed-sense distance, Δt = h/Vt
+//! (one cell per step, so L*/(Vt·Δt) = m + ½ too), φ nodes 16·(m + ½) (the goal and the
+//! ray's angle on nodes, the rotation per step a fixed number of φ cells), the window the
+//! fewest whole cells covering 1.3 × the fixed-sense reach (E on a node). The target keeps
+//! 32 headings on every grid: more headings on finer grids would change the game along
+//! with the grid (64 and 128 headings raise L* by 0.7 % and 0.25 % more at 19–25 nodes).
+//! So the limit is L* of the game whose target has 32 headings, straight at E and standing
+//! still; that target is weaker than the true one and still has the straight run, so its
+//! L* lies in [straight, fixed sense] (not, as measured, in [antagonistic, fixed sense]:
+//! it sits 0.2 % below the antagonistic bound).
+
+use super::*;
+
+/// The signed kernel's L* (Vo = Lss = 1) at Vt/Vo = `ratio`, θ₀ = 0°, Δ = 90°, on the
+/// phase-locked grid `m` with the window `window` × the fixed-sense reach: (h, L*).
+fn locked(k: &Kinematics, fixed: &FixedSense, m: usize, window: f64) -> (f64, f64) {
+    let h = fixed.distance / (m as f64 + 0.5);
+    let cells = (window * reach(fixed) / h).ceil();
+    let angles = 16 * m + 8;
+    let settings = KernelSettings {
+        nodes: 2 * cells as usize + 1,
+        angles,
+        headings: 32,
+        rates: 1,
+        hold: false,
+        cfl: 1.0,
+        max_angle_cells: 0.49 * angles as f64,
+        observer: Observer::Optimal,
+        tolerance: 1e-5,
+        max_sweeps: 100_000,
+        signed: true,
+    };
+    let problem = KernelProblem {
+        kinematics: *k,
+        arena: &FreeSpace,
+        requirement: Some(EscapeRequirement::at_angle(Vec2::zeros(), 0.5 * PI).unwrap()),
+        window: GridWindow {
+            center: [0.0, 0.0],
+            half_width: cells * h,
+        },
+    };
+    let kern = kernel(&problem, &settings).unwrap();
+    let res = kern.resolution();
+    assert!(res.converged && res.signed && (res.cell - h).abs() < 1e-12 * h);
+    (h, kern.escape_distance(Vec2::new(0.0, 1.0), 0.0).unwrap())
+}
+
+/// Least squares L = L∞ + c·hᵖ: p on a grid of 0.01 in [0.5, 3] (the orders accepted),
+/// (L∞, c) linear for each; the (L∞, p) of the smallest residual.
+fn fit(h: &[f64], l: &[f64]) -> (f64, f64) {
+    let n = h.len() as f64;
+    let mut best = (f64::INFINITY, 0.0, 0.0);
+    for p in (50..=300).map(|i| f64::from(i) / 100.0) {
+        let x: Vec<f64> = h.iter().map(|h| h.powf(p)).collect();
+        let (mx, my) = (x.iter().sum::<f64>() / n, l.iter().sum::<f64>() / n);
+        let sxx: f64 = x.iter().map(|x| (x - mx).powi(2)).sum();
+        let sxy: f64 = x.iter().zip(l).map(|(x, l)| (x - mx) * (l - my)).sum();
+        let c = sxy / sxx;
+        let l0 = my - c * mx;
+        let ss: f64 = x.iter().zip(l).map(|(x, l)| (l0 + c * x - l).powi(2)).sum();
+        if ss < best.0 {
+            best = (ss, l0, p);
+        }
+    }
+    (best.1, best.2)
+}
+
+/// The limit from four phase-locked grids, m = 6, 8, 10, 12 (19–35 nodes, h 0.204 …
+/// 0.106), at Vt/Vo = 0.5, θ₀ = 0°, Δ = 90°: the sequence is monotone (falling), the
+/// least-squares order lies inside (0.5, 3), and the limit lies in [straight, fixed sense]
+/// = [1.31164, 1.32606] within its error, the largest change of the limit when one grid is
+/// left out. Measured: 1.32617, 1.32468, 1.32384, 1.32359; p 2.24, limit 1.32276, error
+/// 1.3e-3. The window 1.6 × reach instead of 1.3 changes L* on the coarsest grid by less
+/// than that error (the result is not the window's). Fails with the kernel's observer
+/// 0.5 % slower (`Rate::vo` × 0.995: the limit rises above fixed sense) or its target
+/// 1 % slower (the limit falls below straight).
+#[test]
+fn locked_grids_extrapolate_into_the_restricted_games_bracket() {
+    let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let (t0, delta) = (0.0, 0.5 * PI);
+    let fixed = fixed_sense_with(&k, t0, delta, &FixedSenseSettings::default()).unwrap();
+    let straight = k.exact(t0, Goal::Angle(t0 + delta)).distance;
+    let (h, l): (Vec<f64>, Vec<f64>) = [6, 8, 10, 12]
+        .iter()
+        .map(|&m| locked(&k, &fixed, m, 1.3))
+        .unzip();
+    for w in l.windows(2) {
+        assert!(w[1] < w[0], "not monotone: {l:?}");
+    }
+    let (limit, p) = fit(&h, &l);
+    let err = (0..h.len())
+        .map(|i| {
+            let (mut hh, mut ll) = (h.clone(), l.clone());
+            hh.remove(i);
+            ll.remove(i);
+            (fit(&hh, &ll).0 - limit).abs()
+        })
+        .fold(0.0, f64::max);
+    eprintln!("L* {l:?} h {h:?}: p {p:.2}, limit {limit:.6} ± {err:.2e}");
+    assert!(p > 0.5 && p < 3.0, "order {p}: {l:?}");
+    assert!(
+        limit >= straight - err && limit <= fixed.distance + err,
+        "limit {limit} ± {err} outside [{straight}, {}]",
+        fixed.distance
+    );
+    let wide = locked(&k, &fixed, 6, 1.6).1;
+    assert!((wide - l[0]).abs() < err, "window: {wide} vs {}", l[0]);
+}
