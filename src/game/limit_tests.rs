@@ -52,32 +52,55 @@ fn locked(k: &Kinematics, fixed: &FixedSense, m: usize, window: f64) -> (f64, f6
     (h, kern.escape_distance(Vec2::new(0.0, 1.0), 0.0).unwrap())
 }
 
-/// Least squares L = L∞ + c·hᵖ: p on a grid of 0.01 in [0.5, 3] (the orders accepted),
-/// (L∞, c) linear for each; the (L∞, p) of the smallest residual.
-fn fit(h: &[f64], l: &[f64]) -> (f64, f64) {
+/// Least squares L = L∞ + c·hᵖ at a given order p: (L∞, c) by linear regression on hᵖ.
+fn fit_at(h: &[f64], l: &[f64], p: f64) -> (f64, f64) {
     let n = h.len() as f64;
-    let mut best = (f64::INFINITY, 0.0, 0.0);
-    for p in (50..=300).map(|i| f64::from(i) / 100.0) {
-        let x: Vec<f64> = h.iter().map(|h| h.powf(p)).collect();
-        let (mx, my) = (x.iter().sum::<f64>() / n, l.iter().sum::<f64>() / n);
-        let sxx: f64 = x.iter().map(|x| (x - mx).powi(2)).sum();
-        let sxy: f64 = x.iter().zip(l).map(|(x, l)| (x - mx) * (l - my)).sum();
-        let c = sxy / sxx;
-        let l0 = my - c * mx;
-        let ss: f64 = x.iter().zip(l).map(|(x, l)| (l0 + c * x - l).powi(2)).sum();
-        if ss < best.0 {
-            best = (ss, l0, p);
-        }
-    }
-    (best.1, best.2)
+    let x: Vec<f64> = h.iter().map(|h| h.powf(p)).collect();
+    let (mx, my) = (x.iter().sum::<f64>() / n, l.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|x| (x - mx).powi(2)).sum();
+    let sxy: f64 = x.iter().zip(l).map(|(x, l)| (x - mx) * (l - my)).sum();
+    let c = sxy / sxx;
+    (my - c * mx, c)
+}
+
+/// Least squares L = L∞ + c·hᵖ with the order too: p on a grid of 0.01 in [0.5, 3] (the
+/// orders accepted), [`fit_at`] for each; the (L∞, p) of the smallest residual.
+fn fit(h: &[f64], l: &[f64]) -> (f64, f64) {
+    let residual = |p: f64| {
+        let (l0, c) = fit_at(h, l, p);
+        h.iter()
+            .zip(l)
+            .map(|(h, l)| (l0 + c * h.powf(p) - l).powi(2))
+            .sum::<f64>()
+    };
+    let p = (50..=300)
+        .map(|i| f64::from(i) / 100.0)
+        .min_by(|a, b| residual(*a).total_cmp(&residual(*b)))
+        .unwrap();
+    (fit_at(h, l, p).0, p)
+}
+
+/// The limit's error: how far it moves when the order is the scheme's asymptotic one, 1
+/// (Δt ∝ h: the time step's error and the interpolation's h²/Δt are both first order), plus
+/// the largest change when one grid is left out at the fitted order.
+fn limit_error(h: &[f64], l: &[f64], limit: f64, p: f64) -> f64 {
+    let order = (fit_at(h, l, 1.0).0 - limit).abs();
+    let loo = (0..h.len())
+        .map(|i| {
+            let (mut hh, mut ll) = (h.to_vec(), l.to_vec());
+            hh.remove(i);
+            ll.remove(i);
+            (fit_at(&hh, &ll, p).0 - limit).abs()
+        })
+        .fold(0.0, f64::max);
+    order + loo
 }
 
 /// The limit from four phase-locked grids, m = 6, 8, 10, 12 (19–35 nodes, h 0.204 …
 /// 0.106), at Vt/Vo = 0.5, θ₀ = 0°, Δ = 90°: the sequence is monotone (falling), the
 /// least-squares order lies inside (0.5, 3), and the limit lies in [straight, fixed sense]
-/// = [1.31164, 1.32606] within its error, the largest change of the limit when one grid is
-/// left out. Measured: 1.32617, 1.32468, 1.32384, 1.32359; p 2.24, limit 1.32276, error
-/// 1.3e-3. The window 1.6 × reach instead of 1.3 changes L* on the coarsest grid by less
+/// = [1.31164, 1.32606] within its error ([`limit_error`]). Measured: 1.32617, 1.32468,
+/// 1.32384, 1.32359; p 2.25, limit 1.32276 ± 2.3e-3 (first order: 1.32055). The window 1.6 × reach instead of 1.3 changes L* on the coarsest grid by less
 /// than that error (the result is not the window's). Fails with the kernel's observer
 /// 0.5 % slower (`Rate::vo` × 0.995: the limit rises above fixed sense) or its target
 /// 1 % slower (the limit falls below straight).
@@ -95,14 +118,7 @@ fn locked_grids_extrapolate_into_the_restricted_games_bracket() {
         assert!(w[1] < w[0], "not monotone: {l:?}");
     }
     let (limit, p) = fit(&h, &l);
-    let err = (0..h.len())
-        .map(|i| {
-            let (mut hh, mut ll) = (h.clone(), l.clone());
-            hh.remove(i);
-            ll.remove(i);
-            (fit(&hh, &ll).0 - limit).abs()
-        })
-        .fold(0.0, f64::max);
+    let err = limit_error(&h, &l, limit, p);
     eprintln!("L* {l:?} h {h:?}: p {p:.2}, limit {limit:.6} ± {err:.2e}");
     assert!(p > 0.5 && p < 3.0, "order {p}: {l:?}");
     assert!(
