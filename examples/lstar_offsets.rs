@@ -5,11 +5,18 @@
 //!
 //! NODES a comma-separated list of grid sizes; the window (half width WINDOW × the
 //! fixed-sense reach, default 1.3) is shifted by k/K of a cell, k = 0..K−1, along DIR (`y`,
-//! the approach ray; `x`, across it; `xy`, both), so that E falls at K sub-cell positions;
-//! L* (the kernel's own read-out, signed when SIGNED is 1) is printed per offset with the
-//! mean. ANGLES φ nodes (default 96), HEADINGS (default 32) (`xF`: F·(N − 1)); the time step CFL
-//! cells (default 4) capped at
-//! 0.49 turn as `vigil game` does for Δ ≤ 120°. Vo = Lss = 1.
+//! the approach ray; `x`, across it; `xy`, both; `lat`, the rank-1 lattice (k/K, 3k/K mod
+//! 1)), so that E falls at K sub-cell positions; L* (the kernel's own read-out, signed when
+//! SIGNED is 1) is printed per offset with the mean. ANGLES φ nodes (default 96) and
+//! HEADINGS (default 32): a count, `xF` for F·(N − 1) (φ rounded up to a multiple of 8), or
+//! `mF` for F·(m + P) (rounded to a multiple of 4, with PHASE); the time step CFL cells
+//! (default 4) capped at 0.49 turn as `vigil game` does for Δ ≤ 120°. Vo = Lss = 1.
+//!
+//! With the environment variable `PHASE=P` the grids are locked to the answer's phase: NODES
+//! are cell counts m, h = D/(m + P) (D the fixed-sense distance) and the window the fewest
+//! whole cells covering WINDOW × reach (E on a node). The test
+//! `game::limit_tests::locked_grids_extrapolate_into_the_restricted_games_bracket` is
+//! `PHASE=0.5 … 6,8,10,12 1 1 0.5 0 90 m16 32 1.3 y 1`.
 use std::time::Instant;
 
 use vigil::bounds::Kinematics;
