@@ -14,12 +14,13 @@
 //! So the limit is L* of the game whose target has 32 headings, straight at E and standing
 //! still; that target is weaker than the true one and still has the straight run, so its
 //! L* lies in [straight, fixed sense] (not, as measured, in [antagonistic, fixed sense]:
-//! it sits 0.2 % below the antagonistic bound).
+//! it sits 0.24 % below the antagonistic bound).
 
 use super::*;
 
-/// The signed kernel's L* (Vo = Lss = 1) at Vt/Vo = `ratio`, θ₀ = 0°, Δ = 90°, on the
-/// phase-locked grid `m` with the window `window` × the fixed-sense reach: (h, L*).
+/// The signed kernel's L* for `k`, θ₀ = 0°, Δ = 90° (`fixed` its fixed-sense answer), on
+/// the phase-locked grid `m` with the window `window` × the fixed-sense reach: (h, L*).
+/// Every kernel setting is set here, so a change of defaults does not change the test.
 fn locked(k: &Kinematics, fixed: &FixedSense, m: usize, window: f64) -> (f64, f64) {
     let h = fixed.distance / (m as f64 + 0.5);
     let cells = (window * reach(fixed) / h).ceil();
@@ -100,10 +101,12 @@ fn limit_error(h: &[f64], l: &[f64], limit: f64, p: f64) -> f64 {
 /// 0.106), at Vt/Vo = 0.5, θ₀ = 0°, Δ = 90°: the sequence is monotone (falling), the
 /// least-squares order lies inside (0.5, 3), and the limit lies in [straight, fixed sense]
 /// = [1.31164, 1.32606] within its error ([`limit_error`]). Measured: 1.32617, 1.32468,
-/// 1.32384, 1.32359; p 2.25, limit 1.32276 ± 2.3e-3 (first order: 1.32055). The window 1.6 × reach instead of 1.3 changes L* on the coarsest grid by less
-/// than that error (the result is not the window's). Fails with the kernel's observer
-/// 0.5 % slower (`Rate::vo` × 0.995: the limit rises above fixed sense) or its target
-/// 1 % slower (the limit falls below straight).
+/// 1.32384, 1.32359; p 2.25, limit 1.32276 ± 2.3e-3 (first order: 1.32055). The window
+/// 1.6 × reach instead of 1.3 changes L* on the coarsest grid by less than that error (the
+/// result is not the window's). Fails with the kernel's observer 0.5 % slower (`Rate::new`
+/// with `k.vo() * 0.995`: limit 1.33301 ± 2.7e-3, above fixed sense) and with the signed
+/// read-out's bisection left out (`zero_crossing` returning the last sample ≤ 0: not
+/// monotone, 1.32606, 1.30656, 1.31028, 1.31280). CPU 11 s (load 9–10).
 #[test]
 fn locked_grids_extrapolate_into_the_restricted_games_bracket() {
     let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
