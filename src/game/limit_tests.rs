@@ -97,38 +97,80 @@ fn limit_error(h: &[f64], l: &[f64], limit: f64, p: f64) -> f64 {
     order + loo
 }
 
-/// The limit from four phase-locked grids, m = 6, 8, 10, 12 (19–35 nodes, h 0.204 …
-/// 0.106), at Vt/Vo = 0.5, θ₀ = 0°, Δ = 90°: the sequence is monotone (falling), the
-/// least-squares order lies inside (0.5, 3), and the limit lies in [straight, fixed sense]
-/// = [1.31164, 1.32606] within its error ([`limit_error`]). Measured: 1.32617, 1.32468,
-/// 1.32384, 1.32359; p 2.25, limit 1.32276 ± 2.3e-3 (first order: 1.32055). The window
-/// 1.6 × reach instead of 1.3 changes L* on the coarsest grid by less than that error (the
-/// result is not the window's). Fails with the kernel's observer 0.5 % slower (`Rate::new`
-/// with `k.vo() * 0.995`: limit 1.33301 ± 2.7e-3, above fixed sense) and with the signed
-/// read-out's bisection left out (`zero_crossing` returning the last sample ≤ 0: not
-/// monotone, 1.32606, 1.30656, 1.31028, 1.31280). CPU 11 s (load 9–10).
-#[test]
-fn locked_grids_extrapolate_into_the_restricted_games_bracket() {
-    let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
-    let (t0, delta) = (0.0, 0.5 * PI);
-    let fixed = fixed_sense_with(&k, t0, delta, &FixedSenseSettings::default()).unwrap();
-    let straight = k.exact(t0, Goal::Angle(t0 + delta)).distance;
+/// The limit of one sequence: L* on the locked grids m = 6, 8, 10, 12 for `k` (locked to
+/// `fixed`, the true game's fixed-sense answer), asserted monotone (falling) with its
+/// least-squares order inside (0.5, 3): (L*s, limit, order, error).
+fn locked_limit(k: &Kinematics, fixed: &FixedSense) -> (Vec<f64>, f64, f64, f64) {
     let (h, l): (Vec<f64>, Vec<f64>) = [6, 8, 10, 12]
         .iter()
-        .map(|&m| locked(&k, &fixed, m, 1.3))
+        .map(|&m| locked(k, fixed, m, 1.3))
         .unzip();
     for w in l.windows(2) {
         assert!(w[1] < w[0], "not monotone: {l:?}");
     }
     let (limit, p) = fit(&h, &l);
     let err = limit_error(&h, &l, limit, p);
-    eprintln!("L* {l:?} h {h:?}: p {p:.2}, limit {limit:.6} ± {err:.2e}");
+    eprintln!(
+        "Vt {}: L* {l:?}: p {p:.2}, limit {limit:.6} ± {err:.2e}",
+        k.vt()
+    );
     assert!(p > 0.5 && p < 3.0, "order {p}: {l:?}");
-    assert!(
-        limit >= straight - err && limit <= fixed.distance + err,
-        "limit {limit} ± {err} outside [{straight}, {}]",
+    (l, limit, p, err)
+}
+
+/// The kernel's L* at Vt/Vo = 0.5, θ₀ = 0°, Δ = 90° extrapolated to a zero cell twice,
+/// for two targets restricted to 32 headings (plus standing still and straight at E) that
+/// bracket the true one: at speed Vt the headings span the inscribed regular 32-gon of the
+/// velocity disk |v| ≤ Vt (a weaker target: its L* is at most the true L*); at speed
+/// Vt/cos(π/32) they span the circumscribed 32-gon, which contains the disk (a stronger
+/// target: its L* is at least the true L*). Vertices suffice: given the target's velocity v,
+/// the observer's feasible rod rates form the interval −v·t̂/Lss ± √(Vo² − (v·n̂)²)/Lss (n̂
+/// along the rod, t̂ across it), so the Hamiltonian's inner minimum is linear in v plus
+/// −|p_φ|·√(Vo² − (v·n̂)²)/Lss, convex in v, and its maximum over the polygon lies at a
+/// vertex. Vt enters the kernel elsewhere only through the straight-run floor, the outer
+/// fixed-sense cap and the signed band's scale, each valid for any target no faster than
+/// Vt/cos(π/32) that can run straight at E; the grids stay locked to the true game's
+/// fixed-sense distance (the faster target's L*, 0.7 % later, drifts from 0.54 to 0.58 of a
+/// cell over m = 6 … 12; its sequence is still monotone).
+///
+/// Each sequence is monotone with its order in (0.5, 3) ([`locked_limit`]); the true L*
+/// lies in [inscribed − error, circumscribed + error], so that interval must meet the
+/// exact bracket [antagonistic, fixed sense] = [1.32590, 1.32606]: inscribed ≤ fixed sense
+/// + error, circumscribed ≥ antagonistic − error (and inscribed ≥ straight − error).
+/// Measured: inscribed 1.326167, 1.324677, 1.323844, 1.323587 (p 2.25, 1.32276 ± 2.3e-3),
+/// circumscribed 1.338425, 1.336858, 1.336091, 1.335770 (p 2.33, 1.33501 ± 2.3e-3): the
+/// exact bracket lies inside [1.32048, 1.33735]. The window 1.6 × reach instead of 1.3
+/// changes L* on the coarsest grid by less than the error. Mutations: see docs/game.md "An
+/// extrapolated limit". CPU 23 s (load 9–11).
+#[test]
+fn locked_grids_extrapolate_into_the_restricted_games_bracket() {
+    let k = Kinematics::new(0.5, 1.0, 1.0).unwrap();
+    let (t0, delta) = (0.0, 0.5 * PI);
+    let fixed = fixed_sense_with(&k, t0, delta, &FixedSenseSettings::default()).unwrap();
+    let straight = k.exact(t0, Goal::Angle(t0 + delta)).distance;
+    let anta = antagonistic(&k, t0, delta, &fixed.path, &AntagonisticSettings::default())
+        .unwrap()
+        .lower;
+    let (l, low, _, low_err) = locked_limit(&k, &fixed);
+    let outer = Kinematics::new(0.5 / (PI / 32.0).cos(), 1.0, 1.0).unwrap();
+    let (_, high, _, high_err) = locked_limit(&outer, &fixed);
+    eprintln!(
+        "straight {straight:.6} antagonistic {anta:.6} fixed {:.6}",
         fixed.distance
     );
+    assert!(
+        low >= straight - low_err && low <= fixed.distance + low_err,
+        "inscribed limit {low} ± {low_err} outside [{straight}, {}]",
+        fixed.distance
+    );
+    assert!(
+        high >= anta - high_err,
+        "circumscribed limit {high} ± {high_err} below antagonistic {anta}"
+    );
+    assert!(
+        low - low_err <= high + high_err,
+        "{low} ± {low_err} above {high} ± {high_err}"
+    );
     let wide = locked(&k, &fixed, 6, 1.6).1;
-    assert!((wide - l[0]).abs() < err, "window: {wide} vs {}", l[0]);
+    assert!((wide - l[0]).abs() < low_err, "window: {wide} vs {}", l[0]);
 }
