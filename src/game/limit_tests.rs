@@ -14,7 +14,10 @@
 //! So the limit is L* of the game whose target has 32 headings, straight at E and standing
 //! still; that target is weaker than the true one and still has the straight run, so its
 //! L* lies in [straight, fixed sense] (not, as measured, in [antagonistic, fixed sense]:
-//! it sits 0.24 % below the antagonistic bound).
+//! it sits 0.24 % below the antagonistic bound). The same 32 headings at speed
+//! Vt/cos(π/32) span the circumscribed 32-gon, a stronger target than the true one, whose
+//! limit is an upper side: the two limits bracket the true L*, and that bracket must meet
+//! the exact one.
 
 use super::*;
 
@@ -135,8 +138,8 @@ fn locked_limit(k: &Kinematics, fixed: &FixedSense) -> (Vec<f64>, f64, f64, f64)
 ///
 /// Each sequence is monotone with its order in (0.5, 3) ([`locked_limit`]); the true L*
 /// lies in [inscribed − error, circumscribed + error], so that interval must meet the
-/// exact bracket [antagonistic, fixed sense] = [1.32590, 1.32606]: inscribed ≤ fixed sense
-/// + error, circumscribed ≥ antagonistic − error (and inscribed ≥ straight − error).
+/// exact bracket [antagonistic, fixed sense] = [1.32590, 1.32606]: inscribed − error ≤
+/// fixed sense, circumscribed + error ≥ antagonistic (and inscribed + error ≥ straight).
 /// Measured: inscribed 1.326167, 1.324677, 1.323844, 1.323587 (p 2.25, 1.32276 ± 2.3e-3),
 /// circumscribed 1.338425, 1.336858, 1.336091, 1.335770 (p 2.33, 1.33501 ± 2.3e-3): the
 /// exact bracket lies inside [1.32048, 1.33735]. The window 1.6 × reach instead of 1.3
