@@ -40,6 +40,7 @@ fn locked(k: &Kinematics, fixed: &FixedSense, m: usize, window: f64) -> (f64, f6
         tolerance: 1e-5,
         max_sweeps: 100_000,
         signed: true,
+        arrival_heading: None,
     };
     let problem = KernelProblem {
         kinematics: *k,
