@@ -70,12 +70,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         vigil::plane::ccw_delta(t0.to_radians(), t1.to_radians()),
     );
     let fixed = fixed_sense_with(&k, t0, delta, &FixedSenseSettings::default())?;
-    let e = Vec2::new(0.0, fixed.distance);
-    let reach = fixed
-        .path
-        .iter()
-        .map(|p| (Vec2::new(p.position[0], p.position[1]) - e).norm())
-        .fold(fixed.distance, f64::max);
+    let reach = fixed.reach();
     let half = window * reach;
     println!("fixed sense {:.6}, half width {half:.5}", fixed.distance);
     let phase: Option<f64> = std::env::var("PHASE").ok().map(|p| p.parse()).transpose()?;

@@ -118,12 +118,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // As `vigil game`: at least 24 φ cells across the rotation.
     let min_angles = ((24.0 * 2.0 * PI / delta / 8.0).ceil() as usize * 8).max(96);
     let fixed = fixed_sense_with(&k, t0, delta, &FixedSenseSettings::default())?;
-    let e = Vec2::new(0.0, fixed.distance);
-    let reach = fixed
-        .path
-        .iter()
-        .map(|p| (Vec2::new(p.position[0], p.position[1]) - e).norm())
-        .fold(fixed.distance, f64::max);
+    let reach = fixed.reach();
     let half = window * reach;
     println!("fixed sense {:.6}, half width {half:.5}", fixed.distance);
     let mut rows: Vec<(f64, Vec<f64>)> = Vec::new();

@@ -43,9 +43,9 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 use serde::Serialize;
 
 use super::{
-    angles_for, antagonistic_among_walls, fixed_sense_with, kernel, reach, EscapeRequirement,
-    FixedSense, FixedSenseSettings, GridWindow, Kernel, KernelDistance, KernelProblem,
-    KernelSettings, Seed, WallAntagonistic, WallApproach, WallSettings,
+    angles_for, antagonistic_among_walls, fixed_sense_with, kernel, EscapeRequirement, FixedSense,
+    FixedSenseSettings, GridWindow, Kernel, KernelDistance, KernelProblem, KernelSettings, Seed,
+    WallAntagonistic, WallApproach, WallSettings,
 };
 
 use crate::bounds::{Kinematics, Rotation};
@@ -471,7 +471,7 @@ fn compare_point(
     let guaranteed = kin.vt() * kin.lss() * delta / (kin.vo() - kin.vt());
 
     let straight_l = straight.map_or(0.0, |s| s.distance);
-    let half = (settings.window_factor * reach(fixed).max(straight_l))
+    let half = (settings.window_factor * fixed.reach().max(straight_l))
         .max(settings.min_half_width * kin.lss());
     let mut ks = settings.kernel.clone();
     let needed = straight.map_or(delta, |s| s.delta).min(delta);

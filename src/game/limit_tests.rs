@@ -26,7 +26,7 @@ use super::*;
 /// Every kernel setting is set here, so a change of defaults does not change the test.
 fn locked(k: &Kinematics, fixed: &FixedSense, m: usize, window: f64) -> (f64, f64) {
     let h = fixed.distance / (m as f64 + 0.5);
-    let cells = (window * reach(fixed) / h).ceil();
+    let cells = (window * fixed.reach() / h).ceil();
     let angles = 16 * m + 8;
     let settings = KernelSettings {
         nodes: 2 * cells as usize + 1,

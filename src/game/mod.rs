@@ -314,7 +314,7 @@ fn game_grid(
     fixed: &FixedSense,
     settings: &GameSettings,
 ) -> Result<(KernelSettings, f64)> {
-    let half = settings.window_factor * reach(fixed).max(k.lss() * 1e-3);
+    let half = settings.window_factor * fixed.reach().max(k.lss() * 1e-3);
     let mut ks = settings.kernel.clone();
     ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
     let h = 2.0 * half / (ks.nodes - 1) as f64;
@@ -366,17 +366,6 @@ fn angles_for_basin(base: usize, k: &Kinematics, h: f64, basin_cells: f64) -> Re
 /// (1192 wanted) L* read −1.05 % from fixed sense at 512 nodes, −0.92 % at 1024
 /// (docs/game.md "Kernel accuracy").
 pub const BASIN_ANGLES_MAX: usize = 1024;
-
-/// The farthest the fixed-sense optimal path gets from the escape point (at least the
-/// start distance D).
-fn reach(fixed: &FixedSense) -> f64 {
-    let e = Vec2::new(0.0, fixed.distance);
-    fixed
-        .path
-        .iter()
-        .map(|p| (Vec2::new(p.position[0], p.position[1]) - e).norm())
-        .fold(fixed.distance, f64::max)
-}
 
 /// φ nodes: at least `base`, and enough (a multiple of 8, at most 2048) for a rotation of
 /// `delta` to span `min_cells` of them.

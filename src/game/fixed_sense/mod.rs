@@ -142,6 +142,18 @@ pub struct FixedSense {
     pub path: Vec<PathPoint>,
 }
 
+impl FixedSense {
+    /// The farthest the optimal path gets from the escape point E = (0, D), at least the
+    /// start distance D: max(D, maxᵢ |pᵢ − E|) over the path's points.
+    pub fn reach(&self) -> f64 {
+        let e = Vec2::new(0.0, self.distance);
+        self.path
+            .iter()
+            .map(|p| (Vec2::new(p.position[0], p.position[1]) - e).norm())
+            .fold(self.distance, f64::max)
+    }
+}
+
 /// The escape distance of the seed's observer (positive sense, maximal rate) against an
 /// antagonistic target, for the free-space requirement of `vigil bound`: the target starts
 /// at the origin heading along +y towards the escape point (0, D) with relative angle θ₀,
