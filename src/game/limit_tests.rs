@@ -41,6 +41,7 @@ fn locked(k: &Kinematics, fixed: &FixedSense, m: usize, window: f64) -> (f64, f6
         max_sweeps: 100_000,
         signed: true,
         arrival_heading: None,
+        watch: None,
     };
     let problem = KernelProblem {
         kinematics: *k,

@@ -69,7 +69,7 @@ pub use fixed_sense::{
 };
 pub use kernel::{
     kernel, EscapeRequirement, GridWindow, Kernel, KernelProblem, KernelSettings, Observer,
-    Resolution,
+    Ray, Resolution, WATCH_SWEEPS,
 };
 pub use reactive::{Piece, Reactive, ReactiveSettings, ReactiveSolver};
 pub use surveillance::{
@@ -117,16 +117,14 @@ pub struct GameSettings {
     /// from the escape point (default 1.3; beyond it the maximal-rate observers' value is a
     /// sound lower bound).
     pub window_factor: f64,
-    /// A signed value for the kernel (default false): sets [`KernelSettings::signed`], so
+    /// A signed value for the kernel (default true): sets [`KernelSettings::signed`], so
     /// that V has no kink at the capture basin's edge and L* is V's zero crossing, with the
     /// terminal payoff's rate taken at the fixed-sense optimal path's arrival heading
     /// ([`KernelSettings::arrival_heading`]; the arriving step's own rate let the target
-    /// choose it, which made L* read 0.8–3.4 % high at 41 nodes). Not the default: at the
-    /// default grid it reads −0.47 … +0.73 % of fixed sense on the five rows measured, but
-    /// on the rows at Vt/Vo = 0.9, Δ = 120° where the unsigned kernel misses 1 % it needs
-    /// thousands of sweeps (60° / 120°: +0.73 %, 1,973 sweeps, 51 min on a loaded machine,
-    /// the unsigned kernel 2–7 min; 180° / 120° unfinished after 41 min), so the rule is not
-    /// shown there (docs/game.md "The arrival heading").
+    /// choose it, which made L* read 0.8–3.4 % high at 41 nodes). The unsigned value
+    /// (false) reads up to 1.3 % below fixed sense at Vt/Vo = 0.9, Δ = 120°, below the
+    /// certified lower end of L*; the signed one reads within 1 % of fixed sense wherever
+    /// Δ ≤ 120° on the rows measured (docs/game.md "The signed value as the default").
     pub signed: bool,
     /// The exact fixed-sense computation.
     pub fixed_sense: FixedSenseSettings,
@@ -142,7 +140,7 @@ impl Default for GameSettings {
             basin_cells: 1.0,
             step_turn: 0.49,
             window_factor: 1.3,
-            signed: false,
+            signed: true,
             fixed_sense: FixedSenseSettings::default(),
             antagonistic: AntagonisticSettings::default(),
         }
@@ -259,9 +257,34 @@ fn kernel_distance(
     fixed: &FixedSense,
     settings: &GameSettings,
 ) -> Result<KernelDistance> {
+    let (ks, problem) = game_kernel(k, theta0, delta, fixed, settings)?;
+    let grid = kernel(&problem, &ks)?;
+    Ok(KernelDistance {
+        distance: grid.escape_distance(Vec2::new(0.0, 1.0), theta0),
+        resolution: Some(grid.resolution().clone()),
+    })
+}
+
+/// The kernel settings and problem [`kernel_distance`] solves: [`game_grid`]'s, and for a
+/// signed V the arrival heading ([`arrival_heading`]) and the approach ray watched
+/// ([`KernelSettings::watch`]).
+///
+/// # Errors
+/// Those of [`game_grid`], [`arrival_heading`] and [`EscapeRequirement::at_angle`].
+fn game_kernel(
+    k: &Kinematics,
+    theta0: f64,
+    delta: f64,
+    fixed: &FixedSense,
+    settings: &GameSettings,
+) -> Result<(KernelSettings, KernelProblem<'static>)> {
     let (mut ks, half) = game_grid(k, delta, fixed, settings)?;
     if ks.signed {
         ks.arrival_heading = arrival_heading(k, theta0, delta, fixed, &settings.fixed_sense)?;
+        ks.watch = Some(Ray {
+            direction: Vec2::new(0.0, 1.0),
+            phi: theta0,
+        });
     }
     let problem = KernelProblem {
         kinematics: *k,
@@ -272,11 +295,7 @@ fn kernel_distance(
             half_width: half,
         },
     };
-    let grid = kernel(&problem, &ks)?;
-    Ok(KernelDistance {
-        distance: grid.escape_distance(Vec2::new(0.0, 1.0), theta0),
-        resolution: Some(grid.resolution().clone()),
-    })
+    Ok((ks, problem))
 }
 
 /// The target's heading on reaching E on the fixed-sense optimal play of the sense that
@@ -615,6 +634,58 @@ mod tests {
                 "{ratio}: L* {l} vs [{lo}, {hi}], h {h}"
             );
         }
+    }
+
+    /// The watched ray ([`KernelSettings::watch`], which `vigil game` sets for a signed V)
+    /// stops the sweeps once L* has settled, before every value has, and on the safe side:
+    /// at Vt/Vo = 0.9, θ₀ = 180°, Δ = 120° on 25 nodes the watch stops after 50 sweeps, a
+    /// run without it and twice the sweeps has not converged and reads an L* no larger (the
+    /// sweeps raise V from below, so L* only falls) by at most 1e-3 cell, and after 2 sweeps
+    /// L* is still more than 0.1 cell higher (measured 3.3807 against 3.1983; from sweep 4
+    /// on it is the same to 16 digits, so a stop at the first reading would pass here too).
+    /// Fails when the watch never stops, or when L* rises with the sweeps.
+    #[test]
+    fn a_watched_ray_stops_the_sweeps_on_the_safe_side_of_a_longer_run() {
+        let k = Kinematics::new(0.9, 1.0, 1.0).unwrap();
+        let (t0, delta) = (PI, f64::to_radians(120.0));
+        let settings = GameSettings {
+            kernel: KernelSettings {
+                nodes: 25,
+                headings: 32,
+                ..KernelSettings::default()
+            },
+            ..GameSettings::default()
+        };
+        let fixed = fixed_sense_with(&k, t0, delta, &settings.fixed_sense).unwrap();
+        let (ks, problem) = game_kernel(&k, t0, delta, &fixed, &settings).unwrap();
+        assert!(ks.signed && ks.watch.is_some());
+        let read = |ks: &KernelSettings| {
+            let g = kernel(&problem, ks).unwrap();
+            let l = g.escape_distance(Vec2::new(0.0, 1.0), t0).unwrap();
+            (l, g.resolution().clone())
+        };
+        let (watched, rw) = read(&ks);
+        let longer = KernelSettings {
+            watch: None,
+            max_sweeps: 2 * rw.sweeps,
+            ..ks
+        };
+        let (l, rl) = read(&longer);
+        let (early, _) = read(&KernelSettings {
+            max_sweeps: 2,
+            ..longer.clone()
+        });
+        assert!(rw.settled_on_ray && rw.converged, "{rw:?}");
+        assert!(!rl.converged && !rl.settled_on_ray, "{rl:?}");
+        assert!(
+            early > watched + 0.1 * rw.cell,
+            "2 sweeps {early}, watched {watched}"
+        );
+        assert!(
+            l <= watched + 1e-9 && watched - l <= 1e-3 * rw.cell,
+            "watched {watched}, longer {l}, cell {}",
+            rw.cell
+        );
     }
 
     #[test]

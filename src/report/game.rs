@@ -228,7 +228,11 @@ fn kernel_line(out: &mut dyn Write, r: &Resolution) -> io::Result<()> {
         human(r.time_step),
         r.headings,
         r.sweeps,
-        if r.converged { "" } else { ", NOT converged" }
+        match (r.converged, r.settled_on_ray) {
+            (false, _) => ", NOT converged",
+            (true, true) => ", stopped when L* on the ray settled",
+            (true, false) => "",
+        }
     )
 }
 

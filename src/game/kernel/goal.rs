@@ -248,8 +248,9 @@ impl Goal {
     /// narrow band's floor, for a signed V (module docs), −∞ otherwise. Deep in the capture
     /// basin V creeps up from its loose lower bound over thousands of sweeps (0.9 / 0° /
     /// 90° at the default grid: 2,402 sweeps, against 23 with this level and the same L\*
-    /// to 6 digits); the values there are still updated whenever their column is, and the
-    /// zero level reads values within a few cells of 0 only.
+    /// to 6 digits). The values there are still updated, and keep their columns'
+    /// neighbours updated, until the sweeps stop (when their columns stopped being updated
+    /// instead, a level of −2 cells read L\* 0.06 cell high at 0.9 / 20° / 120° on 41 nodes).
     pub fn settled_below(&self) -> f32 {
         match &self.signed {
             Some(sg) => (0.5 * sg.floor) as f32,

@@ -12,17 +12,26 @@
 //! so the result does not depend on the threads. A column can only change when a column it
 //! reads changed, so a sweep updates only the columns within one step (`pad` columns,
 //! Chebyshev) of a column that changed in the sweep before; the iteration has converged when
-//! none changed by more than `tolerance`·cell (for a signed V, changes below
-//! `Goal::settled_below`, deep in the capture basin, do not count). The values live in two
+//! none changed by more than `tolerance`·cell (for a signed V, when none did above
+//! `Goal::settled_below`, deep in the capture basin: deeper changes still keep their
+//! columns' neighbours updated until then, but do not keep the sweeps going). The values live in two
 //! buffers swapped after every sweep: the new sweep writes the updated columns, and copies
 //! from the previous sweep only the columns that the sweep before it updated and this one
 //! does not (elsewhere the two buffers agree already).
+//!
+//! With a watched ray (`KernelSettings::watch`, a signed V) the sweeps also stop when its
+//! L\*, read every `WATCH_SWEEPS` sweeps, moved by at most `tolerance`·cell between two
+//! readings.
 
 use rayon::prelude::*;
 
 use super::goal::Mode;
-use super::update::{Scratch, Sweep};
-use super::Game;
+use super::update::{Change, Scratch, Sweep};
+use super::{Game, WATCH_SWEEPS};
+
+/// A watched ray's L\* read from the values (`KernelSettings::watch`; `None` when the target
+/// wins all along it).
+pub(super) type Watch<'a> = &'a dyn Fn(&[f32]) -> Option<f64>;
 
 /// The converged (or last) values and the work done.
 pub(super) struct Iteration {
@@ -34,11 +43,19 @@ pub(super) struct Iteration {
     pub column_updates: u64,
     /// False when `max_sweeps` stopped the iteration first.
     pub converged: bool,
+    /// The watched ray's L\* settled first (`KernelSettings::watch`).
+    pub settled_on_ray: bool,
 }
 
 /// Sweeps `sweep`'s operator from the initial values until no column changes by more than
-/// `tol` or `max_sweeps` sweeps are done.
-pub(super) fn iterate(sweep: &Sweep, tol: f32, max_sweeps: usize) -> Iteration {
+/// `tol`, `watch` (a ray's L\*, read every `WATCH_SWEEPS` sweeps) moves by at most `tol`
+/// between two readings, or `max_sweeps` sweeps are done.
+pub(super) fn iterate(
+    sweep: &Sweep,
+    tol: f32,
+    max_sweeps: usize,
+    watch: Option<Watch>,
+) -> Iteration {
     let game = sweep.game;
     let (nt, nphi) = (game.grid.nt, game.grid.nphi);
     let rules = sweep.tables.mults.len();
@@ -47,6 +64,7 @@ pub(super) fn iterate(sweep: &Sweep, tol: f32, max_sweeps: usize) -> Iteration {
     let mut dirty: Vec<bool> = (0..nt * nt).map(|c| updatable(game, c)).collect();
     let mut was_active = vec![false; nt * nt];
     let (mut sweeps, mut column_updates, mut converged) = (0, 0u64, false);
+    let (mut reading, mut settled_on_ray): (Option<Option<f64>>, bool) = (None, false);
     while sweeps < max_sweeps {
         let active = active_columns(game, &dirty);
         let count = active.iter().filter(|&&a| a).count();
@@ -57,7 +75,7 @@ pub(super) fn iterate(sweep: &Sweep, tol: f32, max_sweeps: usize) -> Iteration {
         column_updates += count as u64;
         sweeps += 1;
         let prev = &old;
-        dirty = next
+        let changes: Vec<Change> = next
             .par_chunks_mut(nphi)
             .enumerate()
             .map_init(
@@ -69,19 +87,37 @@ pub(super) fn iterate(sweep: &Sweep, tol: f32, max_sweeps: usize) -> Iteration {
                         if was_active[c] {
                             out.copy_from_slice(&prev[c * nphi..(c + 1) * nphi]);
                         }
-                        false
+                        Change::default()
                     }
                 },
             )
             .collect();
         std::mem::swap(&mut old, &mut next);
         was_active = active;
+        dirty = changes.iter().map(|c| c.moved).collect();
+        if !changes.iter().any(|c| c.counted) {
+            converged = true;
+            break;
+        }
+        if let Some(read) = watch.filter(|_| sweeps % WATCH_SWEEPS == 0) {
+            let now = read(&old);
+            settled_on_ray = match (reading, now) {
+                (Some(Some(a)), Some(b)) => (a - b).abs() <= f64::from(tol),
+                _ => false,
+            };
+            if settled_on_ray {
+                converged = true;
+                break;
+            }
+            reading = Some(now);
+        }
     }
     Iteration {
         values: old,
         sweeps,
         column_updates,
         converged,
+        settled_on_ray,
     }
 }
 

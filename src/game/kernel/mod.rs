@@ -192,7 +192,30 @@ pub struct KernelSettings {
     /// (default `None`: the arriving step's own rate, which the target games by choosing
     /// its last step's heading; module `goal`, docs/game.md "A signed value").
     pub arrival_heading: Option<f64>,
+    /// For a signed V, a ray whose escape distance ends the sweeps once it has settled
+    /// (default `None`): every [`WATCH_SWEEPS`] sweeps L\* is read along it
+    /// ([`Kernel::escape_distance`]), and the sweeps stop when it moved by at most
+    /// `tolerance`·cell since the last reading, though values elsewhere may still be
+    /// rising ([`Resolution::settled_on_ray`]). The sweeps raise V from a lower bound, so L\*
+    /// only falls as they go on: stopping early errs towards a larger L\*, the safe side.
+    /// At Vt/Vo = 0.9 the deep capture basin and states far from the ray creep up by ever
+    /// smaller amounts for hundreds of sweeps after L\* has settled (docs/game.md "The
+    /// signed value as the default"). Ignored for an unsigned V.
+    pub watch: Option<Ray>,
 }
+
+/// A ray along which [`KernelSettings::watch`] reads L\*: the target starts at
+/// E − D·`direction` with the rod at `phi` (radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ray {
+    /// From the target towards E (normalised when read).
+    pub direction: Vec2,
+    /// The rod angle.
+    pub phi: f64,
+}
+
+/// Sweeps between two readings of a watched ray's L\* ([`KernelSettings::watch`]).
+pub const WATCH_SWEEPS: usize = 25;
 
 impl Default for KernelSettings {
     fn default() -> Self {
@@ -209,6 +232,7 @@ impl Default for KernelSettings {
             max_sweeps: 100_000,
             signed: false,
             arrival_heading: None,
+            watch: None,
         }
     }
 }
@@ -329,6 +353,10 @@ pub struct Resolution {
     pub column_updates: u64,
     /// False when `max_sweeps` stopped the iteration first.
     pub converged: bool,
+    /// True when the sweeps stopped because the watched ray's L\* had settled
+    /// ([`KernelSettings::watch`]), before every value had; not serialised when false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub settled_on_ray: bool,
     /// Whether V was signed ([`KernelSettings::signed`] in effect); not serialised when
     /// false.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
@@ -452,7 +480,15 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
         tables: &tables,
     };
     let tol = (settings.tolerance * game.grid.h) as f32;
-    let run = iterate::iterate(&sweep, tol, settings.max_sweeps);
+    let watch = settings
+        .watch
+        .filter(|_| game.goal.is_signed())
+        .map(|ray| {
+            let game = &game;
+            move |values: &[f32]| signed_distance_on(game, values, ray, f64::INFINITY)
+        });
+    let watch = watch.as_ref().map(|w| w as iterate::Watch);
+    let run = iterate::iterate(&sweep, tol, settings.max_sweeps, watch);
     let resolution = Resolution::new(problem, settings, &game, &run, units);
     Ok(Kernel {
         game,
@@ -523,6 +559,7 @@ impl Resolution {
             sweeps: run.sweeps,
             column_updates: run.column_updates,
             converged: run.converged,
+            settled_on_ray: run.settled_on_ray,
             signed: game.goal.is_signed(),
         }
     }
@@ -565,29 +602,7 @@ impl Kernel {
 
     /// [`Kernel::value`] in kernel units, at `p` in kernel units.
     fn unit_value(&self, p: Vec2, phi: f64) -> f64 {
-        let (g, mask) = (&self.game.grid, &self.game.mask);
-        let u = g.cell_coord(phi);
-        let Some(cell) = g.cell(p) else {
-            return self.game.goal.outer(g, p, u);
-        };
-        let lo = (u.floor() as usize).min(g.nphi - 1);
-        let hi = (lo + 1) % g.nphi;
-        let fw = u - lo as f64;
-        let (mut sum, mut weight) = (0.0, 0.0);
-        for (c, wk) in cell.columns.into_iter().zip(cell.weights()) {
-            if !mask.column_allowed(c) {
-                continue;
-            }
-            let b = c * g.nphi;
-            let (a, v) = (self.values[b + lo] as f64, self.values[b + hi] as f64);
-            sum += wk * (a + fw * (v - a));
-            weight += wk;
-        }
-        if weight > 0.0 {
-            sum / weight
-        } else {
-            0.0
-        }
+        value_of(&self.game, &self.values, p, phi)
     }
 
     /// True when the observer keeps the target from (p, φ). For a requirement the scheme
@@ -661,14 +676,13 @@ impl Kernel {
     /// [`Kernel::escape_distance_within`] in kernel units (`reach` too).
     fn unit_escape_distance(&self, direction: Vec2, phi: f64, reach: f64) -> Option<f64> {
         let e = self.unit_escape_point()?;
+        if self.game.goal.is_signed() {
+            return signed_distance_on(&self.game, &self.values, Ray { direction, phi }, reach);
+        }
         let g = &self.game.grid;
         let dir = direction.normalize();
         let at = |d: f64| self.unit_value(e - dir * d, phi);
-        let extent =
-            (g.h * (g.n - 1) as f64 / 2.0 / dir.x.abs().max(dir.y.abs())).min(reach.max(0.0));
-        if self.game.goal.is_signed() {
-            return zero_crossing(at, g.h / 8.0, extent);
-        }
+        let extent = ray_extent(g, dir, reach);
         let level = 3.0 * g.h;
         let step = g.h / 8.0;
         let samples: Vec<(f64, f64)> = (1..)
@@ -718,6 +732,47 @@ impl Kernel {
         };
         Some(estimate.max(floor).max(0.0))
     }
+}
+
+/// V at `p` (kernel units) and `phi` from `values` (see [`Kernel::value`]).
+fn value_of(game: &Game, values: &[f32], p: Vec2, phi: f64) -> f64 {
+    let (g, mask) = (&game.grid, &game.mask);
+    let u = g.cell_coord(phi);
+    let Some(cell) = g.cell(p) else {
+        return game.goal.outer(g, p, u);
+    };
+    let lo = (u.floor() as usize).min(g.nphi - 1);
+    let hi = (lo + 1) % g.nphi;
+    let fw = u - lo as f64;
+    let (mut sum, mut weight) = (0.0, 0.0);
+    for (c, wk) in cell.columns.into_iter().zip(cell.weights()) {
+        if !mask.column_allowed(c) {
+            continue;
+        }
+        let b = c * g.nphi;
+        let (a, v) = (values[b + lo] as f64, values[b + hi] as f64);
+        sum += wk * (a + fw * (v - a));
+        weight += wk;
+    }
+    if weight > 0.0 {
+        sum / weight
+    } else {
+        0.0
+    }
+}
+
+/// How far a ray from E along −`dir` (normalised) stays in the window, up to `reach`.
+fn ray_extent(g: &Grid, dir: Vec2, reach: f64) -> f64 {
+    (g.h * (g.n - 1) as f64 / 2.0 / dir.x.abs().max(dir.y.abs())).min(reach.max(0.0))
+}
+
+/// A signed V's L\* along `ray` up to `reach` (kernel units; [`Kernel::escape_distance_within`]):
+/// V's last upward zero crossing, samples every cell/8, then bisection.
+fn signed_distance_on(game: &Game, values: &[f32], ray: Ray, reach: f64) -> Option<f64> {
+    let (g, e) = (&game.grid, game.goal.e);
+    let dir = ray.direction.normalize();
+    let at = |d: f64| value_of(game, values, e - dir * d, ray.phi);
+    zero_crossing(at, g.h / 8.0, ray_extent(g, dir, reach))
 }
 
 /// The last upward zero crossing of `at` on [0, `extent`]: the samples every `step` find

@@ -39,6 +39,16 @@ pub(super) struct Sweep<'a> {
     pub tables: &'a Tables,
 }
 
+/// What an update did to a column.
+#[derive(Clone, Copy, Default)]
+pub(super) struct Change {
+    /// A value moved by more than the tolerance: the columns within a step are updated in
+    /// the next sweep.
+    pub moved: bool,
+    /// One did so above `Goal::settled_below`: the iteration has not converged.
+    pub counted: bool,
+}
+
 /// Per-thread scratch space of a sweep.
 pub(super) struct Scratch {
     /// Bilinear column at the landing position, with the first value repeated at the end.
@@ -105,8 +115,8 @@ enum Landing {
 }
 
 impl Sweep<'_> {
-    /// Recomputes column `c` from `old` into `out` (its off-arc nodes only); true when a
-    /// value moved by more than `tol`.
+    /// Recomputes column `c` from `old` into `out` (its off-arc nodes only); says whether a
+    /// value moved by more than `tol`, and whether one did above `Goal::settled_below`.
     pub fn update_column(
         &self,
         old: &[f32],
@@ -114,7 +124,7 @@ impl Sweep<'_> {
         out: &mut [f32],
         s: &mut Scratch,
         tol: f32,
-    ) -> bool {
+    ) -> Change {
         let g = self.game;
         let p = g.grid.point(c);
         let r = p - g.goal.e;
@@ -145,11 +155,11 @@ impl Sweep<'_> {
     }
 
     /// Writes the new values of column `c` from the target's best, `s.target`, into `out`;
-    /// true when one moved by more than `tol`.
-    fn settle(&self, old: &[f32], c: usize, out: &mut [f32], s: &Scratch, tol: f32) -> bool {
+    /// says which moved by more than `tol`.
+    fn settle(&self, old: &[f32], c: usize, out: &mut [f32], s: &Scratch, tol: f32) -> Change {
         let g = self.game;
         let base = c * g.grid.nphi;
-        let mut changed = false;
+        let mut change = Change::default();
         let settled = g.goal.settled_below();
         for &(from, to) in &g.goal.arcs.off {
             for j in from..to {
@@ -165,13 +175,14 @@ impl Sweep<'_> {
                 } else {
                     g.envelope.cap(base + j, was.max(s.target[j]))
                 };
-                if (now - was).abs() > tol && now.max(was) > settled {
-                    changed = true;
+                if (now - was).abs() > tol {
+                    change.moved = true;
+                    change.counted |= now.max(was) > settled;
                 }
                 out[j] = now;
             }
         }
-        changed
+        change
     }
 
     /// Folds target action `v` into `s.target`: the observer's best answer among `rules`
