@@ -68,8 +68,8 @@ pub use fixed_sense::{
     fixed_sense, fixed_sense_with, FixedSense, FixedSenseSettings, FixedSenseSolver, PathPoint,
 };
 pub use kernel::{
-    kernel, EscapeRequirement, GridWindow, Kernel, KernelProblem, KernelSettings, Observer,
-    Ray, Resolution, WATCH_SWEEPS,
+    kernel, EscapeRequirement, GridWindow, Kernel, KernelProblem, KernelSettings, Observer, Ray,
+    Resolution, WATCH_SWEEPS,
 };
 pub use reactive::{Piece, Reactive, ReactiveSettings, ReactiveSolver};
 pub use surveillance::{

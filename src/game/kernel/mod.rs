@@ -480,13 +480,10 @@ pub fn kernel(problem: &KernelProblem, settings: &KernelSettings) -> Result<Kern
         tables: &tables,
     };
     let tol = (settings.tolerance * game.grid.h) as f32;
-    let watch = settings
-        .watch
-        .filter(|_| game.goal.is_signed())
-        .map(|ray| {
-            let game = &game;
-            move |values: &[f32]| signed_distance_on(game, values, ray, f64::INFINITY)
-        });
+    let watch = settings.watch.filter(|_| game.goal.is_signed()).map(|ray| {
+        let game = &game;
+        move |values: &[f32]| signed_distance_on(game, values, ray, f64::INFINITY)
+    });
     let watch = watch.as_ref().map(|w| w as iterate::Watch);
     let run = iterate::iterate(&sweep, tol, settings.max_sweeps, watch);
     let resolution = Resolution::new(problem, settings, &game, &run, units);
