@@ -17,6 +17,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let which = a.get(3).map_or("both", String::as_str);
     let nodes = num(4, 101.0)? as usize;
     let basin = num(5, 1.0)?;
+    let env = |name: &str| std::env::var(name).ok().and_then(|s| s.parse::<f64>().ok());
     let k = Kinematics::new(vt, 1.0, 1.0)?;
     let modes: &[bool] = match which {
         "1" => &[true],
@@ -27,9 +28,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let settings = GameSettings {
             kernel: KernelSettings {
                 nodes,
+                cfl: env("CFL").unwrap_or(KernelSettings::default().cfl),
+                rates: env("RATES").map_or(1, |r| r as usize),
+                hold: env("HOLD").is_some_and(|h| h > 0.0),
+                headings: env("HEADINGS")
+                    .map_or(KernelSettings::default().headings, |h| h as usize),
                 ..KernelSettings::default()
             },
             basin_cells: basin,
+            window_factor: env("WINDOW").unwrap_or(if signed {
+                GameSettings::default().window_factor
+            } else {
+                1.3
+            }),
             signed,
             ..GameSettings::default()
         };

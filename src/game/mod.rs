@@ -114,8 +114,15 @@ pub struct GameSettings {
     /// velocity over the whole step) than it saves (docs/game.md). Less than ½.
     pub step_turn: f64,
     /// The window's half width, relative to the farthest the fixed-sense optimal path gets
-    /// from the escape point (default 1.3; beyond it the maximal-rate observers' value is a
-    /// sound lower bound).
+    /// from the escape point, its reach (default 1.05, for the signed value; at least
+    /// [`WINDOW_MARGIN_CELLS`] beyond the reach on coarse grids). Beyond the window the
+    /// maximal-rate observers' value is the sound lower bound, exact for them, so a tighter
+    /// window only moves V towards the target; it also makes the cell finer at the same
+    /// nodes. The signed kernel's error is a fixed fraction of a cell (about 0.36 cell high
+    /// at Vt/Vo = 0.9, θ₀ ≥ 60°), so at 1.3 × reach it read up to +1.008 % from fixed sense
+    /// (0.9 / 90° / 60°), at 1.05 +0.58 % (docs/game.md "A tighter window"). The unsigned
+    /// value (`signed: false`) wants 1.3: its read-out fits a secant up to 3 cells beyond
+    /// L\*. Positive and finite.
     pub window_factor: f64,
     /// A signed value for the kernel (default true): sets [`KernelSettings::signed`], so
     /// that V has no kink at the capture basin's edge and L* is V's zero crossing, with the
@@ -139,7 +146,7 @@ impl Default for GameSettings {
             min_rotation_cells: 24,
             basin_cells: 1.0,
             step_turn: 0.49,
-            window_factor: 1.3,
+            window_factor: 1.05,
             signed: true,
             fixed_sense: FixedSenseSettings::default(),
             antagonistic: AntagonisticSettings::default(),
@@ -333,8 +340,12 @@ fn game_grid(
     fixed: &FixedSense,
     settings: &GameSettings,
 ) -> Result<(KernelSettings, f64)> {
-    let half = settings.window_factor * fixed.reach().max(k.lss() * 1e-3);
     let mut ks = settings.kernel.clone();
+    let half = window_half(
+        fixed.reach().max(k.lss() * 1e-3),
+        ks.nodes,
+        settings.window_factor,
+    )?;
     ks.angles = angles_for(ks.angles, delta, settings.min_rotation_cells);
     let h = 2.0 * half / (ks.nodes - 1) as f64;
     ks.angles = angles_for_basin(ks.angles, k, h, settings.basin_cells)?;
@@ -342,6 +353,32 @@ fn game_grid(
     ks.signed = settings.signed;
     ks.validate()?;
     Ok((ks, half))
+}
+
+/// Cells the game's window keeps beyond the fixed-sense reach at the least, whatever
+/// [`GameSettings::window_factor`] says: the approach ray's zero crossing, a little above the
+/// reach where the kernel errs high, must lie inside the window (the read-out stops at its
+/// edge). It binds below 97 nodes (41 nodes: 1.11 × reach).
+pub const WINDOW_MARGIN_CELLS: f64 = 2.0;
+
+/// The window's half width for a fixed-sense `reach` on `nodes` nodes per side: `factor` ×
+/// `reach`, and at least [`WINDOW_MARGIN_CELLS`] cells h = 2·half/(nodes − 1) beyond it,
+/// half ≥ reach / (1 − 2m/(nodes − 1)) (at most 2 × reach).
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `window factor` unless
+/// `factor` is positive and finite.
+fn window_half(reach: f64, nodes: usize, factor: f64) -> Result<f64> {
+    if !(factor.is_finite() && factor > 0.0) {
+        return Err(crate::Error::invalid(
+            Parameter::WindowFactor,
+            "must be a positive finite number",
+            factor,
+        ));
+    }
+    let cells = (nodes.max(2) - 1) as f64;
+    let margin = 1.0 / (1.0 - (2.0 * WINDOW_MARGIN_CELLS / cells).min(0.5));
+    Ok(factor.max(margin) * reach)
 }
 
 /// The largest rod rotation per step in φ cells for a rotation `delta`: `turn` of the φ
@@ -422,6 +459,7 @@ mod tests {
                     ..KernelSettings::default()
                 },
                 signed: false,
+                window_factor: 1.3,
                 ..GameSettings::default()
             };
             CASES
@@ -496,6 +534,7 @@ mod tests {
                         ..KernelSettings::default()
                     },
                     signed: false,
+                    window_factor: 1.3,
                     ..GameSettings::default()
                 };
                 let kd = kernel_distance(&k, t0, delta, &g.fixed_sense, &settings).unwrap();
@@ -602,6 +641,23 @@ mod tests {
         assert!(ks.angles as f64 <= want + 8.0, "{} φ nodes", ks.angles);
     }
 
+    /// The window is `window_factor` × the reach, widened on coarse grids to keep
+    /// `WINDOW_MARGIN_CELLS` cells beyond it: at 101 nodes 1.05 × reach (2.4 cells), at 41
+    /// nodes reach/(1 − 4/40), at 5 nodes at most 2 × reach; a bad factor is refused.
+    #[test]
+    fn the_window_keeps_its_margin_in_cells_beyond_the_reach() {
+        let cells = |half: f64, nodes: usize| (half - 2.0) / (2.0 * half / (nodes - 1) as f64);
+        let h101 = window_half(2.0, 101, 1.05).unwrap();
+        assert!((h101 - 2.1).abs() < 1e-12 && cells(h101, 101) > WINDOW_MARGIN_CELLS);
+        let h41 = window_half(2.0, 41, 1.05).unwrap();
+        assert!((cells(h41, 41) - WINDOW_MARGIN_CELLS).abs() < 1e-9, "{h41}");
+        assert!((window_half(2.0, 5, 1.05).unwrap() - 4.0).abs() < 1e-12);
+        assert!((window_half(2.0, 101, 1.3).unwrap() - 2.6).abs() < 1e-12);
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(window_half(2.0, 101, bad).is_err());
+        }
+    }
+
     /// The signed value (`GameSettings::signed`) has a smaller read-out error
     /// than the unsigned one, and its terminal payoff's rate at the arrival heading keeps
     /// its overshoot small: at 41 nodes (32 headings), Vt/Vo = 0.5, θ₀ = 0°, Δ = 90° and
@@ -619,6 +675,9 @@ mod tests {
                 ..KernelSettings::default()
             },
             signed: true,
+            // The window these figures were measured on; the default's tighter window moves
+            // the second row to −0.065 h (docs/game.md "A tighter window").
+            window_factor: 1.3,
             ..GameSettings::default()
         };
         for (ratio, t0, t1) in [(0.5, 0.0, 90.0), (0.75, -60.0, 60.0)] {
@@ -654,6 +713,9 @@ mod tests {
                 headings: 32,
                 ..KernelSettings::default()
             },
+            // The window these figures were measured on: in the default's tighter one the
+            // outer bound starts the sweeps closer, and 2 sweeps read only 0.01 cell high.
+            window_factor: 1.3,
             ..GameSettings::default()
         };
         let fixed = fixed_sense_with(&k, t0, delta, &settings.fixed_sense).unwrap();
@@ -697,6 +759,7 @@ mod tests {
                 ..KernelSettings::default()
             },
             signed: false,
+            window_factor: 1.3,
             ..GameSettings::default()
         };
         // φ nodes left to the basin rule alone (`basin_cells`: 112 here; 8 cells across the
