@@ -116,9 +116,10 @@ pub struct GameSettings {
     /// The window's half width, relative to the farthest the fixed-sense optimal path gets
     /// from the escape point, its reach (default 1.05, for the signed value; at least
     /// [`WINDOW_MARGIN_CELLS`] beyond the reach on coarse grids). Beyond the window the
-    /// maximal-rate observers' value is the sound lower bound, exact for them, so a tighter
-    /// window only moves V towards the target; it also makes the cell finer at the same
-    /// nodes. The signed kernel's error is a fixed fraction of a cell (about 0.36 cell high
+    /// maximal-rate observers' value is the sound lower bound, exact for them; a tighter
+    /// window leaves fewer cells between the plays and those values and makes the cell
+    /// finer at the same nodes (it moved L* both ways on the rows measured). The signed
+    /// kernel's error is a fixed fraction of a cell (about 0.36 cell high
     /// at Vt/Vo = 0.9, θ₀ ≥ 60°), so at 1.3 × reach it read up to +1.008 % from fixed sense
     /// (0.9 / 90° / 60°), at 1.05 +0.58 % (docs/game.md "A tighter window"). The unsigned
     /// value (`signed: false`) wants 1.3: its read-out fits a secant up to 3 cells beyond
